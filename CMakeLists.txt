@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(isocloud VERSION 0.1.0 DESCRIPTION "Point clouds of hard implicit surfaces" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ISOCLOUD_WERROR "Treat compiler warnings as errors" OFF)
+option(ISOCLOUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ISOCLOUD_TESTS "Build the test suite" ON)
+option(ISOCLOUD_FUZZ "Build the parser fuzzer with clang-19 (libFuzzer) as part of the tests" ON)
+set(ISOCLOUD_INSTALL ON)
+
+include(GNUInstallDirs)
+include(cmake/isocloud_layer.cmake)
+
+if(ISOCLOUD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CLI11 CONFIG REQUIRED)
+
+# Layers, lowest first: each uses only those above it in this list.
+add_subdirectory(ir)
+add_subdirectory(parser)
+add_subdirectory(cli)
+
+install(DIRECTORY examples/surfaces/ DESTINATION ${CMAKE_INSTALL_DATADIR}/isocloud/surfaces
+  FILES_MATCHING PATTERN "*.surf")
+include(cmake/package.cmake)
+
+if(ISOCLOUD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
