@@ -1,0 +1,54 @@
+// Node storage and hash-consing; the simplifying constructors are in simplify.cpp.
+#include "isocloud/ir/graph.h"
+
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+#include "isocloud/ir/scalar.h"
+
+namespace isocloud::ir {
+
+std::size_t Graph::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = static_cast<std::uint64_t>(k.op);
+  for (std::uint64_t part : {std::uint64_t{k.a}, std::uint64_t{k.b},
+                             static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.n)), k.bits}) {
+    h ^= part + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  }
+  return static_cast<std::size_t>(h);
+}
+
+Graph::Graph() {
+  for (int i = 0; i < 3; ++i) vars_[i] = intern(Node{Op::Var, 0, 0, i, 0.0});
+}
+
+NodeId Graph::intern(const Node& node) {
+  const int ops = arity(node.op);
+  const Key key{node.op, ops >= 1 ? node.a : 0, ops >= 2 ? node.b : 0, node.n,
+                node.op == Op::Const ? std::bit_cast<std::uint64_t>(node.value) : 0};
+  const auto [it, inserted] = index_.try_emplace(key, static_cast<NodeId>(nodes_.size()));
+  if (inserted) nodes_.push_back(Node{key.op, key.a, key.b, key.n, node.op == Op::Const ? node.value : 0.0});
+  return it->second;
+}
+
+NodeId Graph::constant(double value) {
+  if (!std::isfinite(value)) throw std::invalid_argument("ir::Graph::constant: value is not finite");
+  if (value == 0) value = 0.0;  // -0 and +0 are one constant
+  return intern(Node{Op::Const, 0, 0, 0, value});
+}
+
+// Folds an operation whose operands are all constants, unless the result is
+// not finite: 1/0 stays a division so that it is evaluated, and printed, as written.
+NodeId Graph::fold_or_intern(const Node& node) {
+  const int ops = arity(node.op);
+  const bool all_const = (ops < 1 || is_const(node.a)) && (ops < 2 || is_const(node.b));
+  if (all_const) {
+    const double a = ops >= 1 ? nodes_[node.a].value : 0.0;
+    const double b = ops >= 2 ? nodes_[node.b].value : 0.0;
+    const double folded = ir::apply(node.op, a, b, node.n);
+    if (std::isfinite(folded)) return constant(folded);
+  }
+  return intern(node);
+}
+
+}  // namespace isocloud::ir

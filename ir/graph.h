@@ -1,0 +1,89 @@
+// The expression graph: a hash-consed DAG in which structurally equal
+// subexpressions are one node.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "isocloud/ir/op.h"
+
+namespace isocloud::ir {
+
+using NodeId = std::uint32_t;
+
+enum class Var : int { X = 0, Y = 1, Z = 2 };
+
+struct Node {
+  Op op;
+  NodeId a = 0;       // first operand (arity >= 1)
+  NodeId b = 0;       // second operand (arity 2)
+  int n = 0;          // Var index, PowInt exponent or Chebyshev order
+  double value = 0;   // Const value
+};
+
+// Owns the nodes of any number of expressions. Every constructor returns an
+// existing node when an equal one exists, so NodeId equality is structural
+// equality. Operands always have smaller ids than the nodes using them, so
+// increasing id order is a topological order.
+//
+// The constructors simplify as they build (constant folding, the identities
+// 0*a, 1*a, a+0, a^1, a^0, merging of constants, canonical operand order of
+// commutative operations, negation pulled outward). Every rewrite keeps the
+// value wherever the original expression is defined; none of them changes
+// where an integer power stays an integer power.
+//
+// Not thread-safe: one Graph is built by one thread at a time.
+class Graph {
+ public:
+  Graph();
+
+  const Node& node(NodeId id) const { return nodes_[id]; }
+  std::size_t size() const { return nodes_.size(); }
+
+  NodeId constant(double value);
+  NodeId var(Var v) const { return vars_[static_cast<int>(v)]; }
+  NodeId x() const { return vars_[0]; }
+  NodeId y() const { return vars_[1]; }
+  NodeId z() const { return vars_[2]; }
+
+  NodeId add(NodeId a, NodeId b);
+  NodeId sub(NodeId a, NodeId b);
+  NodeId mul(NodeId a, NodeId b);
+  NodeId div(NodeId a, NodeId b);
+  NodeId neg(NodeId a);
+  NodeId pow_int(NodeId a, int n);
+  NodeId pow(NodeId a, NodeId b);     // an integer constant exponent becomes pow_int
+  NodeId chebyshev(int n, NodeId a);  // n >= 0
+  // Any operation by kind: unary (b ignored) or binary. Not for Const, Var,
+  // PowInt and Cheb, which have their own constructors.
+  NodeId apply(Op op, NodeId a, NodeId b = 0);
+
+  bool is_const(NodeId id) const { return nodes_[id].op == Op::Const; }
+  bool is_const(NodeId id, double v) const { return is_const(id) && nodes_[id].value == v; }
+
+  // Largest |n| kept as an integer power; larger integer exponents stay Pow.
+  static constexpr int max_int_exponent = 1 << 20;
+
+ private:
+  NodeId intern(const Node& node);
+  NodeId fold_or_intern(const Node& node);
+  NodeId commutative(Op op, NodeId a, NodeId b);
+
+  struct Key {
+    Op op;
+    NodeId a, b;
+    int n;
+    std::uint64_t bits;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+
+  std::vector<Node> nodes_;
+  std::unordered_map<Key, NodeId, KeyHash> index_;
+  NodeId vars_[3];
+};
+
+}  // namespace isocloud::ir
