@@ -1,0 +1,36 @@
+// The library of named surfaces: the *.surf files of a list of folders.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "isocloud/parser/surface.h"
+
+namespace isocloud::parser {
+
+class SurfaceLibrary {
+ public:
+  // Earlier folders take precedence when two hold a surface of the same name.
+  explicit SurfaceLibrary(std::vector<std::filesystem::path> folders);
+
+  // The file of the surface called `name` (its file name without .surf).
+  std::optional<std::filesystem::path> find(std::string_view name) const;
+  // Every surface name, sorted.
+  std::vector<std::string> names() const;
+  const std::vector<std::filesystem::path>& folders() const { return folders_; }
+
+ private:
+  std::vector<std::filesystem::path> folders_;
+};
+
+// What a formula argument means: the name of a library surface, the path of a
+// surface file, or else a formula. A single word that is neither a surface
+// nor a name the formula could use is reported as an unknown surface, with
+// the nearest surface name suggested.
+Surface resolve_surface(std::string_view argument, const SurfaceLibrary& library,
+                        const std::vector<Override>& overrides);
+
+}  // namespace isocloud::parser
