@@ -1,0 +1,14 @@
+// The subcommands of the isocloud program. Each add_* function registers one
+// subcommand with its options and the callback that runs it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace isocloud::cli {
+
+void add_eval_command(CLI::App& app);
+void add_diff_command(CLI::App& app);
+void add_print_command(CLI::App& app);
+void add_list_command(CLI::App& app);
+
+}  // namespace isocloud::cli

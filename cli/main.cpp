@@ -1,0 +1,28 @@
+// The isocloud program: subcommands over the library layers.
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+#include "isocloud/parser/source.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"isocloud: implicit surfaces, from formula to point cloud"};
+  app.set_version_flag("--version", std::string("isocloud ") + ISOCLOUD_VERSION);
+  app.require_subcommand(1);
+  isocloud::cli::add_eval_command(app);
+  isocloud::cli::add_diff_command(app);
+  isocloud::cli::add_print_command(app);
+  isocloud::cli::add_list_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const isocloud::parser::FormulaError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "isocloud: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
