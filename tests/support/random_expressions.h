@@ -1,0 +1,44 @@
+// Random expressions for property tests, with a fixed seed per test. A
+// RandomTree is kept as generated, unsimplified, so that it can serve as the
+// reference for what the simplifying Graph builds from it.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "isocloud/ir/graph.h"
+
+namespace isocloud::testing {
+
+struct RandomExpressionOptions {
+  int max_depth = 5;
+  bool functions = true;  // transcendental and non-polynomial operations, and division
+};
+
+struct RandomTree {
+  ir::Op op;
+  int n = 0;         // Var index, PowInt exponent, Cheb order
+  double value = 0;  // Const
+  std::vector<RandomTree> operands;
+};
+
+RandomTree random_tree(std::mt19937& rng, const RandomExpressionOptions& options = {}, int depth = 0);
+
+// The tree built through the Graph's simplifying constructors.
+ir::NodeId to_graph(const RandomTree& tree, ir::Graph& graph);
+
+// Direct evaluation of the unsimplified tree.
+double evaluate_tree(const RandomTree& tree, const std::array<double, 3>& p);
+
+// The same evaluation with every value replaced by its absolute value and
+// subtraction by addition (polynomial trees only): a bound on the size of
+// every intermediate result, hence on the rounding error of any ordering.
+double magnitude_tree(const RandomTree& tree, const std::array<double, 3>& p);
+
+inline ir::NodeId random_expression(ir::Graph& graph, std::mt19937& rng, const RandomExpressionOptions& options = {}) {
+  return to_graph(random_tree(rng, options), graph);
+}
+
+}  // namespace isocloud::testing
