@@ -18,6 +18,10 @@ enum Precedence : int { Sum = 1, Product = 2, Negation = 3, Power = 4, Atom = 5 
 struct Piece {
   std::string text;
   int precedence;
+  // The product's first factor is a difference. "-a*b" reads back as
+  // (-a)*b, which is built as -(a*b) again, except where a is a difference:
+  // -(p - q) is built as q - p, so such a negated product keeps parentheses.
+  bool leads_with_difference = false;
 };
 
 constexpr int let_threshold = 6;  // smallest printed size (in nodes) worth a definition
@@ -46,21 +50,23 @@ Piece print_node(const Node& node, Piece a, Piece b) {
     case Op::Var: return {std::string(1, "xyz"[node.n]), Atom};
     case Op::Add:
     case Op::Sub:
-      return {left_of(std::move(a), Sum) + " " + std::string(name) + " " + right_of(std::move(b), Sum), Sum};
+      return {left_of(std::move(a), Sum) + " " + std::string(name) + " " + right_of(std::move(b), Sum), Sum,
+              node.op == Op::Sub};
     case Op::Mul:
-    case Op::Div:
-      return {left_of(std::move(a), Product) + std::string(name) + right_of(std::move(b), Product), Product};
-    case Op::Neg: {
-      // "-a*b" reads back as (-a)*b, which is built as -(a*b) again, except
-      // where a is a parenthesised difference: -(p - q) is built as q - p.
-      const bool keep_product_whole = a.precedence == Product && a.text.starts_with("(");
-      return {"-" + (keep_product_whole ? "(" + a.text + ")" : right_of(std::move(a), Sum)), Negation};
+    case Op::Div: {
+      const bool difference_first = a.leads_with_difference;
+      return {left_of(std::move(a), Product) + std::string(name) + right_of(std::move(b), Product), Product,
+              difference_first};
     }
+    case Op::Neg:
+      if (a.leads_with_difference) return {"-(" + a.text + ")", Negation};
+      return {"-" + right_of(std::move(a), Sum), Negation};
     case Op::PowInt: {
       const std::string exponent = node.n < 0 ? "(" + std::to_string(node.n) + ")" : std::to_string(node.n);
       return {left_of(std::move(a), Atom) + "^" + exponent, Power};
     }
-    case Op::Pow: return {left_of(std::move(a), Atom) + "^" + left_of(std::move(b), Atom), Power};
+    case Op::Pow:  // ^ is right-associative, so a power needs no parentheses as an exponent
+      return {left_of(std::move(a), Atom) + "^" + left_of(std::move(b), Power), Power};
     case Op::Cheb: return {"T(" + std::to_string(node.n) + ", " + a.text + ")", Atom};
     default: break;
   }
@@ -110,7 +116,7 @@ std::string to_formula(const Graph& graph, NodeId root, std::string_view separat
       const std::string name = "t" + std::to_string(++lets);
       definitions += "let " + name + " = " + pieces[i].text + ";";
       definitions += separator;
-      pieces[i] = {name, Atom};
+      pieces[i] = {name, Atom, pieces[i].leads_with_difference};
       size[i] = 1;
     }
   }

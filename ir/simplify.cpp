@@ -20,11 +20,15 @@ bool is_integer_exponent(double v) {
 }  // namespace
 
 // Canonical operand order for commutative operations, the same for either
-// order given: a constant first; else an operand of the same operation first,
-// so that chains lean left as they are written ((a + b) + c); else by id.
+// order given, and the order people write: a constant last in a sum (t + 2)
+// and first elsewhere (2*t); else an operand of the same family (+ and -, or
+// * and /) first, so that chains lean left (a - b + c) and print without
+// parentheses; else by id.
 NodeId Graph::commutative(Op op, NodeId a, NodeId b) {
-  const auto rank = [this, op](NodeId id) {
-    return std::tuple{is_const(id) ? 0 : 1, nodes_[id].op == op ? 0 : 1, id};
+  const auto family = [](Op o) { return o == Op::Sub ? Op::Add : (o == Op::Div ? Op::Mul : o); };
+  const int constant_rank = op == Op::Add ? 2 : 0;
+  const auto rank = [&](NodeId id) {
+    return std::tuple{is_const(id) ? constant_rank : 1, family(nodes_[id].op) == family(op) ? 0 : 1, id};
   };
   if (rank(b) < rank(a)) std::swap(a, b);
   return fold_or_intern(Node{op, a, b, 0, 0.0});
@@ -41,9 +45,9 @@ NodeId Graph::add(NodeId a, NodeId b) {
   if (is_const(b) && !is_const(a)) {
     const double c = nb.value;
     if (c < 0) return sub(a, constant(-c));
-    // c + (c2 + t) = (c + c2) + t, and c + (t - c2) = (c - c2) + t
-    if (na.op == Op::Add && is_const(na.a) && std::isfinite(c + nodes_[na.a].value))
-      return add(na.b, constant(c + nodes_[na.a].value));
+    // (t + c2) + c = t + (c2 + c), and (t - c2) + c = t + (c - c2)
+    if (na.op == Op::Add && is_const(na.b) && std::isfinite(c + nodes_[na.b].value))
+      return add(na.a, constant(c + nodes_[na.b].value));
     if (na.op == Op::Sub && is_const(na.b) && std::isfinite(c - nodes_[na.b].value))
       return add(na.a, constant(c - nodes_[na.b].value));
     if (na.op == Op::Sub && is_const(na.a) && std::isfinite(c + nodes_[na.a].value))
@@ -61,9 +65,9 @@ NodeId Graph::sub(NodeId a, NodeId b) {
   if (is_const(b) && !is_const(a)) {
     const double c = nb.value;
     if (c < 0) return add(a, constant(-c));
-    // (c1 + t) - c = (c1 - c) + t, and (t - c1) - c = t - (c1 + c)
-    if (na.op == Op::Add && is_const(na.a) && std::isfinite(nodes_[na.a].value - c))
-      return add(na.b, constant(nodes_[na.a].value - c));
+    // (t + c1) - c = t + (c1 - c), and (t - c1) - c = t - (c1 + c)
+    if (na.op == Op::Add && is_const(na.b) && std::isfinite(nodes_[na.b].value - c))
+      return add(na.a, constant(nodes_[na.b].value - c));
     if (na.op == Op::Sub && is_const(na.b) && std::isfinite(nodes_[na.b].value + c))
       return sub(na.a, constant(nodes_[na.b].value + c));
   }
