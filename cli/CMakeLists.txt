@@ -1,4 +1,4 @@
-add_executable(isocloud main.cpp formula_options.cpp eval_command.cpp diff_command.cpp print_command.cpp
+add_executable(isocloud main.cpp arguments.cpp formula_options.cpp eval_command.cpp diff_command.cpp print_command.cpp
   list_command.cpp)
 target_link_libraries(isocloud PRIVATE isocloud::parser isocloud::ir CLI11::CLI11)
 target_compile_definitions(isocloud PRIVATE

@@ -1,7 +1,9 @@
 // The isocloud program: subcommands over the library layers.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 
+#include "arguments.h"
 #include "commands.h"
 #include "isocloud/parser/source.h"
 
@@ -14,7 +16,10 @@ int main(int argc, char** argv) {
   isocloud::cli::add_print_command(app);
   isocloud::cli::add_list_command(app);
   try {
-    app.parse(argc, argv);
+    // CLI11 takes a vector of arguments in reverse order.
+    std::vector<std::string> words = isocloud::cli::protect_formulas(argc, argv);
+    std::reverse(words.begin(), words.end());
+    app.parse(words);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const isocloud::parser::FormulaError& e) {

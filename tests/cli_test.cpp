@@ -36,6 +36,12 @@ TEST_CASE("eval --grad adds the gradient; -D sets parameters; coordinates may be
   CHECK(first_number(run("eval 'sin(x)' --at pi/2,0,0").out) == 1);
 }
 
+TEST_CASE("a formula may start with a minus sign, and so may coordinates") {
+  CHECK(run("eval '-x^2 + 1' --at 2,0,0").out == "-3\n");
+  CHECK(run("eval '-(x + 1)' --at -2,0,0").out == "1\n");
+  CHECK(run("eval --at 1,0,0 -- '-x'").out == "-1\n");
+}
+
 TEST_CASE("diff prints formulas that eval takes back") {
   const CommandResult grad = run("diff 'x^3 y' --wrt grad");
   CHECK(grad.status == 0);
