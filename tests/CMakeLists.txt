@@ -25,3 +25,33 @@ isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser
   library_surfaces_test.cpp)
 isocloud_test(cli_tests cli_test.cpp)
 add_dependencies(cli_tests isocloud)
+# Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
+if(NOT ISOCLOUD_SANITIZE)
+  isocloud_test(install_tests install_test.cpp)
+  target_compile_definitions(install_tests PRIVATE ISOCLOUD_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    ISOCLOUD_CONSUMER_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/install_consumer")
+endif()
+
+# The parser fuzzer, built with clang-19 as a project of its own and run for
+# a bounded time: any crash, hang or sanitizer report fails the test.
+if(ISOCLOUD_FUZZ)
+  include(ExternalProject)
+  find_program(ISOCLOUD_CLANGXX clang++-19 REQUIRED)
+  set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
+  ExternalProject_Add(fuzz_parser_build
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${fuzz_dir}
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${ISOCLOUD_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+    INSTALL_COMMAND ""
+    EXCLUDE_FROM_ALL OFF)
+  # Rebuild the fuzzer when the code it covers changes.
+  file(GLOB fuzzed_sources ${PROJECT_SOURCE_DIR}/ir/*.cpp ${PROJECT_SOURCE_DIR}/ir/*.h
+    ${PROJECT_SOURCE_DIR}/parser/*.cpp ${PROJECT_SOURCE_DIR}/parser/*.h ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*)
+  ExternalProject_Add_StepDependencies(fuzz_parser_build build ${fuzzed_sources})
+  file(MAKE_DIRECTORY ${fuzz_dir}/corpus)
+  add_test(NAME "fuzz: parser for 30 s"
+    COMMAND ${fuzz_dir}/fuzz_parser -max_total_time=30 -timeout=5 -rss_limit_mb=2048 -max_len=512
+      -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/formula.dict -print_final_stats=1
+      ${fuzz_dir}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+endif()
