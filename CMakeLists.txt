@@ -26,6 +26,7 @@ find_package(CLI11 CONFIG REQUIRED)
 add_subdirectory(ir)
 add_subdirectory(parser)
 add_subdirectory(cli)
+add_subdirectory(bench)
 
 install(DIRECTORY examples/surfaces/ DESTINATION ${CMAKE_INSTALL_DATADIR}/isocloud/surfaces
   FILES_MATCHING PATTERN "*.surf")

@@ -1,0 +1,4 @@
+add_executable(isocloud-bench main.cpp ir_bench.cpp)
+target_link_libraries(isocloud-bench PRIVATE isocloud::parser isocloud::ir CLI11::CLI11)
+target_compile_definitions(isocloud-bench PRIVATE ISOCLOUD_SOURCE_SURFACES="${PROJECT_SOURCE_DIR}/examples/surfaces")
+isocloud_warnings(isocloud-bench)

@@ -1,0 +1,10 @@
+// The tables that isocloud-bench prints, one function per subcommand.
+#pragma once
+
+#include "isocloud/parser/library.h"
+
+namespace isocloud::bench {
+
+int run_ir_bench(const parser::SurfaceLibrary& library);
+
+}  // namespace isocloud::bench
