@@ -21,10 +21,12 @@ if(ISOCLOUD_SANITIZE)
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
+find_package(LLVM 19.1 CONFIG REQUIRED HINTS /usr/lib/llvm-19/lib/cmake/llvm)
 
 # Layers, lowest first: each uses only those above it in this list.
 add_subdirectory(ir)
 add_subdirectory(parser)
+add_subdirectory(codegen)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

@@ -1,0 +1,32 @@
+# The LLVM layer. evaluator_ops.h serves three ways: compiled natively here,
+# compiled to bitcode by clang-19 and embedded (the JIT links and inlines it),
+# and embedded as text (emitted C includes it).
+find_program(ISOCLOUD_CLANG clang-19 REQUIRED)
+
+set(ops ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.h)
+set(bitcode ${CMAKE_CURRENT_BINARY_DIR}/evaluator_ops.bc)
+add_custom_command(OUTPUT ${bitcode}
+  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -std=c99 -c -emit-llvm
+    ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c -o ${bitcode}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c ${ops}
+  COMMENT "Compiling evaluator_ops.h to LLVM bitcode")
+
+function(isocloud_embed input symbol)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp -DSYMBOL=${symbol}
+      -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
+endfunction()
+isocloud_embed(${bitcode} isocloud_evaluator_ops_bitcode)
+isocloud_embed(${ops} isocloud_evaluator_ops_text)
+
+isocloud_layer(codegen
+  SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp
+    llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
+  DEPENDS isocloud::ir
+  PRIVATE_DEPENDS LLVM)
+separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
+target_include_directories(isocloud_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
+target_compile_definitions(isocloud_codegen PRIVATE ${llvm_definitions})

@@ -1,0 +1,135 @@
+#include "isocloud/codegen/c_source.h"
+
+#include <cstdio>
+
+#include "isocloud/ir/op.h"
+
+extern const unsigned char isocloud_evaluator_ops_text[];
+extern const std::size_t isocloud_evaluator_ops_text_size;
+
+namespace isocloud::codegen {
+
+namespace {
+
+using ir::Op;
+
+std::string slot(std::uint32_t i) { return "t" + std::to_string(i); }
+
+// A double as an exact hexadecimal literal.
+std::string literal(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%a", v);
+  return buffer;
+}
+
+std::string scalar_expression(const ir::Instruction& in) {
+  const std::string a = slot(in.a), b = slot(in.b);
+  switch (in.op) {
+    case Op::Const: return literal(in.value);
+    case Op::Var: return std::string(1, "xyz"[in.n]);
+    case Op::Add: return a + " + " + b;
+    case Op::Sub: return a + " - " + b;
+    case Op::Mul: return a + " * " + b;
+    case Op::Div: return a + " / " + b;
+    case Op::Neg: return "-" + a;
+    case Op::Abs: return "fabs(" + a + ")";
+    case Op::Sign: return "isocloud_sign(" + a + ")";
+    case Op::Min: return "isocloud_min(" + a + ", " + b + ")";
+    case Op::Max: return "isocloud_max(" + a + ", " + b + ")";
+    default: break;
+  }
+  const std::string name(ir::op_info(in.op).name);  // sqrt, exp, pow, atan2, ...: the C library's names
+  return name + "(" + a + (ir::arity(in.op) == 2 ? ", " + b : "") + ")";
+}
+
+std::string interval_expression(const ir::Instruction& in) {
+  const std::string a = slot(in.a), b = slot(in.b);
+  const std::string f = in.op == Op::Var ? "" : interval_function(in.op);
+  switch (in.op) {
+    case Op::Const: return f + "(" + literal(in.value) + ")";
+    case Op::Var: return std::string(1, "xyz"[in.n]);
+    case Op::PowInt: return f + "(" + a + ", " + std::to_string(in.n) + ")";
+    case Op::Cheb: return f + "(" + std::to_string(in.n) + ", " + a + ")";
+    default: return f + "(" + a + (ir::arity(in.op) == 2 ? ", " + b : "") + ")";
+  }
+}
+
+// A static function writing the program's outputs to out[]: the body every kernel calls.
+std::string scalar_function(const std::string& name, const ScalarProgram& p) {
+  std::string s = "static inline void " + name + "(double x, double y, double z, double *out) {\n";
+  for (std::size_t i = 0; i < p.instructions.size(); ++i)
+    s += "  const double " + slot(static_cast<std::uint32_t>(i)) + " = " + scalar_expression(p.instructions[i]) + ";\n";
+  for (std::size_t k = 0; k < p.outputs.size(); ++k) s += "  out[" + std::to_string(k) + "] = " + slot(p.outputs[k]) + ";\n";
+  return s + "}\n\n";
+}
+
+std::string interval_function_body(const std::string& name, const ir::Tape& tape) {
+  std::string s = "static inline void " + name +
+                  "(isocloud_interval x, isocloud_interval y, isocloud_interval z, isocloud_interval *out) {\n";
+  const auto program = tape.instructions();
+  for (std::size_t i = 0; i < program.size(); ++i)
+    s += "  const isocloud_interval " + slot(static_cast<std::uint32_t>(i)) + " = " + interval_expression(program[i]) + ";\n";
+  for (std::size_t k = 0; k < tape.outputs().size(); ++k)
+    s += "  out[" + std::to_string(k) + "] = " + slot(tape.outputs()[k]) + ";\n";
+  return s + "}\n\n";
+}
+
+std::string kernels(std::string_view name, bool continuous) {
+  const std::string p(name);
+  const auto head = [&](Kernel k) { return kernel_prototype(p, k) + " {\n"; };
+  std::string s;
+  s += head(Kernel::Point) + "  double v[1];\n  " + p + "_value_(x, y, z, v);\n  return v[0];\n}\n\n";
+  s += head(Kernel::Batch) + "  for (size_t i = 0; i < n; ++i) " + p + "_value_(x[i], y[i], z[i], out + i);\n}\n\n";
+  s += head(Kernel::Gradient) + "  double v[4];\n  " + p +
+       "_gradient_(x, y, z, v);\n  grad[0] = v[1];\n  grad[1] = v[2];\n  grad[2] = v[3];\n  return v[0];\n}\n\n";
+  s += head(Kernel::GradientBatch) + "  for (size_t i = 0; i < n; ++i) {\n    double v[4];\n    " + p +
+       "_gradient_(x[i], y[i], z[i], v);\n    value[i] = v[0];\n    gx[i] = v[1];\n    gy[i] = v[2];\n"
+       "    gz[i] = v[3];\n  }\n}\n\n";
+  s += head(Kernel::Interval) + "  isocloud_interval v[1];\n  " + p + "_interval_value_(x, y, z, v);\n  return v[0];\n}\n\n";
+  s += head(Kernel::IntervalBatch) + "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_interval(x[i], y[i], z[i]);\n}\n\n";
+  if (!continuous) s += head(Kernel::MeanValue) + "  return " + p + "_interval(x, y, z);\n}\n\n";
+  else s += head(Kernel::MeanValue) + "  isocloud_interval g[4], c[1];\n  " + p + "_interval_gradient_(x, y, z, g);\n  " + p +
+       "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)), "
+       "isocloud_iv_const(isocloud_iv_mid(z)), c);\n"
+       "  isocloud_interval form = isocloud_iv_mean_value_term(c[0], g[1], x);\n"
+       "  form = isocloud_iv_mean_value_term(form, g[2], y);\n"
+       "  form = isocloud_iv_mean_value_term(form, g[3], z);\n"
+       "  return isocloud_iv_mean_value_finish(form, g[0]);\n}\n\n";
+  s += head(Kernel::MeanValueBatch) + "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_mvf(x[i], y[i], z[i]);\n}\n";
+  return s;
+}
+
+}  // namespace
+
+std::string_view evaluator_ops_source() {
+  return {reinterpret_cast<const char*>(isocloud_evaluator_ops_text), isocloud_evaluator_ops_text_size};
+}
+
+std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula) {
+  const std::string p(name);
+  std::string s = "/* Evaluators of " + std::string(formula) + "\n   written by isocloud compile; the functions are "
+                  "declared in " + p + ".h (see docs/c-interface.md). */\n#include <stddef.h>\n\n";
+  s += std::string(evaluator_ops_source()) + "\n";
+  s += scalar_function(p + "_value_", sources.value_program);
+  s += scalar_function(p + "_gradient_", sources.gradient_program);
+  s += interval_function_body(p + "_interval_value_", sources.value);
+  s += interval_function_body(p + "_interval_gradient_", sources.with_gradient);
+  return s + kernels(name, sources.continuous);
+}
+
+std::string c_header(std::string_view name, std::string_view formula) {
+  const std::string guard = "ISOCLOUD_" + std::string(name) + "_H";
+  std::string s = "/* Evaluators of " + std::string(formula) +
+                  "\n   written by isocloud compile. See docs/c-interface.md: the functions are pure and may be\n"
+                  "   called from any number of threads; interval results enclose the range of the function\n"
+                  "   over the box, NaN bounds meaning it is defined nowhere in it. */\n";
+  s += "#ifndef " + guard + "\n#define " + guard + "\n\n#include <stddef.h>\n\n";
+  s += "#ifndef ISOCLOUD_INTERVAL_DEFINED\n#define ISOCLOUD_INTERVAL_DEFINED\n"
+       "typedef struct {\n  double lo, hi;\n} isocloud_interval;\n#endif\n\n";
+  s += "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+  for (Kernel k : all_kernels) s += kernel_prototype(name, k) + ";\n";
+  s += "\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+  return s;
+}
+
+}  // namespace isocloud::codegen

@@ -1,0 +1,22 @@
+// Emitted C: the kernels of kernels.h as one self-contained C99 file, and the
+// header that declares them.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "isocloud/codegen/kernels.h"
+
+namespace isocloud::codegen {
+
+// C source defining every kernel of `name`; it includes evaluator_ops.h's text,
+// so it needs only <math.h> and <stddef.h>.
+std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula);
+
+// The header declaring the kernels of `name` (C and C++).
+std::string c_header(std::string_view name, std::string_view formula);
+
+// The text of evaluator_ops.h, as built into the library.
+std::string_view evaluator_ops_source();
+
+}  // namespace isocloud::codegen

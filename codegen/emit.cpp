@@ -1,0 +1,125 @@
+#include "isocloud/codegen/emit.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <llvm/IR/LegacyPassManager.h>
+#include <llvm/Support/FileSystem.h>
+#include <llvm/Support/raw_ostream.h>
+
+#include "isocloud/codegen/c_source.h"
+#include "isocloud/codegen/llvm/kernel_builder.h"
+#include "isocloud/codegen/llvm/target.h"
+
+extern char** environ;
+
+namespace isocloud::codegen {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A temporary name beside `path`, renamed over it once complete.
+fs::path temporary_beside(const fs::path& path) {
+  return path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(std::strerror(errno));
+}
+
+// LLVM IR or an object file of the kernels, optimised for the host.
+void write_llvm(const KernelSources& sources, std::string_view name, EmitFormat format, const fs::path& path) {
+  auto machine = llvm_backend::host_target_machine(true);
+  llvm::LLVMContext context;
+  llvm::Module module(std::string(name), context);
+  llvm_backend::prepare_module(module, *machine);
+  llvm_backend::build_kernels(module, sources, name);
+  llvm_backend::optimize(module, *machine);
+  std::error_code error;
+  llvm::raw_fd_ostream out(path.string(), error, llvm::sys::fs::OF_None);
+  if (error) throw std::runtime_error(error.message());
+  if (format == EmitFormat::LlvmIr) {
+    module.print(out, nullptr);
+  } else {
+    llvm::legacy::PassManager passes;
+    if (machine->addPassesToEmitFile(passes, out, nullptr, llvm::CodeGenFileType::ObjectFile))
+      throw std::runtime_error("LLVM cannot write object files for this host");
+    passes.run(module);
+  }
+  out.close();
+  if (out.has_error()) throw std::runtime_error(out.error().message());
+}
+
+void run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
+    throw std::runtime_error("cannot run '" + argv[0] + "' (a C compiler is needed to link a shared library)");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("'" + argv[0] + "' failed to link");
+}
+
+void write(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format,
+           const fs::path& path) {
+  switch (format) {
+    case EmitFormat::C: return write_text(path, c_source(sources, name, formula));
+    case EmitFormat::Header: return write_text(path, c_header(name, formula));
+    case EmitFormat::LlvmIr:
+    case EmitFormat::Object: return write_llvm(sources, name, format, path);
+    case EmitFormat::SharedLibrary: {
+      const fs::path object = path.string() + ".o";  // beside the temporary, removed in any case
+      try {
+        write_llvm(sources, name, EmitFormat::Object, object);
+        run_program({"cc", "-shared", "-o", path.string(), object.string(), "-lm"});
+      } catch (...) {
+        fs::remove(object);
+        throw;
+      }
+      fs::remove(object);
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<EmitFormat> parse_emit_format(std::string_view name) {
+  if (name == "c") return EmitFormat::C;
+  if (name == "h") return EmitFormat::Header;
+  if (name == "ll") return EmitFormat::LlvmIr;
+  if (name == "obj") return EmitFormat::Object;
+  if (name == "so") return EmitFormat::SharedLibrary;
+  return std::nullopt;
+}
+
+void emit(ir::Graph& graph, ir::NodeId f, std::string_view name, std::string_view formula, EmitFormat format,
+          const fs::path& path) {
+  if (!is_c_identifier(name)) throw std::runtime_error("'" + std::string(name) + "' is not a C identifier");
+  std::string safe_formula(formula);
+  for (std::size_t at; (at = safe_formula.find("*/")) != std::string::npos;) safe_formula.replace(at, 2, "* /");
+  const KernelSources sources = kernel_sources(graph, f);
+  const fs::path temporary = temporary_beside(path);
+  try {
+    write(sources, name, safe_formula, format, temporary);
+    fs::rename(temporary, path);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw std::runtime_error("cannot write '" + path.string() + "': " + e.what());
+  }
+}
+
+}  // namespace isocloud::codegen

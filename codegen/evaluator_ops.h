@@ -1,0 +1,383 @@
+/* The operations of compiled evaluators, in C: the scalar operations that
+   have no single C operator, and sound interval arithmetic on doubles, one
+   function per IR operation.
+
+   This one file serves three ways: compiled into the library (C++), compiled
+   to LLVM bitcode and inlined into every JIT module, and copied verbatim into
+   the C source that `isocloud compile --emit c` writes. So it is plain C99
+   that is also valid C++, with no dependencies beyond <math.h>.
+
+   Every function returns an interval that contains op(u, v) for every u and
+   v in its arguments where op is defined (the range over the domain: sqrt of
+   [-1, 4] is [0, 2]). Results are computed in round-to-nearest and then
+   widened outward by at least one ulp (more for library functions and
+   chains of operations), which bounds the rounding error without changing
+   the rounding mode.
+
+   The empty interval, for an operation undefined at every point of its
+   arguments (sqrt of [-2, -1]), has NaN bounds; every function returns the
+   empty interval for an empty argument. Infinite bounds are allowed. */
+#ifndef ISOCLOUD_EVALUATOR_OPS_H
+#define ISOCLOUD_EVALUATOR_OPS_H
+
+#include <math.h>
+
+#ifndef ISOCLOUD_IV_API
+#define ISOCLOUD_IV_API static inline
+#endif
+
+#ifndef ISOCLOUD_INTERVAL_DEFINED
+#define ISOCLOUD_INTERVAL_DEFINED
+typedef struct {
+  double lo, hi;
+} isocloud_interval;
+#endif
+
+#define ISOCLOUD_IV_PI_UP 3.1415926535897936         /* the double just above pi */
+#define ISOCLOUD_IV_HALF_PI_UP 1.5707963267948968    /* the double just above pi/2 */
+
+static inline isocloud_interval isocloud_iv_make(double lo, double hi) {
+  isocloud_interval r;
+  r.lo = lo;
+  r.hi = hi;
+  return r;
+}
+
+static inline isocloud_interval isocloud_iv_empty(void) { return isocloud_iv_make(NAN, NAN); }
+static inline isocloud_interval isocloud_iv_entire(void) { return isocloud_iv_make(-INFINITY, INFINITY); }
+static inline int isocloud_iv_is_empty(isocloud_interval a) { return a.lo != a.lo || a.hi != a.hi; }
+
+/* Scalar operations with the interpreter's meaning (ir/scalar.cpp). */
+ISOCLOUD_IV_API double isocloud_sign(double a) { return a != a ? a : (a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0)); }
+ISOCLOUD_IV_API double isocloud_min(double a, double b) { return a != a || b != b ? a + b : fmin(a, b); }
+ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != b ? a + b : fmax(a, b); }
+
+/* r moved outward by `ulps` units in the last place (at least): the relative
+   term covers normal numbers, the absolute one zero and subnormals; fmin keeps
+   infinite r infinite instead of NaN. */
+static inline double isocloud_iv_up_by(double r, double ulps) {
+  return r + (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
+}
+static inline double isocloud_iv_down_by(double r, double ulps) {
+  return r - (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
+}
+static inline double isocloud_iv_up(double r) { return isocloud_iv_up_by(r, 1.0); }
+static inline double isocloud_iv_down(double r) { return isocloud_iv_down_by(r, 1.0); }
+
+/* Library functions (exp, sin, ...) are accurate to about one ulp in glibc;
+   their results are widened by this many. */
+#define ISOCLOUD_IV_LIBM_ULPS 4.0
+
+static inline isocloud_interval isocloud_iv_libm(double lo, double hi) {
+  return isocloud_iv_make(isocloud_iv_down_by(lo, ISOCLOUD_IV_LIBM_ULPS), isocloud_iv_up_by(hi, ISOCLOUD_IV_LIBM_ULPS));
+}
+
+static inline double isocloud_iv_min4(double a, double b, double c, double d) { return fmin(fmin(a, b), fmin(c, d)); }
+static inline double isocloud_iv_max4(double a, double b, double c, double d) { return fmax(fmax(a, b), fmax(c, d)); }
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_const(double c) { return isocloud_iv_make(c, c); }
+
+/* A sum of bounds where inf - inf (from degenerate infinite intervals such
+   as [inf, inf]) counts as the widest bound. */
+static inline double isocloud_iv_lower_sum(double a, double b) {
+  const double s = a + b;
+  return s != s ? -INFINITY : isocloud_iv_down(s);
+}
+static inline double isocloud_iv_upper_sum(double a, double b) {
+  const double s = a + b;
+  return s != s ? INFINITY : isocloud_iv_up(s);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_add(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, b.lo), isocloud_iv_upper_sum(a.hi, b.hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sub(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, -b.hi), isocloud_iv_upper_sum(a.hi, -b.lo));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_neg(isocloud_interval a) { return isocloud_iv_make(-a.hi, -a.lo); }
+
+/* A product of bounds in which 0 * inf counts as 0, as interval arithmetic needs. */
+static inline double isocloud_iv_bound_product(double a, double b) {
+  const double p = a * b;
+  return p != p ? 0.0 : p;
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  const double p1 = isocloud_iv_bound_product(a.lo, b.lo), p2 = isocloud_iv_bound_product(a.lo, b.hi);
+  const double p3 = isocloud_iv_bound_product(a.hi, b.lo), p4 = isocloud_iv_bound_product(a.hi, b.hi);
+  return isocloud_iv_make(isocloud_iv_down(isocloud_iv_min4(p1, p2, p3, p4)),
+                          isocloud_iv_up(isocloud_iv_max4(p1, p2, p3, p4)));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_div(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  if (b.lo <= 0 && b.hi >= 0) return isocloud_iv_entire();
+  const double q1 = a.lo / b.lo, q2 = a.lo / b.hi, q3 = a.hi / b.lo, q4 = a.hi / b.hi;
+  if (q1 != q1 || q2 != q2 || q3 != q3 || q4 != q4) return isocloud_iv_entire(); /* inf / inf */
+  return isocloud_iv_make(isocloud_iv_down(isocloud_iv_min4(q1, q2, q3, q4)),
+                          isocloud_iv_up(isocloud_iv_max4(q1, q2, q3, q4)));
+}
+
+/* a^n for n >= 0 by binary exponentiation, the same sequence of products as
+   the interpreter; *products counts them, for the error bound. */
+static inline double isocloud_iv_pow_chain(double a, int n, int* products) {
+  double result = 1.0, square = a;
+  unsigned e = n;
+  while (e != 0) {
+    if (e & 1U) {
+      result *= square;
+      ++*products;
+    }
+    e >>= 1U;
+    if (e != 0) {
+      square *= square;
+      ++*products;
+    }
+  }
+  return result;
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {
+  if (isocloud_iv_is_empty(a)) return isocloud_iv_empty();
+  if (n == 0) return isocloud_iv_const(1.0);
+  if (n < 0) return isocloud_iv_div(isocloud_iv_const(1.0), isocloud_iv_pow_int(a, -n));
+  double lo = a.lo, hi = a.hi, floor_value = -INFINITY;
+  if (n % 2 == 0) {
+    /* even powers are even functions: work on |a|, and never below 0 */
+    const double m = fmax(-a.lo, a.hi);
+    lo = (a.lo <= 0 && a.hi >= 0) ? 0.0 : fmin(fabs(a.lo), fabs(a.hi));
+    hi = m;
+    floor_value = 0.0;
+  }
+  int products = 0;
+  const double plo = isocloud_iv_pow_chain(lo, n, &products);
+  const double phi = isocloud_iv_pow_chain(hi, n, &products);
+  const double ulps = products + 1.0;
+  return isocloud_iv_make(fmax(isocloud_iv_down_by(plo, ulps), floor_value), isocloud_iv_up_by(phi, ulps));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sqrt(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a) || a.hi < 0) return isocloud_iv_empty();
+  const double lo = fmax(a.lo, 0.0);
+  return isocloud_iv_make(fmax(isocloud_iv_down(sqrt(lo)), 0.0), isocloud_iv_up(sqrt(a.hi)));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_abs(isocloud_interval a) {
+  if (a.lo >= 0) return a;
+  if (a.hi <= 0) return isocloud_iv_make(-a.hi, -a.lo);
+  if (isocloud_iv_is_empty(a)) return a;
+  return isocloud_iv_make(0.0, fmax(-a.lo, a.hi));
+}
+
+static inline double isocloud_iv_sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sign(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  return isocloud_iv_make(isocloud_iv_sign_of(a.lo), isocloud_iv_sign_of(a.hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_exp(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  const isocloud_interval r = isocloud_iv_libm(exp(a.lo), exp(a.hi));
+  return isocloud_iv_make(fmax(r.lo, 0.0), r.hi);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_log(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a) || a.hi < 0) return isocloud_iv_empty();
+  const isocloud_interval r = isocloud_iv_libm(a.lo > 0 ? log(a.lo) : -INFINITY, log(a.hi));
+  return r;
+}
+
+/* Whether [lo, hi] may contain a point (k + offset) pi for an integer k,
+   with the first and last such k. The slack makes the test err on the side
+   of "yes", so that rounding in the divisions cannot hide a point. */
+static inline int isocloud_iv_multiples_of_pi(double lo, double hi, double offset, double* first, double* last) {
+  const double a = lo / 3.141592653589793 - offset, b = hi / 3.141592653589793 - offset;
+  *first = ceil(a - 1e-9 * fmax(1.0, fabs(a)));
+  *last = floor(b + 1e-9 * fmax(1.0, fabs(b)));
+  return *first <= *last;
+}
+
+static inline int isocloud_iv_trig_is_wide(isocloud_interval a) {
+  return !(a.hi - a.lo < 6.0) || !(fabs(a.lo) < 1e15) || !(fabs(a.hi) < 1e15);
+}
+
+/* sin or cos over a, from their values at its ends: the extrema lie at
+   (k + offset) pi, +1 for even k and -1 for odd k (offset 0 for cos, 1/2 for sin). */
+static inline isocloud_interval isocloud_iv_periodic(isocloud_interval a, double at_lo, double at_hi, double offset) {
+  isocloud_interval r = isocloud_iv_libm(fmin(at_lo, at_hi), fmax(at_lo, at_hi));
+  double first, last;
+  if (isocloud_iv_multiples_of_pi(a.lo, a.hi, offset, &first, &last)) {
+    if (last > first || fmod(fabs(first), 2.0) == 0.0) r.hi = 1.0;
+    if (last > first || fmod(fabs(first), 2.0) == 1.0) r.lo = -1.0;
+  }
+  return isocloud_iv_make(fmax(r.lo, -1.0), fmin(r.hi, 1.0));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_cos(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  if (isocloud_iv_trig_is_wide(a)) return isocloud_iv_make(-1.0, 1.0);
+  return isocloud_iv_periodic(a, cos(a.lo), cos(a.hi), 0.0);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sin(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  if (isocloud_iv_trig_is_wide(a)) return isocloud_iv_make(-1.0, 1.0);
+  return isocloud_iv_periodic(a, sin(a.lo), sin(a.hi), 0.5);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_tan(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  double first, last;
+  /* poles at (k + 1/2) pi */
+  if (isocloud_iv_trig_is_wide(a) || isocloud_iv_multiples_of_pi(a.lo, a.hi, 0.5, &first, &last))
+    return isocloud_iv_entire();
+  return isocloud_iv_libm(tan(a.lo), tan(a.hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_asin(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a) || a.hi < -1 || a.lo > 1) return isocloud_iv_empty();
+  const isocloud_interval r = isocloud_iv_libm(asin(fmax(a.lo, -1.0)), asin(fmin(a.hi, 1.0)));
+  return isocloud_iv_make(fmax(r.lo, -ISOCLOUD_IV_HALF_PI_UP), fmin(r.hi, ISOCLOUD_IV_HALF_PI_UP));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_acos(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a) || a.hi < -1 || a.lo > 1) return isocloud_iv_empty();
+  const isocloud_interval r = isocloud_iv_libm(acos(fmin(a.hi, 1.0)), acos(fmax(a.lo, -1.0)));
+  return isocloud_iv_make(fmax(r.lo, 0.0), fmin(r.hi, ISOCLOUD_IV_PI_UP));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_atan(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  const isocloud_interval r = isocloud_iv_libm(atan(a.lo), atan(a.hi));
+  return isocloud_iv_make(fmax(r.lo, -ISOCLOUD_IV_HALF_PI_UP), fmin(r.hi, ISOCLOUD_IV_HALF_PI_UP));
+}
+
+/* atan2(y, x): the angle of (x, y); atan(y / x) where x > 0, else all angles. */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_atan2(isocloud_interval y, isocloud_interval x) {
+  if (isocloud_iv_is_empty(y) || isocloud_iv_is_empty(x)) return isocloud_iv_empty();
+  if (x.lo > 0) return isocloud_iv_atan(isocloud_iv_div(y, x));
+  return isocloud_iv_make(-ISOCLOUD_IV_PI_UP, ISOCLOUD_IV_PI_UP);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sinh(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  return isocloud_iv_libm(sinh(a.lo), sinh(a.hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_cosh(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  const isocloud_interval m = isocloud_iv_abs(a);
+  const isocloud_interval r = isocloud_iv_libm(cosh(m.lo), cosh(m.hi));
+  return isocloud_iv_make(fmax(r.lo, 1.0), r.hi);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_tanh(isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  const isocloud_interval r = isocloud_iv_libm(tanh(a.lo), tanh(a.hi));
+  return isocloud_iv_make(fmax(r.lo, -1.0), fmin(r.hi, 1.0));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_min(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  return isocloud_iv_make(fmin(a.lo, b.lo), fmin(a.hi, b.hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_max(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  return isocloud_iv_make(fmax(a.lo, b.lo), fmax(a.hi, b.hi));
+}
+
+/* a^b for a real exponent: defined for a >= 0 (and for negative a only at
+   integer b, where the enclosure falls back to everything). */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  if (a.lo == -INFINITY) return isocloud_iv_entire(); /* pow(-inf, y) is defined for every y */
+  if (a.hi < 0 && b.lo == b.hi && b.lo != floor(b.lo)) return isocloud_iv_empty();
+  if (b.lo == b.hi && b.lo != floor(b.lo)) {
+    /* a constant non-integer exponent: only a >= 0 counts, and x^c is monotone there */
+    const double lo = fmax(a.lo, 0.0), c = b.lo;
+    const double p = pow(lo, c), q = pow(a.hi, c);
+    const isocloud_interval r = isocloud_iv_libm(fmin(p, q), fmax(p, q));
+    return isocloud_iv_make(fmax(r.lo, 0.0), r.hi);
+  }
+  if (a.lo > 0) return isocloud_iv_exp(isocloud_iv_mul(b, isocloud_iv_log(a)));
+  return isocloud_iv_entire();
+}
+
+/* T_n(x) by the recurrence, as the interpreter computes it. */
+static inline double isocloud_iv_chebyshev_at(int n, double x) {
+  double previous = 1.0, current = x;
+  int k;
+  if (n == 0) return 1.0;
+  for (k = 1; k < n; ++k) {
+    const double next = 2.0 * x * current - previous;
+    previous = current;
+    current = next;
+  }
+  return current;
+}
+
+/* The range of T_n over a: the endpoint values and, inside [-1, 1], the
+   extrema +-1 at cos(k pi / n). The recurrence's rounding error grows like
+   n^2 ulps of max(1, |T_n|), and the endpoint values are widened by that. */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval a) {
+  if (isocloud_iv_is_empty(a)) return a;
+  if (n == 0) return isocloud_iv_const(1.0);
+  const double tl = isocloud_iv_chebyshev_at(n, a.lo), th = isocloud_iv_chebyshev_at(n, a.hi);
+  const double error = (2.0 * n * n + 8.0) * 0x1p-52;
+  double lo = fmin(tl, th), hi = fmax(tl, th);
+  lo -= error * fmax(1.0, fabs(lo));
+  hi += error * fmax(1.0, fabs(hi));
+  if (lo != lo || hi != hi) return isocloud_iv_entire(); /* inf - inf at huge arguments */
+  const double inner_lo = fmax(a.lo, -1.0), inner_hi = fmin(a.hi, 1.0);
+  if (inner_lo <= inner_hi) {
+    /* x = cos(theta), T_n = cos(n theta); extrema where n theta = k pi */
+    const double slack = 1e-9 * n;
+    const double first = ceil(n * acos(inner_hi) / 3.141592653589793 - slack);
+    const double last = floor(n * acos(inner_lo) / 3.141592653589793 + slack);
+    if (first <= last) {
+      if (last > first || fmod(first, 2.0) == 0.0) hi = fmax(hi, 1.0);
+      if (last > first || fmod(first, 2.0) == 1.0) lo = fmin(lo, -1.0);
+    }
+    if (a.lo >= -1.0 && a.hi <= 1.0) {
+      lo = fmax(lo, -1.0);
+      hi = fmin(hi, 1.0);
+    }
+  }
+  return isocloud_iv_make(lo, hi);
+}
+
+/* Both enclosures hold the range, so their intersection does too. */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_intersect(isocloud_interval a, isocloud_interval b) {
+  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
+  const double lo = fmax(a.lo, b.lo), hi = fmin(a.hi, b.hi);
+  return lo <= hi ? isocloud_iv_make(lo, hi) : isocloud_iv_empty();
+}
+
+/* The midpoint of an interval, inside it when it is finite. */
+ISOCLOUD_IV_API double isocloud_iv_mid(isocloud_interval a) { return a.lo + 0.5 * (a.hi - a.lo); }
+
+/* The mean-value form over a box X with centre c (the midpoints):
+   F(c) + sum_i G_i (X_i - c_i), intersected with the natural enclosure F(X).
+   It is built from F(c) (the value tape evaluated on [c, c]) by one
+   mean_value_term per coordinate, with G_i enclosing df/dx_i over the box;
+   mean_value_finish intersects. Where the form is empty (f undefined at the
+   centre), the natural enclosure stands. (Each function takes at most three
+   intervals, so the calling convention passes them in registers.) */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_mean_value_term(isocloud_interval form, isocloud_interval g,
+                                                              isocloud_interval x) {
+  return isocloud_iv_add(form, isocloud_iv_mul(g, isocloud_iv_sub(x, isocloud_iv_const(isocloud_iv_mid(x)))));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_mean_value_finish(isocloud_interval form, isocloud_interval natural) {
+  if (isocloud_iv_is_empty(form)) return natural;
+  return isocloud_iv_intersect(form, natural);
+}
+
+#endif

@@ -1,0 +1,80 @@
+#include "isocloud/codegen/kernels.h"
+
+#include <array>
+#include <stdexcept>
+
+#include "isocloud/ir/derivative.h"
+
+namespace isocloud::codegen {
+
+std::string kernel_symbol(std::string_view prefix, Kernel kernel) {
+  static const std::array<const char*, 8> suffix = {"",          "_batch",          "_grad", "_grad_batch",
+                                                    "_interval", "_interval_batch", "_mvf",  "_mvf_batch"};
+  return std::string(prefix) + suffix[static_cast<std::size_t>(kernel)];
+}
+
+std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
+  const std::string name = kernel_symbol(prefix, kernel);
+  const std::string points = "size_t n, const double *x, const double *y, const double *z";
+  const std::string boxes = "size_t n, const isocloud_interval *x, const isocloud_interval *y, "
+                            "const isocloud_interval *z, isocloud_interval *out";
+  const std::string box = "isocloud_interval x, isocloud_interval y, isocloud_interval z";
+  switch (kernel) {
+    case Kernel::Point: return "double " + name + "(double x, double y, double z)";
+    case Kernel::Batch: return "void " + name + "(" + points + ", double *out)";
+    case Kernel::Gradient: return "double " + name + "(double x, double y, double z, double grad[3])";
+    case Kernel::GradientBatch:
+      return "void " + name + "(" + points + ", double *value, double *gx, double *gy, double *gz)";
+    case Kernel::Interval:
+    case Kernel::MeanValue: return "isocloud_interval " + name + "(" + box + ")";
+    case Kernel::IntervalBatch:
+    case Kernel::MeanValueBatch: return "void " + name + "(" + boxes + ")";
+  }
+  return name;
+}
+
+bool is_c_identifier(std::string_view name) {
+  static const char* const keywords[] = {
+      "auto",    "break",  "case",     "char",   "const",   "continue", "default", "do",     "double",
+      "else",    "enum",   "extern",   "float",  "for",     "goto",     "if",      "inline", "int",
+      "long",    "register", "restrict", "return", "short", "signed",   "sizeof",  "static", "struct",
+      "switch",  "typedef", "union",   "unsigned", "void",  "volatile", "while",   "_Bool",  "bool"};
+  if (name.empty() || name.size() > 200) return false;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    if (!(letter || (i > 0 && c >= '0' && c <= '9'))) return false;
+  }
+  for (const char* k : keywords) {
+    if (name == k) return false;
+  }
+  return true;
+}
+
+std::string interval_function(ir::Op op) {
+  switch (op) {
+    case ir::Op::Const: return "isocloud_iv_const";
+    case ir::Op::Var: throw std::logic_error("a variable has no interval function");
+    case ir::Op::Add: return "isocloud_iv_add";
+    case ir::Op::Sub: return "isocloud_iv_sub";
+    case ir::Op::Mul: return "isocloud_iv_mul";
+    case ir::Op::Div: return "isocloud_iv_div";
+    case ir::Op::PowInt: return "isocloud_iv_pow_int";
+    case ir::Op::Cheb: return "isocloud_iv_chebyshev";
+    default: return "isocloud_iv_" + std::string(ir::op_info(op).name);  // neg, sqrt, pow, sin, ...
+  }
+}
+
+KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f) {
+  const ir::Gradient g = ir::gradient(graph, f);
+  ir::Tape value(graph, std::vector<ir::NodeId>{f});
+  ir::Tape with_gradient(graph, std::vector<ir::NodeId>{f, g[0], g[1], g[2]});
+  ScalarProgram value_program = lower_to_scalar(value);
+  ScalarProgram gradient_program = lower_to_scalar(with_gradient);
+  bool continuous = true;
+  for (const ir::Instruction& in : value.instructions()) continuous = continuous && in.op != ir::Op::Sign && in.op != ir::Op::Atan2;
+  return KernelSources{std::move(value), std::move(with_gradient), std::move(value_program),
+                       std::move(gradient_program), continuous};
+}
+
+}  // namespace isocloud::codegen

@@ -1,0 +1,60 @@
+// The functions generated for one expression, the same in the JIT and in
+// emitted code. For an expression named P (a C identifier) they are:
+//
+//   double P(double x, double y, double z);
+//   void   P_batch(size_t n, const double* x, const double* y, const double* z, double* out);
+//   double P_grad(double x, double y, double z, double grad[3]);   // returns the value
+//   void   P_grad_batch(size_t n, const double* x, const double* y, const double* z,
+//                       double* value, double* gx, double* gy, double* gz);
+//   isocloud_interval P_interval(isocloud_interval x, isocloud_interval y, isocloud_interval z);
+//   void   P_interval_batch(size_t n, const isocloud_interval* x, const isocloud_interval* y,
+//                           const isocloud_interval* z, isocloud_interval* out);
+//   isocloud_interval P_mvf(...);        // the mean-value form, as P_interval
+//   void   P_mvf_batch(...);             // as P_interval_batch
+//
+// docs/c-interface.md documents them for users of emitted code.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "isocloud/codegen/scalar_program.h"
+#include "isocloud/ir/graph.h"
+
+namespace isocloud::codegen {
+
+enum class Kernel { Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch };
+
+inline constexpr Kernel all_kernels[] = {Kernel::Point,    Kernel::Batch,         Kernel::Gradient,
+                                         Kernel::GradientBatch, Kernel::Interval, Kernel::IntervalBatch,
+                                         Kernel::MeanValue, Kernel::MeanValueBatch};
+
+// "P", "P_batch", "P_grad", ...
+std::string kernel_symbol(std::string_view prefix, Kernel kernel);
+
+// The C declaration of a kernel, without the final ';'.
+std::string kernel_prototype(std::string_view prefix, Kernel kernel);
+
+// Whether `name` can name emitted functions: a C identifier, not a keyword.
+bool is_c_identifier(std::string_view name);
+
+// The name of the evaluator_ops.h function that encloses `op` (isocloud_iv_add, ...).
+std::string interval_function(ir::Op op);
+
+// What the generators translate: the expression, and the expression with its
+// gradient, both as tapes (for interval code) and as scalar programs.
+struct KernelSources {
+  ir::Tape value;          // root f
+  ir::Tape with_gradient;  // roots f, df/dx, df/dy, df/dz
+  ScalarProgram value_program;
+  ScalarProgram gradient_program;
+  // The mean-value theorem needs f continuous on the box: with sign or
+  // atan2 (which jumps across the negative x axis) in f, the mean-value
+  // kernels give the natural enclosure instead.
+  bool continuous;
+};
+
+// Differentiates f in `graph` (which gains the derivative nodes).
+KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f);
+
+}  // namespace isocloud::codegen

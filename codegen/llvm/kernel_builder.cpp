@@ -1,0 +1,281 @@
+#include "isocloud/codegen/llvm/kernel_builder.h"
+
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include <llvm/Bitcode/BitcodeReader.h>
+#include <llvm/IR/IRBuilder.h>
+#include <llvm/IR/Intrinsics.h>
+#include <llvm/Linker/Linker.h>
+#include <llvm/Support/MemoryBuffer.h>
+
+extern const unsigned char isocloud_evaluator_ops_bitcode[];
+extern const std::size_t isocloud_evaluator_ops_bitcode_size;
+
+namespace isocloud::codegen::llvm_backend {
+
+namespace {
+
+using ir::Op;
+
+// evaluator_ops.h compiled to bitcode at build time, linked in, internalised
+// and marked for inlining; the kernels' target attributes then apply to it.
+void link_evaluator_ops(llvm::Module& module) {
+  const llvm::StringRef bytes(reinterpret_cast<const char*>(isocloud_evaluator_ops_bitcode),
+                              isocloud_evaluator_ops_bitcode_size);
+  auto ops = llvm::parseBitcodeFile(llvm::MemoryBufferRef(bytes, "evaluator_ops"), module.getContext());
+  if (!ops) throw std::runtime_error("cannot read the built-in evaluator bitcode: " + llvm::toString(ops.takeError()));
+  (*ops)->setDataLayout(module.getDataLayout());
+  (*ops)->setTargetTriple(module.getTargetTriple());
+  if (llvm::Linker::linkModules(module, std::move(*ops))) throw std::runtime_error("cannot link the evaluator bitcode");
+  for (llvm::Function& f : module) {
+    if (f.isDeclaration()) continue;
+    f.setLinkage(llvm::GlobalValue::InternalLinkage);
+    f.removeFnAttr("target-cpu");
+    f.removeFnAttr("target-features");
+    f.removeFnAttr("tune-cpu");
+    f.removeFnAttr(llvm::Attribute::NoInline);
+    f.addFnAttr(llvm::Attribute::AlwaysInline);
+  }
+}
+
+struct IntervalValue {
+  llvm::Value* lo;
+  llvm::Value* hi;
+};
+
+class KernelBuilder {
+ public:
+  KernelBuilder(llvm::Module& module, std::string_view prefix)
+      : module_(module), context_(module.getContext()), b_(context_), prefix_(prefix),
+        f64_(llvm::Type::getDoubleTy(context_)), i64_(llvm::Type::getInt64Ty(context_)),
+        ptr_(llvm::PointerType::getUnqual(context_)), interval_(llvm::StructType::get(context_, {f64_, f64_})) {}
+
+  void build(const KernelSources& s) {
+    point(s.value_program);
+    batch(s.value_program);
+    gradient(s.gradient_program);
+    gradient_batch(s.gradient_program);
+    interval_kernel(Kernel::Interval, [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
+    mean_value_kernel(s);
+    interval_batch(Kernel::IntervalBatch, Kernel::Interval);
+    interval_batch(Kernel::MeanValueBatch, Kernel::MeanValue);
+  }
+
+ private:
+  llvm::Function* define(Kernel kernel, llvm::Type* result, std::vector<llvm::Type*> params) {
+    auto* type = llvm::FunctionType::get(result, params, false);
+    auto* f = llvm::Function::Create(type, llvm::GlobalValue::ExternalLinkage, kernel_symbol(prefix_, kernel), module_);
+    f->addFnAttr(llvm::Attribute::NoUnwind);
+    for (unsigned i = 0; i < params.size(); ++i) {
+      if (params[i]->isPointerTy()) f->addParamAttr(i, llvm::Attribute::NoAlias);
+    }
+    b_.SetInsertPoint(llvm::BasicBlock::Create(context_, "entry", f));
+    return f;
+  }
+
+  llvm::Function* kernel(Kernel k) const { return module_.getFunction(kernel_symbol(prefix_, k)); }
+
+  llvm::Value* constant(double v) { return llvm::ConstantFP::get(f64_, v); }
+
+  llvm::FunctionCallee library(const char* name, int operands) {
+    std::vector<llvm::Type*> params(static_cast<std::size_t>(operands), f64_);
+    auto callee = module_.getOrInsertFunction(name, llvm::FunctionType::get(f64_, params, false));
+    if (auto* f = llvm::dyn_cast<llvm::Function>(callee.getCallee())) {
+      f->setDoesNotThrow();
+      f->setWillReturn();
+      f->setDoesNotAccessMemory();
+    }
+    return callee;
+  }
+
+  llvm::Value* helper(const std::string& name, llvm::ArrayRef<llvm::Value*> args) {
+    llvm::Function* f = module_.getFunction(name);
+    if (f == nullptr) throw std::logic_error("evaluator bitcode lacks " + name);
+    return b_.CreateCall(f, args);
+  }
+
+  llvm::Value* scalar_op(const ir::Instruction& in, llvm::Value* a, llvm::Value* b) {
+    switch (in.op) {
+      case Op::Add: return b_.CreateFAdd(a, b);
+      case Op::Sub: return b_.CreateFSub(a, b);
+      case Op::Mul: return b_.CreateFMul(a, b);
+      case Op::Div: return b_.CreateFDiv(a, b);
+      case Op::Neg: return b_.CreateFNeg(a);
+      case Op::Sqrt: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::sqrt, a);
+      case Op::Abs: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, a);
+      case Op::Exp: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::exp, a);
+      case Op::Log: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::log, a);
+      case Op::Sin: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::sin, a);
+      case Op::Cos: return b_.CreateUnaryIntrinsic(llvm::Intrinsic::cos, a);
+      case Op::Pow: return b_.CreateBinaryIntrinsic(llvm::Intrinsic::pow, a, b);
+      case Op::Sign: return helper("isocloud_sign", {a});
+      case Op::Min: return helper("isocloud_min", {a, b});
+      case Op::Max: return helper("isocloud_max", {a, b});
+      case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
+        return b_.CreateCall(library(std::string(ir::op_info(in.op).name).c_str(), 1), {a});
+      case Op::Atan2: return b_.CreateCall(library("atan2", 2), {a, b});
+      default: throw std::logic_error("not a scalar operation");
+    }
+  }
+
+  std::vector<llvm::Value*> scalar_program(const ScalarProgram& p, llvm::Value* x, llvm::Value* y, llvm::Value* z) {
+    llvm::Value* const inputs[3] = {x, y, z};
+    std::vector<llvm::Value*> slots;
+    slots.reserve(p.instructions.size());
+    for (const ir::Instruction& in : p.instructions) {
+      if (in.op == Op::Const) slots.push_back(constant(in.value));
+      else if (in.op == Op::Var) slots.push_back(inputs[in.n]);
+      else slots.push_back(scalar_op(in, slots[in.a], ir::arity(in.op) == 2 ? slots[in.b] : nullptr));
+    }
+    std::vector<llvm::Value*> out;
+    for (std::uint32_t o : p.outputs) out.push_back(slots[o]);
+    return out;
+  }
+
+  IntervalValue call_interval(const std::string& name, std::vector<llvm::Value*> args) {
+    llvm::Value* r = helper(name, args);
+    return {b_.CreateExtractValue(r, 0), b_.CreateExtractValue(r, 1)};
+  }
+
+  std::vector<IntervalValue> interval_tape(const ir::Tape& tape, const std::vector<IntervalValue>& box) {
+    std::vector<IntervalValue> slots;
+    slots.reserve(tape.instructions().size());
+    llvm::Type* i32 = llvm::Type::getInt32Ty(context_);
+    for (const ir::Instruction& in : tape.instructions()) {
+      const std::string f = in.op == Op::Var ? "" : interval_function(in.op);
+      switch (in.op) {
+        case Op::Var: slots.push_back(box[static_cast<std::size_t>(in.n)]); break;
+        case Op::Const: slots.push_back({constant(in.value), constant(in.value)}); break;
+        case Op::PowInt:
+          slots.push_back(call_interval(f, {slots[in.a].lo, slots[in.a].hi, llvm::ConstantInt::get(i32, in.n)}));
+          break;
+        case Op::Cheb:
+          slots.push_back(call_interval(f, {llvm::ConstantInt::get(i32, in.n), slots[in.a].lo, slots[in.a].hi}));
+          break;
+        default: {
+          std::vector<llvm::Value*> args = {slots[in.a].lo, slots[in.a].hi};
+          if (ir::arity(in.op) == 2) args.insert(args.end(), {slots[in.b].lo, slots[in.b].hi});
+          slots.push_back(call_interval(f, args));
+        }
+      }
+    }
+    std::vector<IntervalValue> out;
+    for (std::uint32_t o : tape.outputs()) out.push_back(slots[o]);
+    return out;
+  }
+
+  // for (i = 0; i < n; ++i) body(i), with n the first argument of f.
+  void loop(llvm::Function* f, const std::function<void(llvm::Value*)>& body) {
+    llvm::Value* n = f->getArg(0);
+    llvm::BasicBlock* entry = b_.GetInsertBlock();
+    auto* header = llvm::BasicBlock::Create(context_, "loop", f);
+    auto* exit = llvm::BasicBlock::Create(context_, "exit", f);
+    b_.CreateCondBr(b_.CreateICmpEQ(n, llvm::ConstantInt::get(i64_, 0)), exit, header);
+    b_.SetInsertPoint(header);
+    llvm::PHINode* i = b_.CreatePHI(i64_, 2);
+    i->addIncoming(llvm::ConstantInt::get(i64_, 0), entry);
+    body(i);
+    llvm::Value* next = b_.CreateAdd(i, llvm::ConstantInt::get(i64_, 1), "", true, true);
+    i->addIncoming(next, b_.GetInsertBlock());
+    b_.CreateCondBr(b_.CreateICmpULT(next, n), header, exit);
+    b_.SetInsertPoint(exit);
+    b_.CreateRetVoid();
+  }
+
+  llvm::Value* load(llvm::Value* array, llvm::Value* i) { return b_.CreateLoad(f64_, b_.CreateGEP(f64_, array, i)); }
+  void store(llvm::Value* v, llvm::Value* array, llvm::Value* i) { b_.CreateStore(v, b_.CreateGEP(f64_, array, i)); }
+
+  void point(const ScalarProgram& p) {
+    llvm::Function* f = define(Kernel::Point, f64_, {f64_, f64_, f64_});
+    b_.CreateRet(scalar_program(p, f->getArg(0), f->getArg(1), f->getArg(2))[0]);
+  }
+
+  void batch(const ScalarProgram& p) {
+    llvm::Function* f = define(Kernel::Batch, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+    loop(f, [&](llvm::Value* i) {
+      const auto v = scalar_program(p, load(f->getArg(1), i), load(f->getArg(2), i), load(f->getArg(3), i));
+      store(v[0], f->getArg(4), i);
+    });
+  }
+
+  void gradient(const ScalarProgram& p) {
+    llvm::Function* f = define(Kernel::Gradient, f64_, {f64_, f64_, f64_, ptr_});
+    const auto v = scalar_program(p, f->getArg(0), f->getArg(1), f->getArg(2));
+    for (int k = 0; k < 3; ++k) store(v[k + 1], f->getArg(3), llvm::ConstantInt::get(i64_, k));
+    b_.CreateRet(v[0]);
+  }
+
+  void gradient_batch(const ScalarProgram& p) {
+    llvm::Function* f = define(Kernel::GradientBatch, llvm::Type::getVoidTy(context_),
+                               {i64_, ptr_, ptr_, ptr_, ptr_, ptr_, ptr_, ptr_});
+    loop(f, [&](llvm::Value* i) {
+      const auto v = scalar_program(p, load(f->getArg(1), i), load(f->getArg(2), i), load(f->getArg(3), i));
+      for (unsigned k = 0; k < 4; ++k) store(v[k], f->getArg(4 + k), i);
+    });
+  }
+
+  // An interval kernel taking the box as three intervals (six doubles, as the
+  // C calling convention passes isocloud_interval by value) and returning one.
+  void interval_kernel(Kernel kernel, const std::function<IntervalValue(const std::vector<IntervalValue>&)>& body) {
+    llvm::Function* f = define(kernel, interval_, std::vector<llvm::Type*>(6, f64_));
+    const std::vector<IntervalValue> box = {
+        {f->getArg(0), f->getArg(1)}, {f->getArg(2), f->getArg(3)}, {f->getArg(4), f->getArg(5)}};
+    const IntervalValue r = body(box);
+    llvm::Value* result = b_.CreateInsertValue(llvm::UndefValue::get(interval_), r.lo, 0);
+    b_.CreateRet(b_.CreateInsertValue(result, r.hi, 1));
+  }
+
+  void mean_value_kernel(const KernelSources& s) {
+    interval_kernel(Kernel::MeanValue, [&](const std::vector<IntervalValue>& box) {
+      if (!s.continuous) return interval_tape(s.value, box)[0];
+      const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
+      std::vector<IntervalValue> center;
+      for (const IntervalValue& side : box) {
+        llvm::Value* mid = helper("isocloud_iv_mid", {side.lo, side.hi});
+        center.push_back({mid, mid});
+      }
+      IntervalValue form = interval_tape(s.value, center)[0];
+      for (std::size_t i = 0; i < 3; ++i)
+        form = call_interval("isocloud_iv_mean_value_term", {form.lo, form.hi, g[i + 1].lo, g[i + 1].hi, box[i].lo, box[i].hi});
+      return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
+    });
+  }
+
+  // out[i] = single(x[i], y[i], z[i]) over arrays of isocloud_interval.
+  void interval_batch(Kernel kernel, Kernel single) {
+    llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+    llvm::Function* one = this->kernel(single);
+    loop(f, [&](llvm::Value* i) {
+      std::vector<llvm::Value*> args;
+      for (unsigned a = 1; a <= 3; ++a) {
+        llvm::Value* element = b_.CreateGEP(interval_, f->getArg(a), i);
+        args.push_back(b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 0)));
+        args.push_back(b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 1)));
+      }
+      llvm::Value* r = b_.CreateCall(one, args);
+      llvm::Value* out = b_.CreateGEP(interval_, f->getArg(4), i);
+      b_.CreateStore(b_.CreateExtractValue(r, 0), b_.CreateStructGEP(interval_, out, 0));
+      b_.CreateStore(b_.CreateExtractValue(r, 1), b_.CreateStructGEP(interval_, out, 1));
+    });
+  }
+
+  llvm::Module& module_;
+  llvm::LLVMContext& context_;
+  llvm::IRBuilder<> b_;
+  std::string prefix_;
+  llvm::Type* f64_;
+  llvm::Type* i64_;
+  llvm::PointerType* ptr_;
+  llvm::StructType* interval_;
+};
+
+}  // namespace
+
+void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix) {
+  link_evaluator_ops(module);
+  KernelBuilder(module, prefix).build(sources);
+}
+
+}  // namespace isocloud::codegen::llvm_backend

@@ -1,0 +1,25 @@
+// The host target for generated code, and the optimisation pipeline built
+// with its TargetMachine (without it the loop vectoriser has no cost model
+// and batch code stays scalar; see shared/notes/stack.md).
+#pragma once
+
+#include <memory>
+
+#include <llvm/IR/Module.h>
+#include <llvm/Target/TargetMachine.h>
+
+namespace isocloud::codegen::llvm_backend {
+
+// A TargetMachine for the host CPU and all its features, at the highest
+// optimisation level; position-independent code when `pic` (for emitted
+// objects and shared libraries). Initialises LLVM's native target once.
+std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic);
+
+// Gives the module the machine's data layout and triple.
+void prepare_module(llvm::Module& module, const llvm::TargetMachine& machine);
+
+// The O3 pipeline for the machine. Throws std::runtime_error if the module
+// does not verify.
+void optimize(llvm::Module& module, llvm::TargetMachine& machine);
+
+}  // namespace isocloud::codegen::llvm_backend
