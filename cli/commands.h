@@ -10,5 +10,6 @@ void add_eval_command(CLI::App& app);
 void add_diff_command(CLI::App& app);
 void add_print_command(CLI::App& app);
 void add_list_command(CLI::App& app);
+void add_compile_command(CLI::App& app);
 
 }  // namespace isocloud::cli

@@ -1,0 +1,51 @@
+// isocloud compile FORMULA --name NAME --emit c|h|ll|obj|so -o PATH: the
+// evaluators written out for other tools (docs/c-interface.md).
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "formula_options.h"
+#include "isocloud/codegen/emit.h"
+#include "isocloud/ir/printer.h"
+
+namespace isocloud::cli {
+
+namespace {
+
+struct CompileOptions {
+  FormulaOptions formula;
+  std::string name;
+  std::string format;
+  std::string output;
+  bool header = false;
+};
+
+void run_compile(const CompileOptions& options) {
+  LoadedFormula f = load(options.formula);
+  const std::string text = ir::to_formula(f.graph, f.root, " ");
+  const auto format = *codegen::parse_emit_format(options.format);
+  codegen::emit(f.graph, f.root, options.name, text, format, options.output);
+  if (options.header) {
+    std::filesystem::path header = options.output;
+    header.replace_extension(".h");
+    codegen::emit(f.graph, f.root, options.name, text, codegen::EmitFormat::Header, header);
+  }
+}
+
+}  // namespace
+
+void add_compile_command(CLI::App& app) {
+  auto options = std::make_shared<CompileOptions>();
+  CLI::App* command = app.add_subcommand("compile", "Write the compiled evaluators as C, LLVM IR, object or shared library");
+  options->formula.add_to(*command);
+  command->add_option("--name", options->name, "the C name of the functions (NAME, NAME_batch, NAME_grad, ...)")
+      ->required();
+  command->add_option("--emit", options->format, "c: C source, h: its header, ll: LLVM IR, obj: object file, so: shared library")
+      ->check(CLI::IsMember({"c", "h", "ll", "obj", "so"}))
+      ->required();
+  command->add_option("-o,--output", options->output, "the file to write")->required();
+  command->add_flag("--header", options->header, "also write the C header beside the output (PATH with .h)");
+  command->callback([options] { run_compile(*options); });
+}
+
+}  // namespace isocloud::cli
