@@ -1,0 +1,238 @@
+// Soundness of the interval kernels, the mean-value form and affine
+// arithmetic: every value the interpreter computes at a point of a box lies
+// in the enclosure of the box.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <random>
+
+#include "isocloud/codegen/affine.h"
+#include "isocloud/codegen/compiled.h"
+#include "isocloud/ir/interpreter.h"
+#include "isocloud/ir/printer.h"
+#include "isocloud/ir/scalar.h"
+#include "support/random_expressions.h"
+
+using namespace isocloud;
+
+namespace {
+
+bool encloses(isocloud_interval r, double v) {
+  if (std::isnan(v)) return true;  // undefined at the point: nothing to enclose
+  if (isocloud_iv_is_empty(r)) return false;
+  if (v == INFINITY) return r.hi == INFINITY;
+  if (v == -INFINITY) return r.lo == -INFINITY;
+  return r.lo <= v && v <= r.hi;
+}
+
+struct Box {
+  isocloud_interval side[3];
+};
+
+Box random_box(std::mt19937& rng) {
+  std::uniform_real_distribution<double> centre(-2, 2), log_width(std::log(1e-6), std::log(4.0));
+  Box b{};
+  for (auto& s : b.side) {
+    const double c = centre(rng), w = std::exp(log_width(rng));
+    s = isocloud_iv_make(c - w / 2, c + w / 2);
+  }
+  return b;
+}
+
+// Corners, centre and random points of the box.
+std::vector<std::array<double, 3>> points_in(const Box& b, std::mt19937& rng, int random_points) {
+  std::vector<std::array<double, 3>> points;
+  for (int corner = 0; corner < 8; ++corner) {
+    std::array<double, 3> p{};
+    for (int a = 0; a < 3; ++a) p[a] = (corner >> a) & 1 ? b.side[a].hi : b.side[a].lo;
+    points.push_back(p);
+  }
+  points.push_back({isocloud_iv_mid(b.side[0]), isocloud_iv_mid(b.side[1]), isocloud_iv_mid(b.side[2])});
+  std::uniform_real_distribution<double> t(0, 1);
+  for (int i = 0; i < random_points; ++i) {
+    std::array<double, 3> p{};
+    for (int a = 0; a < 3; ++a) p[a] = std::fmin(b.side[a].lo + t(rng) * (b.side[a].hi - b.side[a].lo), b.side[a].hi);
+    points.push_back(p);
+  }
+  return points;
+}
+
+// Runs the soundness property for one kind of enclosure; returns the number of checks.
+long long check_soundness(std::uint32_t seed, int expressions, const char* kind,
+                          const std::function<std::function<isocloud_interval(const Box&)>(ir::Graph&, ir::NodeId)>& make) {
+  std::mt19937 rng(seed);
+  long long checks = 0, violations = 0;
+  for (int e = 0; e < expressions; ++e) {
+    ir::Graph g;
+    const ir::NodeId f = testing::random_expression(g, rng, {.max_depth = 5, .functions = e % 3 != 0});
+    const auto enclosure = make(g, f);
+    ir::Interpreter value(ir::Tape(g, std::vector<ir::NodeId>{f}));
+    for (int b = 0; b < 40; ++b) {
+      const Box box = random_box(rng);
+      const isocloud_interval r = enclosure(box);
+      for (const auto& p : points_in(box, rng, 80)) {
+        const double v = value(p[0], p[1], p[2]);
+        ++checks;
+        if (!encloses(r, v)) {
+          if (++violations <= 5)
+            FAIL_CHECK(std::string(kind) << ": " << ir::to_formula(g, f, " ") << " = " << v << " at " << p[0] << ","
+                                         << p[1] << "," << p[2] << " outside [" << r.lo << ", " << r.hi << "] over ["
+                                         << box.side[0].lo << ", " << box.side[0].hi << "] x [" << box.side[1].lo << ", "
+                                         << box.side[1].hi << "] x [" << box.side[2].lo << ", " << box.side[2].hi << "]");
+        }
+      }
+    }
+  }
+  CHECK(violations == 0);
+  return checks;
+}
+
+}  // namespace
+
+TEST_CASE("interval kernels enclose every sampled value: over a million checks") {
+  const long long checks = check_soundness(81, 300, "interval", [](ir::Graph& g, ir::NodeId f) {
+    auto compiled = codegen::compile(g, f);
+    return [compiled](const Box& b) { return compiled->interval(b.side[0], b.side[1], b.side[2]); };
+  });
+  CHECK(checks >= 1000000);
+}
+
+TEST_CASE("the batch interval kernels give the single-box results") {
+  std::mt19937 rng(82);
+  for (int e = 0; e < 50; ++e) {
+    ir::Graph g;
+    const auto compiled = codegen::compile(g, testing::random_expression(g, rng));
+    std::vector<isocloud_interval> x, y, z, natural(64), mean(64);
+    for (int i = 0; i < 64; ++i) {
+      const Box b = random_box(rng);
+      x.push_back(b.side[0]);
+      y.push_back(b.side[1]);
+      z.push_back(b.side[2]);
+    }
+    compiled->kernels().interval_batch(64, x.data(), y.data(), z.data(), natural.data());
+    compiled->kernels().mean_value_batch(64, x.data(), y.data(), z.data(), mean.data());
+    for (std::size_t i = 0; i < 64; ++i) {
+      const isocloud_interval one = compiled->interval(x[i], y[i], z[i]);
+      const isocloud_interval m = compiled->mean_value(x[i], y[i], z[i]);
+      CHECK((std::memcmp(&one, &natural[i], sizeof one) == 0));
+      CHECK((std::memcmp(&m, &mean[i], sizeof m) == 0));
+    }
+  }
+}
+
+TEST_CASE("the mean-value form encloses every sampled value: over a million checks") {
+  const long long checks = check_soundness(83, 300, "mean-value form", [](ir::Graph& g, ir::NodeId f) {
+    auto compiled = codegen::compile(g, f);
+    return [compiled](const Box& b) { return compiled->mean_value(b.side[0], b.side[1], b.side[2]); };
+  });
+  CHECK(checks >= 1000000);
+}
+
+TEST_CASE("affine arithmetic encloses every sampled value: over a million checks") {
+  const long long checks = check_soundness(84, 300, "affine", [](ir::Graph& g, ir::NodeId f) {
+    auto affine = std::make_shared<codegen::AffineEvaluator>(ir::Tape(g, std::vector<ir::NodeId>{f}));
+    return [affine](const Box& b) { return (*affine)(b.side[0], b.side[1], b.side[2]); };
+  });
+  CHECK(checks >= 1000000);
+}
+
+TEST_CASE("interval conventions") {
+  const auto iv = [](double lo, double hi) { return isocloud_iv_make(lo, hi); };
+  const isocloud_interval square = isocloud_iv_pow_int(iv(-1, 2), 2);
+  CHECK(square.lo == 0);
+  CHECK(square.hi >= 4);
+  CHECK(square.hi < 4.000001);
+  const isocloud_interval reciprocal = isocloud_iv_div(iv(1, 1), iv(-1, 1));
+  CHECK(reciprocal.lo == -INFINITY);
+  CHECK(reciprocal.hi == INFINITY);
+  const isocloud_interval root = isocloud_iv_sqrt(iv(-1, 4));
+  CHECK(root.lo == 0);
+  CHECK(root.hi == doctest::Approx(2));
+  CHECK(isocloud_iv_is_empty(isocloud_iv_sqrt(iv(-2, -1))));
+  CHECK(isocloud_iv_log(iv(-1, 1)).lo == -INFINITY);
+  CHECK(isocloud_iv_is_empty(isocloud_iv_add(isocloud_iv_empty(), iv(0, 1))));
+  const isocloud_interval product = isocloud_iv_mul(iv(0, 1), iv(0, INFINITY));  // 0 * inf counts as 0
+  CHECK(product.lo <= 0);
+  CHECK(product.lo > -1e-300);
+  CHECK(product.hi == INFINITY);
+  const isocloud_interval third = isocloud_iv_div(iv(1, 1), iv(3, 3));
+  CHECK(third.lo < 1.0 / 3);  // rounding is outward
+  CHECK(third.hi > 1.0 / 3);
+  const isocloud_interval t14 = isocloud_iv_chebyshev(14, iv(-0.1, 0.1));
+  CHECK(t14.lo == -1);  // T_14 reaches its minimum at cos(7 pi / 14) = 0
+  CHECK(t14.hi == doctest::Approx(isocloud_iv_chebyshev_at(14, 0.1)));
+  const isocloud_interval t8 = isocloud_iv_chebyshev(8, iv(0.999, 1.001));
+  CHECK(t8.lo > 0.9);  // and only the values near T_8(1) = 1 here
+}
+
+TEST_CASE("every interval operation encloses its values on awkward intervals") {
+  const double ends[] = {-INFINITY, -1e300, -4, -1, -0.5, -0.0, 0.0, 1e-310, 0.5, 1, 1.5707963267948966, 3, 1e300, INFINITY};
+  std::mt19937 rng(85);
+  std::uniform_real_distribution<double> t(0, 1);
+  const ir::Op unary[] = {ir::Op::Neg,  ir::Op::Sqrt, ir::Op::Abs,  ir::Op::Sign, ir::Op::Exp,  ir::Op::Log,
+                          ir::Op::Sin,  ir::Op::Cos,  ir::Op::Tan,  ir::Op::Asin, ir::Op::Acos, ir::Op::Atan,
+                          ir::Op::Sinh, ir::Op::Cosh, ir::Op::Tanh};
+  const ir::Op binary[] = {ir::Op::Add, ir::Op::Sub, ir::Op::Mul, ir::Op::Div, ir::Op::Pow, ir::Op::Atan2, ir::Op::Min, ir::Op::Max};
+  // through the JIT: the functions of evaluator_ops.h as the kernels inline them
+  std::vector<std::shared_ptr<const codegen::CompiledExpression>> unary_kernels, binary_kernels;
+  for (ir::Op op : unary) {
+    ir::Graph g;
+    unary_kernels.push_back(codegen::compile(g, g.apply(op, g.x())));
+  }
+  for (ir::Op op : binary) {
+    ir::Graph g;
+    binary_kernels.push_back(codegen::compile(g, g.apply(op, g.x(), g.y())));
+  }
+  long long checks = 0;
+  const auto sample = [&](isocloud_interval i) {
+    if (std::isfinite(i.lo) && std::isfinite(i.hi) && t(rng) < 0.7) return i.lo + t(rng) * (i.hi - i.lo);
+    return t(rng) < 0.5 ? i.lo : i.hi;
+  };
+  for (double a : ends) {
+    for (double b : ends) {
+      if (!(a <= b)) continue;
+      const isocloud_interval x = isocloud_iv_make(a, b);
+      for (std::size_t o = 0; o < std::size(unary); ++o) {
+        const ir::Op op = unary[o];
+        const isocloud_interval r = unary_kernels[o]->interval(x, isocloud_iv_const(0), isocloud_iv_const(0));
+        for (int k = 0; k < 20; ++k) {
+          const double u = sample(x);
+          CHECK_MESSAGE(encloses(r, ir::apply(op, u, 0, 0)), ir::op_info(op).name << " at " << u);
+          ++checks;
+        }
+      }
+      for (int n : {2, 3, -1, -2, 7}) {
+        const isocloud_interval r = isocloud_iv_pow_int(x, n);
+        for (int k = 0; k < 20; ++k) {
+          const double u = sample(x);
+          CHECK_MESSAGE(encloses(r, ir::pow_int(u, n)), "^" << n << " at " << u);
+        }
+      }
+      for (int n : {3, 8, 14}) {
+        const isocloud_interval r = isocloud_iv_chebyshev(n, x);
+        for (int k = 0; k < 20; ++k) {
+          const double u = sample(x);
+          CHECK_MESSAGE(encloses(r, ir::chebyshev(n, u)), "T" << n << " at " << u);
+        }
+      }
+      for (double c : ends) {
+        for (double d : {c, 1.0, 1e300}) {
+          if (!(c <= d)) continue;
+          const isocloud_interval y = isocloud_iv_make(c, d);
+          for (std::size_t o = 0; o < std::size(binary); ++o) {
+            const ir::Op op = binary[o];
+            const isocloud_interval r = binary_kernels[o]->interval(x, y, isocloud_iv_const(0));
+            for (int k = 0; k < 4; ++k) {
+              const double u = sample(x), v = sample(y);
+              CHECK_MESSAGE(encloses(r, ir::apply(op, u, v, 0)), ir::op_info(op).name << " at " << u << ", " << v);
+              ++checks;
+            }
+          }
+        }
+      }
+    }
+  }
+  CHECK(checks > 50000);
+}
