@@ -18,10 +18,11 @@ enum Precedence : int { Sum = 1, Product = 2, Negation = 3, Power = 4, Atom = 5 
 struct Piece {
   std::string text;
   int precedence;
-  // The product's first factor is a difference. "-a*b" reads back as
-  // (-a)*b, which is built as -(a*b) again, except where a is a difference:
-  // -(p - q) is built as q - p, so such a negated product keeps parentheses.
-  bool leads_with_difference = false;
+  // The product's first factor would not stay negated. "-a*b" reads back as
+  // (-a)*b, which is built as -(a*b) again, except where a is a difference
+  // (-(p - q) is built as q - p) or zero (-0 is 0): then a negated product
+  // keeps its parentheses.
+  bool first_factor_absorbs_minus = false;
 };
 
 constexpr int let_threshold = 6;  // smallest printed size (in nodes) worth a definition
@@ -46,7 +47,8 @@ Piece print_node(const Node& node, Piece a, Piece b) {
   const std::string_view name = op_info(node.op).name;
   switch (node.op) {
     case Op::Const:
-      return {format_number(node.value), node.value < 0 || std::signbit(node.value) ? Negation : Atom};
+      return {format_number(node.value), node.value < 0 || std::signbit(node.value) ? Negation : Atom,
+              node.value == 0};
     case Op::Var: return {std::string(1, "xyz"[node.n]), Atom};
     case Op::Add:
     case Op::Sub:
@@ -54,12 +56,12 @@ Piece print_node(const Node& node, Piece a, Piece b) {
               node.op == Op::Sub};
     case Op::Mul:
     case Op::Div: {
-      const bool difference_first = a.leads_with_difference;
+      const bool absorbs = a.first_factor_absorbs_minus;
       return {left_of(std::move(a), Product) + std::string(name) + right_of(std::move(b), Product), Product,
-              difference_first};
+              absorbs};
     }
     case Op::Neg:
-      if (a.leads_with_difference) return {"-(" + a.text + ")", Negation};
+      if (a.first_factor_absorbs_minus) return {"-(" + a.text + ")", Negation};
       return {"-" + right_of(std::move(a), Sum), Negation};
     case Op::PowInt: {
       const std::string exponent = node.n < 0 ? "(" + std::to_string(node.n) + ")" : std::to_string(node.n);
@@ -116,7 +118,7 @@ std::string to_formula(const Graph& graph, NodeId root, std::string_view separat
       const std::string name = "t" + std::to_string(++lets);
       definitions += "let " + name + " = " + pieces[i].text + ";";
       definitions += separator;
-      pieces[i] = {name, Atom, pieces[i].leads_with_difference};
+      pieces[i] = {name, Atom, pieces[i].first_factor_absorbs_minus};
       size[i] = 1;
     }
   }

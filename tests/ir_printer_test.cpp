@@ -32,6 +32,15 @@ TEST_CASE("printing uses the usual precedence with the fewest parentheses") {
   CHECK(ir::to_formula(g, g.constant(1e-5)) == "1e-05");
 }
 
+TEST_CASE("negated products whose first factor would swallow the sign keep parentheses") {
+  ir::Graph g;
+  const ir::NodeId zero_over_zero = g.neg(g.div(g.constant(0), g.constant(0)));  // found by the fuzzer
+  CHECK(ir::to_formula(g, zero_over_zero) == "-(0/0)");
+  const ir::NodeId difference = g.neg(g.mul(g.sub(g.x(), g.y()), g.z()));
+  CHECK(parser::parse_formula(g, parser::make_source("p", ir::to_formula(g, difference))) == difference);
+  CHECK(parser::parse_formula(g, parser::make_source("p", ir::to_formula(g, zero_over_zero))) == zero_over_zero);
+}
+
 TEST_CASE("shared subexpressions print once as definitions") {
   ir::Graph g;
   const ir::NodeId x2 = g.pow_int(g.x(), 2);
