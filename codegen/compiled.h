@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "isocloud/codegen/evaluator_ops.h"
+#include "isocloud/codegen/kernels.h"
 #include "isocloud/ir/graph.h"
 
 namespace isocloud::codegen {
@@ -19,7 +20,7 @@ using IntervalFn = isocloud_interval (*)(isocloud_interval x, isocloud_interval 
 using IntervalBatchFn = void (*)(std::size_t n, const isocloud_interval* x, const isocloud_interval* y, const isocloud_interval* z, isocloud_interval* out);
 
 // The raw functions, for hot loops. Every one is pure and may be called
-// from any number of threads at once.
+// from any number of threads at once. Those not compiled are null.
 struct Kernels {
   PointFn point;
   BatchFn batch;
@@ -49,10 +50,10 @@ class CompiledExpression {
   Kernels kernels_;
 };
 
-// Compiles the evaluators of f, differentiating it in `graph` (which gains
-// the derivative nodes). An expression already compiled in this process, and
-// still in use, is not compiled again. Thread-safe. Throws std::runtime_error
-// if LLVM fails.
-std::shared_ptr<const CompiledExpression> compile(ir::Graph& graph, ir::NodeId f);
+// Compiles the evaluators of f in `kernels`, differentiating it in `graph`
+// (which gains the derivative nodes). An expression already compiled in this
+// process with the same kernels, and still in use, is not compiled again.
+// Thread-safe. Throws std::runtime_error if LLVM fails.
+std::shared_ptr<const CompiledExpression> compile(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels = {});
 
 }  // namespace isocloud::codegen

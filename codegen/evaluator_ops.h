@@ -55,12 +55,19 @@ ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != 
 /* r moved outward by `ulps` units in the last place (at least): the relative
    term covers normal numbers, the absolute one zero and subnormals; fmin keeps
    infinite r infinite instead of NaN. */
+#ifndef ISOCLOUD_IV_UNSOUND_FOR_BENCHMARKS
 static inline double isocloud_iv_up_by(double r, double ulps) {
   return r + (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
 }
 static inline double isocloud_iv_down_by(double r, double ulps) {
   return r - (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
 }
+#else
+/* No widening, so rounding may lose the range: only isocloud-bench builds
+   this, to measure what soundness costs. */
+static inline double isocloud_iv_up_by(double r, double ulps) { return r + 0 * ulps; }
+static inline double isocloud_iv_down_by(double r, double ulps) { return r - 0 * ulps; }
+#endif
 static inline double isocloud_iv_up(double r) { return isocloud_iv_up_by(r, 1.0); }
 static inline double isocloud_iv_down(double r) { return isocloud_iv_down_by(r, 1.0); }
 

@@ -13,6 +13,20 @@ std::string kernel_symbol(std::string_view prefix, Kernel kernel) {
   return std::string(prefix) + suffix[static_cast<std::size_t>(kernel)];
 }
 
+bool KernelSet::contains(Kernel kernel) const {
+  switch (kernel) {
+    case Kernel::Point:
+    case Kernel::Batch: return true;
+    case Kernel::Gradient:
+    case Kernel::GradientBatch: return gradient;
+    case Kernel::Interval:
+    case Kernel::IntervalBatch: return interval;
+    case Kernel::MeanValue:
+    case Kernel::MeanValueBatch: return mean_value;
+  }
+  return false;
+}
+
 std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
   const std::string name = kernel_symbol(prefix, kernel);
   const std::string points = "size_t n, const double *x, const double *y, const double *z";
@@ -65,10 +79,14 @@ std::string interval_function(ir::Op op) {
   }
 }
 
-KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f) {
-  const ir::Gradient g = ir::gradient(graph, f);
+KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
+  std::vector<ir::NodeId> roots = {f};
+  if (kernels.gradient || kernels.mean_value) {
+    const ir::Gradient g = ir::gradient(graph, f);
+    roots.insert(roots.end(), g.begin(), g.end());
+  }
   ir::Tape value(graph, std::vector<ir::NodeId>{f});
-  ir::Tape with_gradient(graph, std::vector<ir::NodeId>{f, g[0], g[1], g[2]});
+  ir::Tape with_gradient(graph, roots);
   ScalarProgram value_program = lower_to_scalar(value);
   ScalarProgram gradient_program = lower_to_scalar(with_gradient);
   bool continuous = true;

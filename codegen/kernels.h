@@ -29,6 +29,17 @@ inline constexpr Kernel all_kernels[] = {Kernel::Point,    Kernel::Batch,       
                                          Kernel::GradientBatch, Kernel::Interval, Kernel::IntervalBatch,
                                          Kernel::MeanValue, Kernel::MeanValueBatch};
 
+// Which kernels to build; the point and batch kernels always are. Leaving out
+// what a caller does not need (the mean-value form, above all, which
+// evaluates the gradient in intervals) saves most of the compile time.
+struct KernelSet {
+  bool gradient = true;    // P_grad, P_grad_batch
+  bool interval = true;    // P_interval, P_interval_batch
+  bool mean_value = true;  // P_mvf, P_mvf_batch
+
+  bool contains(Kernel kernel) const;
+};
+
 // "P", "P_batch", "P_grad", ...
 std::string kernel_symbol(std::string_view prefix, Kernel kernel);
 
@@ -45,7 +56,7 @@ std::string interval_function(ir::Op op);
 // gradient, both as tapes (for interval code) and as scalar programs.
 struct KernelSources {
   ir::Tape value;          // root f
-  ir::Tape with_gradient;  // roots f, df/dx, df/dy, df/dz
+  ir::Tape with_gradient;  // roots f, df/dx, df/dy, df/dz (f alone if no kernel needs the gradient)
   ScalarProgram value_program;
   ScalarProgram gradient_program;
   // The mean-value theorem needs f continuous on the box: with sign or
@@ -54,7 +65,8 @@ struct KernelSources {
   bool continuous;
 };
 
-// Differentiates f in `graph` (which gains the derivative nodes).
-KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f);
+// Differentiates f in `graph` (which gains the derivative nodes) where the
+// kernels need its gradient.
+KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels = {});
 
 }  // namespace isocloud::codegen

@@ -1,5 +1,6 @@
 #include "isocloud/codegen/llvm/kernel_builder.h"
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <vector>
@@ -19,18 +20,29 @@ namespace {
 
 using ir::Op;
 
-// evaluator_ops.h compiled to bitcode at build time, linked in, internalised
-// and marked for inlining; the kernels' target attributes then apply to it.
-void link_evaluator_ops(llvm::Module& module) {
+// evaluator_ops.h compiled to bitcode at build time.
+std::unique_ptr<llvm::Module> evaluator_ops(llvm::LLVMContext& context) {
   const llvm::StringRef bytes(reinterpret_cast<const char*>(isocloud_evaluator_ops_bitcode),
                               isocloud_evaluator_ops_bitcode_size);
-  auto ops = llvm::parseBitcodeFile(llvm::MemoryBufferRef(bytes, "evaluator_ops"), module.getContext());
+  auto ops = llvm::parseBitcodeFile(llvm::MemoryBufferRef(bytes, "evaluator_ops"), context);
   if (!ops) throw std::runtime_error("cannot read the built-in evaluator bitcode: " + llvm::toString(ops.takeError()));
-  (*ops)->setDataLayout(module.getDataLayout());
-  (*ops)->setTargetTriple(module.getTargetTriple());
-  if (llvm::Linker::linkModules(module, std::move(*ops))) throw std::runtime_error("cannot link the evaluator bitcode");
+  return std::move(*ops);
+}
+
+// Links in the evaluator_ops functions that the kernels call (and those they
+// call), internalised and marked for inlining; the kernels' target
+// attributes then apply to them.
+void link_used_evaluator_ops(llvm::Module& module, std::unique_ptr<llvm::Module> ops) {
+  ops->setDataLayout(module.getDataLayout());
+  ops->setTargetTriple(module.getTargetTriple());
+  std::vector<std::string> kernels;
+  for (const llvm::Function& f : module) {
+    if (!f.isDeclaration()) kernels.push_back(f.getName().str());
+  }
+  if (llvm::Linker::linkModules(module, std::move(ops), llvm::Linker::Flags::LinkOnlyNeeded))
+    throw std::runtime_error("cannot link the evaluator bitcode");
   for (llvm::Function& f : module) {
-    if (f.isDeclaration()) continue;
+    if (f.isDeclaration() || std::find(kernels.begin(), kernels.end(), f.getName()) != kernels.end()) continue;
     f.setLinkage(llvm::GlobalValue::InternalLinkage);
     f.removeFnAttr("target-cpu");
     f.removeFnAttr("target-features");
@@ -47,20 +59,26 @@ struct IntervalValue {
 
 class KernelBuilder {
  public:
-  KernelBuilder(llvm::Module& module, std::string_view prefix)
-      : module_(module), context_(module.getContext()), b_(context_), prefix_(prefix),
+  KernelBuilder(llvm::Module& module, const llvm::Module& ops, std::string_view prefix)
+      : module_(module), ops_(ops), context_(module.getContext()), b_(context_), prefix_(prefix),
         f64_(llvm::Type::getDoubleTy(context_)), i64_(llvm::Type::getInt64Ty(context_)),
         ptr_(llvm::PointerType::getUnqual(context_)), interval_(llvm::StructType::get(context_, {f64_, f64_})) {}
 
-  void build(const KernelSources& s) {
+  void build(const KernelSources& s, const KernelSet& set) {
     point(s.value_program);
     batch(s.value_program);
-    gradient(s.gradient_program);
-    gradient_batch(s.gradient_program);
-    interval_kernel(Kernel::Interval, [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
-    mean_value_kernel(s);
-    interval_batch(Kernel::IntervalBatch, Kernel::Interval);
-    interval_batch(Kernel::MeanValueBatch, Kernel::MeanValue);
+    if (set.gradient) {
+      gradient(s.gradient_program);
+      gradient_batch(s.gradient_program);
+    }
+    if (set.interval) {
+      interval_kernel(Kernel::Interval, [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
+      interval_batch(Kernel::IntervalBatch, Kernel::Interval);
+    }
+    if (set.mean_value) {
+      mean_value_kernel(s);
+      interval_batch(Kernel::MeanValueBatch, Kernel::MeanValue);
+    }
   }
 
  private:
@@ -90,10 +108,11 @@ class KernelBuilder {
     return callee;
   }
 
+  // A call to an evaluator_ops function, declared with its type in the bitcode.
   llvm::Value* helper(const std::string& name, llvm::ArrayRef<llvm::Value*> args) {
-    llvm::Function* f = module_.getFunction(name);
-    if (f == nullptr) throw std::logic_error("evaluator bitcode lacks " + name);
-    return b_.CreateCall(f, args);
+    const llvm::Function* definition = ops_.getFunction(name);
+    if (definition == nullptr) throw std::logic_error("evaluator bitcode lacks " + name);
+    return b_.CreateCall(module_.getOrInsertFunction(name, definition->getFunctionType()), args);
   }
 
   llvm::Value* scalar_op(const ir::Instruction& in, llvm::Value* a, llvm::Value* b) {
@@ -262,6 +281,7 @@ class KernelBuilder {
   }
 
   llvm::Module& module_;
+  const llvm::Module& ops_;
   llvm::LLVMContext& context_;
   llvm::IRBuilder<> b_;
   std::string prefix_;
@@ -273,9 +293,11 @@ class KernelBuilder {
 
 }  // namespace
 
-void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix) {
-  link_evaluator_ops(module);
-  KernelBuilder(module, prefix).build(sources);
+void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
+                   const KernelSet& set) {
+  std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
+  KernelBuilder(module, *ops, prefix).build(sources, set);
+  link_used_evaluator_ops(module, std::move(ops));
 }
 
 }  // namespace isocloud::codegen::llvm_backend

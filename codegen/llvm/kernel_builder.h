@@ -11,8 +11,9 @@
 namespace isocloud::codegen::llvm_backend {
 
 // Links evaluator_ops.h (as bitcode) into `module` and defines the kernels
-// of `sources` with names from `prefix`. The module must be prepared for
-// its target (prepare_module) first.
-void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix);
+// of `sources` in `set`, with names from `prefix`. The module must be
+// prepared for its target (prepare_module) first.
+void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
+                   const KernelSet& set = {});
 
 }  // namespace isocloud::codegen::llvm_backend
