@@ -11,6 +11,12 @@ int main(int argc, char** argv) {
   app.add_subcommand("ir", "parse, differentiate and print every library surface")->callback([&] {
     status = isocloud::bench::run_ir_bench(library);
   });
+  app.add_subcommand("eval", "compile times and throughput of the compiled evaluators, JIT against cc -O3")->callback([&] {
+    status = isocloud::bench::run_eval_bench(library);
+  });
+  app.add_subcommand("mvf", "how much the mean-value form and affine arithmetic tighten intervals")->callback([&] {
+    status = isocloud::bench::run_mvf_bench(library);
+  });
   CLI11_PARSE(app, argc, argv);
   return status;
 }

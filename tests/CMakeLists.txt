@@ -25,6 +25,10 @@ isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser
   library_surfaces_test.cpp)
 isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp)
 target_link_libraries(codegen_tests PRIVATE isocloud::codegen)
+isocloud_test(emit_tests emit_test.cpp)
+target_link_libraries(emit_tests PRIVATE isocloud::codegen)
+target_compile_definitions(emit_tests PRIVATE ISOCLOUD_CONSUMER_C="${PROJECT_SOURCE_DIR}/examples/consumer/consumer.c")
+add_dependencies(emit_tests isocloud)
 isocloud_test(cli_tests cli_test.cpp)
 add_dependencies(cli_tests isocloud)
 # Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
