@@ -66,7 +66,7 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library) {
   const std::vector<Point> on_surface = surface_points(value, surface.box, 2000);
   std::mt19937 rng(10);
   std::uniform_real_distribution<double> offset(0, 1);
-  std::printf("%-14s", name.c_str());
+  std::printf("%-18s", name.c_str());
   for (int depth : {6, 9, 12}) {
     std::vector<double> mvf_ratio, affine_ratio;
     for (const Point& p : on_surface) {
@@ -90,8 +90,8 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library) {
 
 int run_mvf_bench(const parser::SurfaceLibrary& library) {
   std::printf("Median width over the natural interval's width, on 2000 boxes on each surface\n");
-  std::printf("%-14s | %17s | %17s | %17s\n", "", "depth 6", "depth 9", "depth 12");
-  std::printf("%-14s | %8s %8s | %8s %8s | %8s %8s\n", "surface", "MVF", "affine", "MVF", "affine", "MVF", "affine");
+  std::printf("%-18s | %17s | %17s | %17s\n", "", "depth 6", "depth 9", "depth 12");
+  std::printf("%-18s | %8s %8s | %8s %8s | %8s %8s\n", "surface", "MVF", "affine", "MVF", "affine", "MVF", "affine");
   for (const std::string& name : comparison_surfaces()) measure(name, library);
   std::printf("Below 1 is tighter. Boxes are the octree cells of that depth (the box's extent / 2^depth), each\n"
               "holding a point of the surface found by bisection.\n");
