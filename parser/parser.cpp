@@ -226,6 +226,11 @@ class Parser {
 
   Operand function_call(const Function& f, const Token& name) {
     const Token open = advance();
+    const bool curvature = f.kind == FunctionKind::Curvature;
+    // Each curvature level takes second derivatives of the one inside it, so
+    // the expression grows exponentially with the nesting.
+    if (curvature && ++curvature_nesting_ > max_curvature_nesting)
+      fail(name.span, "curvature functions nested more than " + std::to_string(max_curvature_nesting) + " deep");
     std::vector<Operand> args;
     if (peek().kind != TokenKind::RightParen) {
       args.push_back(expression());
@@ -234,6 +239,7 @@ class Parser {
         args.push_back(expression());
       }
     }
+    if (curvature) --curvature_nesting_;
     expect_close(open, "',' or ");
     const Span call{name.span.begin, tokens_[pos_ - 1].span.end};
     const bool variadic = f.kind == FunctionKind::Variadic;
@@ -243,7 +249,10 @@ class Parser {
                                 (f.arguments == 1 ? " argument" : " arguments");
       fail(call, "wrong number of arguments: " + quoted(f.name) + " takes " + takes + ", got " + std::to_string(count));
     }
-    return {build_call(f, args), call};
+    const NodeId result = build_call(f, args);
+    if (graph_.size() > max_graph_nodes)
+      fail(call, "the formula grows beyond " + std::to_string(max_graph_nodes) + " DAG nodes here");
+    return {result, call};
   }
 
   NodeId build_call(const Function& f, const std::vector<Operand>& args) {
@@ -306,6 +315,7 @@ class Parser {
   std::vector<Token> tokens_;
   std::size_t pos_ = 0;
   int depth_ = 0;
+  int curvature_nesting_ = 0;
   std::map<std::string, NodeId, std::less<>> lets_;
   std::optional<ir::Differentiator> differentiator_;
 };

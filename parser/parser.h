@@ -39,4 +39,12 @@ bool is_identifier(std::string_view name);
 // Nesting deeper than this (parentheses, signs, exponents) is refused.
 inline constexpr int max_nesting = 256;
 
+// gauss() and mean() nested deeper than this are refused: two levels give the
+// curvature surface of a curvature surface.
+inline constexpr int max_curvature_nesting = 2;
+
+// A formula whose graph (derivatives of curvature functions included) grows
+// beyond this many nodes is refused.
+inline constexpr std::size_t max_graph_nodes = 2'000'000;
+
 }  // namespace isocloud::parser
