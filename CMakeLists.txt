@@ -27,6 +27,7 @@ find_package(LLVM 19.1 CONFIG REQUIRED HINTS /usr/lib/llvm-19/lib/cmake/llvm)
 add_subdirectory(ir)
 add_subdirectory(parser)
 add_subdirectory(codegen)
+add_subdirectory(runtime)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

@@ -11,5 +11,6 @@ void add_diff_command(CLI::App& app);
 void add_print_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
+void add_points_command(CLI::App& app);
 
 }  // namespace isocloud::cli

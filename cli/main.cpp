@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   isocloud::cli::add_print_command(app);
   isocloud::cli::add_list_command(app);
   isocloud::cli::add_compile_command(app);
+  isocloud::cli::add_points_command(app);
   try {
     // CLI11 takes a vector of arguments in reverse order.
     std::vector<std::string> words = isocloud::cli::protect_formulas(argc, argv);

@@ -97,7 +97,7 @@ TEST_CASE("bad input: a positioned message on stderr, nothing on stdout, non-zer
 }
 
 TEST_CASE("--help on every subcommand and --version") {
-  for (const char* sub : {"", "eval ", "diff ", "print ", "list ", "compile "}) {
+  for (const char* sub : {"", "eval ", "diff ", "print ", "list ", "compile ", "points "}) {
     CAPTURE(sub);
     const CommandResult r = run(std::string(sub) + "--help");
     CHECK(r.status == 0);

@@ -1,0 +1,44 @@
+#include "interruption.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+
+namespace isocloud::cli {
+
+namespace {
+
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_interrupt(int) { interrupted.store(true); }
+
+}  // namespace
+
+Interruption::Interruption() {
+  interrupted.store(false);
+  std::signal(SIGINT, on_interrupt);
+}
+
+Interruption::~Interruption() { std::signal(SIGINT, SIG_DFL); }
+
+const std::atomic<bool>* Interruption::flag() const { return &interrupted; }
+
+std::function<void(double)> progress_bar(const std::string& label) {
+  if (isatty(STDERR_FILENO) == 0) return {};
+  return [label, last = -1](double fraction) mutable {
+    const int percent = static_cast<int>(fraction * 100);
+    if (percent == last) return;
+    last = percent;
+    const int filled = percent / 5;
+    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(20 - filled), ' ').c_str(), percent);
+    std::fflush(stderr);
+  };
+}
+
+void finish_progress() {
+  if (isatty(STDERR_FILENO) != 0) std::fprintf(stderr, "\r\033[K");
+}
+
+}  // namespace isocloud::cli

@@ -1,0 +1,27 @@
+// Long work on a terminal: a progress bar on stderr (only when it is a TTY)
+// and Ctrl-C turned into a request to stop, which the engine polls.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace isocloud::cli {
+
+// While alive, SIGINT sets cancelled() instead of killing the process.
+class Interruption {
+ public:
+  Interruption();
+  ~Interruption();
+  Interruption(const Interruption&) = delete;
+  Interruption& operator=(const Interruption&) = delete;
+
+  const std::atomic<bool>* flag() const;
+};
+
+// A progress callback drawing "label [#####     ] 50%" on stderr when it is
+// a terminal, and doing nothing otherwise. finish_progress clears the line.
+std::function<void(double)> progress_bar(const std::string& label);
+void finish_progress();
+
+}  // namespace isocloud::cli

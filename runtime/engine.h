@@ -1,0 +1,66 @@
+// The octree-and-prune engine of Balsys, Harbinson and Suffern (TVCG 2012,
+// Section II; docs/algorithm.md): from a surface to a point cloud on it.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "isocloud/runtime/surface_functions.h"
+
+namespace isocloud::runtime {
+
+enum class RenderPoint { Center, Centroid };
+// Closeness of a neighbour to the surface in the pruning test: |f| (the
+// paper), or the first-order distance |f| / |grad f|.
+enum class Closeness { Value, Distance };
+
+struct EngineOptions {
+  Box box;
+  int depth = 9;  // plot depth: the box is cut into 2^depth cells a side
+  bool prune = true;
+  RenderPoint render_point = RenderPoint::Centroid;
+  Closeness closeness = Closeness::Value;
+  int threads = 0;  // 0: all cores
+  std::size_t max_points = 100'000'000;
+  const std::atomic<bool>* cancel = nullptr;           // set to stop early
+  std::function<void(double fraction)> progress = {};  // called from one thread at a time
+};
+
+// Per-point flags.
+enum PointFlag : std::uint8_t {
+  SignChange = 1,  // the plotting node's corners change sign
+  Quandary = 2,    // kept although its corners do not change sign (rays, cusps, isolated points)
+  Singular = 4,    // the gradient (nearly) vanishes: self-intersections and singular points
+};
+
+struct CloudPoint {
+  float position[3];
+  float normal[3];  // unit gradient, or 0 at singular points
+  std::uint8_t flags;
+};
+
+struct DepthStats {
+  std::uint64_t nodes = 0;               // nodes whose children were tested
+  std::uint64_t interval_evaluations = 0;  // exclusion tests of boxes
+  std::uint64_t point_evaluations = 0;
+};
+
+struct EngineStats {
+  std::vector<DepthStats> depths;  // index: depth
+  std::uint64_t plotting_nodes = 0;  // nodes at the plot depth that survived the exclusion test
+  std::uint64_t pruned = 0;
+  double seconds = 0;
+  std::string stopped;  // why the run stopped early ("cancelled", "--max-points reached"), or empty
+};
+
+struct PointCloud {
+  std::vector<CloudPoint> points;  // in octree (Morton) order: the same for any number of threads
+  EngineStats stats;
+};
+
+PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& options);
+
+}  // namespace isocloud::runtime

@@ -1,0 +1,56 @@
+#include "isocloud/runtime/ply_writer.h"
+
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+namespace isocloud::runtime {
+
+namespace fs = std::filesystem;
+
+static_assert(std::endian::native == std::endian::little, "binary PLY output assumes a little-endian host");
+
+namespace {
+
+void write_points(std::ofstream& out, const std::vector<CloudPoint>& points, bool ascii) {
+  out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
+      << "comment isocloud point cloud; flags: 1 sign change, 2 quandary node kept, 4 singular\n"
+      << "element vertex " << points.size() << "\n"
+      << "property float x\nproperty float y\nproperty float z\n"
+      << "property float nx\nproperty float ny\nproperty float nz\n"
+      << "property uchar flags\nend_header\n";
+  for (const CloudPoint& p : points) {
+    if (ascii) {
+      out << p.position[0] << ' ' << p.position[1] << ' ' << p.position[2] << ' ' << p.normal[0] << ' '
+          << p.normal[1] << ' ' << p.normal[2] << ' ' << static_cast<int>(p.flags) << '\n';
+    } else {
+      out.write(reinterpret_cast<const char*>(p.position), sizeof p.position);
+      out.write(reinterpret_cast<const char*>(p.normal), sizeof p.normal);
+      out.write(reinterpret_cast<const char*>(&p.flags), 1);
+    }
+  }
+}
+
+}  // namespace
+
+void write_ply(const std::vector<CloudPoint>& points, const fs::path& path, bool ascii) {
+  const fs::path temporary = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
+  std::ofstream out(temporary, std::ios::binary);
+  if (out) {
+    out.precision(9);
+    write_points(out, points, ascii);
+    out.close();
+  }
+  std::error_code error;
+  if (!out || (fs::rename(temporary, path, error), error)) {
+    const std::string why = error ? error.message() : std::strerror(errno);
+    fs::remove(temporary, error);
+    throw std::runtime_error("cannot write '" + path.string() + "': " + why);
+  }
+}
+
+}  // namespace isocloud::runtime

@@ -1,0 +1,33 @@
+// What the engine needs of a surface: batch evaluators behind plain function
+// pointers, so that the runtime never sees how they were made (JIT, emitted
+// code or a test double).
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+
+#include "isocloud/codegen/compiled.h"
+
+namespace isocloud::runtime {
+
+// An exclusion test over boxes: out[i] encloses f over box i (NaN bounds: f
+// is defined nowhere there). One per thread, since some tests keep state.
+using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                        const isocloud_interval* z, isocloud_interval* out)>;
+
+struct SurfaceFunctions {
+  codegen::PointFn point;
+  codegen::BatchFn batch;
+  codegen::GradientFn gradient;
+  // Makes the exclusion test for one thread.
+  std::function<BoxEnclosure()> make_enclosure;
+  std::shared_ptr<const void> keep_alive;  // whatever owns the code behind the pointers
+};
+
+struct Box {
+  std::array<double, 3> lo{-1, -1, -1};
+  std::array<double, 3> hi{1, 1, 1};
+};
+
+}  // namespace isocloud::runtime

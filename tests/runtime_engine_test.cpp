@@ -1,0 +1,197 @@
+// The octree-and-prune engine on surfaces with known answers.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <set>
+
+#include "isocloud/ir/interpreter.h"
+#include "isocloud/parser/parser.h"
+#include "isocloud/runtime/engine.h"
+#include "isocloud/runtime/surface_compiler.h"
+#include "support/random_expressions.h"
+
+using namespace isocloud;
+
+namespace {
+
+struct Surface {
+  ir::Graph graph;
+  ir::NodeId root;
+  explicit Surface(const std::string& formula)
+      : root(parser::parse_formula(graph, parser::make_source("test", formula))) {}
+};
+
+runtime::PointCloud run(Surface& s, int depth, double half_width, bool prune = true,
+                        runtime::ExclusionTest test = runtime::ExclusionTest::Interval, int threads = 0) {
+  runtime::EngineOptions options;
+  options.box = {{-half_width, -half_width, -half_width}, {half_width, half_width, half_width}};
+  options.depth = depth;
+  options.prune = prune;
+  options.threads = threads;
+  return runtime::generate(runtime::compile_surface(s.graph, s.root, test), options);
+}
+
+double cell_width(int depth, double half_width) { return 2 * half_width / std::ldexp(1.0, depth); }
+
+// For a ray along `axis` over coordinates in [from, to]: whether every cell
+// along it holds a point within `radius` of the axis.
+bool ray_without_gaps(const runtime::PointCloud& cloud, int axis, double from, double to, double h, double radius) {
+  std::set<long> cells;
+  for (const auto& p : cloud.points) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    if (std::fabs(p.position[a]) <= radius && std::fabs(p.position[b]) <= radius)
+      cells.insert(std::lround(std::floor(p.position[axis] / h)));
+  }
+  for (long c = std::lround(std::ceil(from / h)); c < std::lround(std::floor(to / h)); ++c) {
+    if (!cells.contains(c)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a sphere: every point within a node diagonal, about four times as many per depth") {
+  Surface s("x^2 + y^2 + z^2 - 0.64");
+  std::size_t previous = 0;
+  for (int depth = 5; depth <= 8; ++depth) {
+    const runtime::PointCloud cloud = run(s, depth, 1.0);
+    const double diagonal = std::sqrt(3.0) * cell_width(depth, 1.0);
+    for (const auto& p : cloud.points) {
+      const double r = std::hypot(p.position[0], p.position[1], p.position[2]);
+      if (std::fabs(r - 0.8) > diagonal) FAIL_CHECK("point at radius " << r);
+      // the normal is the outward radial direction
+      const double dot = (p.normal[0] * p.position[0] + p.normal[1] * p.position[1] + p.normal[2] * p.position[2]) / r;
+      CHECK(dot > 0.99);
+    }
+    if (previous > 0) {
+      const double growth = static_cast<double>(cloud.points.size()) / static_cast<double>(previous);
+      CHECK(growth > 3.5);
+      CHECK(growth < 4.5);
+    }
+    previous = cloud.points.size();
+  }
+}
+
+TEST_CASE("Steiner's Roman surface: its three rays are whole and thin with pruning") {
+  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const int depth = 7;
+  const double h = cell_width(depth, 1.0);
+  const runtime::PointCloud cloud = run(s, depth, 1.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    CAPTURE(axis);
+    CHECK(ray_without_gaps(cloud, axis, 0.5, 1.0, h, 2 * h));
+    CHECK(ray_without_gaps(cloud, axis, -1.0, -0.5, h, 2 * h));
+  }
+  // beyond the body (|coordinates| <= 1/2) there is nothing but the rays
+  for (const auto& p : cloud.points) {
+    const float* q = p.position;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::fabs(q[axis]) > 0.55)
+        CHECK((std::fabs(q[(axis + 1) % 3]) <= 2 * h && std::fabs(q[(axis + 2) % 3]) <= 2 * h));
+    }
+  }
+}
+
+TEST_CASE("without pruning the rays are thicker: pruning is what thins them") {
+  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const int depth = 7;
+  const double h = cell_width(depth, 1.0);
+  const auto count_thick = [&](const runtime::PointCloud& cloud) {
+    int thick = 0;
+    for (const auto& p : cloud.points)
+      thick += std::fabs(p.position[0]) > 0.55 && std::hypot(p.position[1], p.position[2]) > 2 * h;
+    return thick;
+  };
+  const runtime::PointCloud pruned = run(s, depth, 1.0, true);
+  const runtime::PointCloud unpruned = run(s, depth, 1.0, false);
+  CHECK(count_thick(pruned) == 0);
+  CHECK(count_thick(unpruned) > 0);
+  CHECK(pruned.points.size() < unpruned.points.size());
+}
+
+TEST_CASE("the Whitney umbrella's handle, the negative z axis, is whole and thin") {
+  Surface s("x^2 - y^2 z");
+  const int depth = 7;
+  const double h = cell_width(depth, 1.0);
+  const runtime::PointCloud cloud = run(s, depth, 1.0);
+  CHECK(ray_without_gaps(cloud, 2, -1.0, -4 * h, h, 2 * h));
+  for (const auto& p : cloud.points) {
+    if (p.position[2] < -3 * h) CHECK((std::fabs(p.position[0]) <= 2 * h && std::fabs(p.position[1]) <= 2 * h));
+  }
+}
+
+TEST_CASE("the apex of the cone is present") {
+  Surface s("x^2 + y^2 - z^2");
+  for (int depth : {6, 7}) {
+    const runtime::PointCloud cloud = run(s, depth, 1.0);
+    const double diagonal = std::sqrt(3.0) * cell_width(depth, 1.0);
+    bool apex = false;
+    for (const auto& p : cloud.points) apex = apex || std::hypot(p.position[0], p.position[1], p.position[2]) <= diagonal;
+    CHECK(apex);
+  }
+}
+
+TEST_CASE("no false exclusion: every root on random lines has a point within a node diagonal") {
+  std::mt19937 rng(101);
+  std::uniform_real_distribution<double> t(-1, 1);
+  const int depth = 6;
+  const double diagonal = std::sqrt(3.0) * cell_width(depth, 1.0);
+  int roots = 0;
+  for (int e = 0; e < 12; ++e) {
+    Surface s("0");
+    s.root = s.graph.sub(testing::random_expression(s.graph, rng, {.max_depth = 4, .functions = e % 2 == 1}),
+                         s.graph.constant(0.1 * e));
+    ir::Interpreter f(ir::Tape(s.graph, std::vector<ir::NodeId>{s.root}));
+    for (auto test : {runtime::ExclusionTest::Interval, runtime::ExclusionTest::MeanValue, runtime::ExclusionTest::Affine}) {
+      const runtime::PointCloud cloud = run(s, depth, 1.0, false, test);
+      std::mt19937 lines(7);
+      for (int l = 0; l < 200; ++l) {
+        std::array<double, 3> a{t(lines), t(lines), t(lines)}, b{t(lines), t(lines), t(lines)};
+        double fa = f(a[0], a[1], a[2]);
+        const double fb = f(b[0], b[1], b[2]);
+        if (!(std::isfinite(fa) && std::isfinite(fb) && fa * fb < 0)) continue;
+        for (int i = 0; i < 60; ++i) {
+          std::array<double, 3> m{};
+          for (int k = 0; k < 3; ++k) m[k] = 0.5 * (a[k] + b[k]);
+          const double fm = f(m[0], m[1], m[2]);
+          if (std::isnan(fm)) break;
+          if ((fm < 0) == (fa < 0)) a = m, fa = fm;
+          else b = m;
+        }
+        if (std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]) > 1e-9) continue;  // a jump, not a root
+        ++roots;
+        bool near = false;
+        for (const auto& p : cloud.points)
+          near = near || std::hypot(p.position[0] - a[0], p.position[1] - a[1], p.position[2] - a[2]) <= diagonal;
+        if (!near) FAIL_CHECK("a root at " << a[0] << "," << a[1] << "," << a[2] << " has no point near it");
+      }
+    }
+  }
+  CHECK(roots > 300);
+}
+
+TEST_CASE("the same point set with 1 and 2 threads") {
+  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const runtime::PointCloud one = run(s, 7, 1.0, true, runtime::ExclusionTest::Interval, 1);
+  const runtime::PointCloud two = run(s, 7, 1.0, true, runtime::ExclusionTest::Interval, 2);
+  REQUIRE(one.points.size() == two.points.size());
+  CHECK(std::memcmp(one.points.data(), two.points.data(), one.points.size() * sizeof(runtime::CloudPoint)) == 0);
+  CHECK(one.stats.plotting_nodes == two.stats.plotting_nodes);
+}
+
+TEST_CASE("a point budget stops the run with a partial result and says so") {
+  Surface s("x^2 + y^2 + z^2 - 0.64");
+  runtime::EngineOptions options;
+  options.depth = 8;
+  options.max_points = 1000;
+  const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::Interval), options);
+  CHECK(cloud.points.size() <= 1000);
+  CHECK(cloud.stats.stopped == "--max-points reached");
+  std::atomic<bool> cancel{true};
+  options.max_points = 100'000'000;
+  options.cancel = &cancel;
+  CHECK(runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::Interval), options).stats.stopped ==
+        "cancelled");
+}
