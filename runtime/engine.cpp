@@ -50,7 +50,10 @@ struct TaskResult {
 class Worker {
  public:
   explicit Worker(Shared& shared)
-      : shared_(shared), options_(shared.options), surface_(shared.surface), enclose_(surface_.make_enclosure()) {}
+      : shared_(shared), options_(shared.options), surface_(shared.surface), enclose_(surface_.make_enclosure()) {
+    for (std::size_t d = 0; d < inverse_power_of_two_.size(); ++d)
+      inverse_power_of_two_[d] = std::ldexp(1.0, -static_cast<int>(d));  // exact, as is i * 2^-d
+  }
 
   // Depth-first from a node at `depth` that may hold the surface.
   void subdivide(const Cell& cell, int depth, TaskResult& out) {
@@ -93,7 +96,7 @@ class Worker {
   double coordinate(std::int64_t i, int depth, int axis) const {
     const double lo = options_.box.lo[static_cast<std::size_t>(axis)];
     const double hi = options_.box.hi[static_cast<std::size_t>(axis)];
-    return lo + (hi - lo) * std::ldexp(static_cast<double>(i), -depth);
+    return lo + (hi - lo) * (static_cast<double>(i) * inverse_power_of_two_[static_cast<std::size_t>(depth)]);
   }
   isocloud_interval side(std::int64_t i, int depth, int axis) const {
     return isocloud_iv_make(coordinate(i, depth, axis), coordinate(i + 1, depth, axis));
@@ -174,8 +177,8 @@ class Worker {
 
   // Section II-A: the node is a false positive when three or more of its 26
   // neighbours are closer to the surface than the node and may hold it. The
-  // neighbours' centres are evaluated in one batch; only those closer are
-  // given the exclusion test.
+  // neighbours' centres are evaluated in one batch; then the closer ones are
+  // given the exclusion test, closest first, until the answer is known.
   bool pruned(const Cell& cell, EngineStats& stats) {
     const int d = options_.depth;
     std::array<Cell, 27> neighbour{};
@@ -197,18 +200,26 @@ class Worker {
       return v / std::hypot(g[0], g[1], g[2]);
     };
     const double own = closeness(13);
-    std::size_t closer = 0;
+    // The closer neighbours, closest first: the likeliest to hold the surface.
+    std::array<std::pair<double, int>, 26> closer{};
+    std::size_t count = 0;
     for (int n = 0; n < 27; ++n) {
-      if (n == 13 || !(closeness(n) < own)) continue;
-      for (int a = 0; a < 3; ++a)
-        box_[static_cast<std::size_t>(a)][closer] = side(neighbour[static_cast<std::size_t>(n)][static_cast<std::size_t>(a)], d, a);
-      ++closer;
+      if (n == 13) continue;
+      const double c = closeness(n);
+      if (c < own) closer[count++] = {c, n};
     }
-    if (closer < 3) return false;
-    enclose_(closer, box_[0].data(), box_[1].data(), box_[2].data(), enclosure_.data());
-    here.interval_evaluations += closer;
+    if (count < 3) return false;
+    std::sort(closer.begin(), closer.begin() + static_cast<std::ptrdiff_t>(count));
     int present = 0;
-    for (std::size_t i = 0; i < closer; ++i) present += may_hold_surface(enclosure_[i]);
+    for (std::size_t i = 0; i < count && present < 3 && present + static_cast<int>(count - i) >= 3; ++i) {
+      const Cell& other = neighbour[static_cast<std::size_t>(closer[i].second)];
+      isocloud_interval side_of[3];
+      for (int a = 0; a < 3; ++a) side_of[a] = side(other[static_cast<std::size_t>(a)], d, a);
+      isocloud_interval enclosure;
+      enclose_(1, &side_of[0], &side_of[1], &side_of[2], &enclosure);
+      ++here.interval_evaluations;
+      present += may_hold_surface(enclosure);
+    }
     return present >= 3;
   }
 
@@ -244,6 +255,7 @@ class Worker {
   std::array<isocloud_interval, 27> enclosure_{};
   std::array<std::array<double, 27>, 3> lattice_{}, centres_{};
   std::array<double, 27> values_{};
+  std::array<double, 22> inverse_power_of_two_{};  // up to the largest plot depth, plus one
 };
 
 void merge(EngineStats& into, const EngineStats& part) {

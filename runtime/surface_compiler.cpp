@@ -14,7 +14,7 @@ std::optional<ExclusionTest> parse_exclusion_test(std::string_view name) {
 }
 
 SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test) {
-  const codegen::KernelSet set{.gradient = true, .interval = test == ExclusionTest::Interval,
+  const codegen::KernelSet set{.gradient = true, .interval = test != ExclusionTest::Affine,
                                .mean_value = test == ExclusionTest::MeanValue};
   auto compiled = codegen::compile(graph, f, set);
   const codegen::Kernels& k = compiled->kernels();
@@ -24,7 +24,17 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
       s.make_enclosure = [fn = k.interval_batch] { return BoxEnclosure(fn); };
       break;
     case ExclusionTest::MeanValue:
-      s.make_enclosure = [fn = k.mean_value_batch] { return BoxEnclosure(fn); };
+      // The natural enclosure first, since it is several times cheaper: the
+      // mean-value form only for the boxes it cannot exclude.
+      s.make_enclosure = [natural = k.interval_batch, form = k.mean_value] {
+        return BoxEnclosure([natural, form](std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                            const isocloud_interval* z, isocloud_interval* out) {
+          natural(n, x, y, z, out);
+          for (std::size_t i = 0; i < n; ++i) {
+            if (out[i].lo <= 0 && out[i].hi >= 0) out[i] = form(x[i], y[i], z[i]);
+          }
+        });
+      };
       break;
     case ExclusionTest::Affine: {
       auto tape = std::make_shared<const ir::Tape>(graph, std::vector<ir::NodeId>{f});
