@@ -95,14 +95,26 @@ static inline double isocloud_iv_upper_sum(double a, double b) {
   return s != s ? INFINITY : isocloud_iv_up(s);
 }
 
+/* The arithmetic below is written without early returns: one return of
+   bounds chosen by conditional expressions, which compilers turn into
+   selects, so that batch loops over boxes can be vectorised. */
+static inline int isocloud_iv_either_empty(isocloud_interval a, isocloud_interval b) {
+  return isocloud_iv_is_empty(a) | isocloud_iv_is_empty(b);
+}
+
+/* The interval [lo, hi], or the empty one where `empty`. */
+static inline isocloud_interval isocloud_iv_unless_empty(int empty, double lo, double hi) {
+  return isocloud_iv_make(empty ? NAN : lo, empty ? NAN : hi);
+}
+
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_add(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
-  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, b.lo), isocloud_iv_upper_sum(a.hi, b.hi));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_lower_sum(a.lo, b.lo),
+                                  isocloud_iv_upper_sum(a.hi, b.hi));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_sub(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
-  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, -b.hi), isocloud_iv_upper_sum(a.hi, -b.lo));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_lower_sum(a.lo, -b.hi),
+                                  isocloud_iv_upper_sum(a.hi, -b.lo));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_neg(isocloud_interval a) { return isocloud_iv_make(-a.hi, -a.lo); }
@@ -114,20 +126,19 @@ static inline double isocloud_iv_bound_product(double a, double b) {
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
   const double p1 = isocloud_iv_bound_product(a.lo, b.lo), p2 = isocloud_iv_bound_product(a.lo, b.hi);
   const double p3 = isocloud_iv_bound_product(a.hi, b.lo), p4 = isocloud_iv_bound_product(a.hi, b.hi);
-  return isocloud_iv_make(isocloud_iv_down(isocloud_iv_min4(p1, p2, p3, p4)),
-                          isocloud_iv_up(isocloud_iv_max4(p1, p2, p3, p4)));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down(isocloud_iv_min4(p1, p2, p3, p4)),
+                                  isocloud_iv_up(isocloud_iv_max4(p1, p2, p3, p4)));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_div(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
-  if (b.lo <= 0 && b.hi >= 0) return isocloud_iv_entire();
   const double q1 = a.lo / b.lo, q2 = a.lo / b.hi, q3 = a.hi / b.lo, q4 = a.hi / b.hi;
-  if (q1 != q1 || q2 != q2 || q3 != q3 || q4 != q4) return isocloud_iv_entire(); /* inf / inf */
-  return isocloud_iv_make(isocloud_iv_down(isocloud_iv_min4(q1, q2, q3, q4)),
-                          isocloud_iv_up(isocloud_iv_max4(q1, q2, q3, q4)));
+  /* everything where b may be 0, or for inf / inf */
+  const int entire = (b.lo <= 0 && b.hi >= 0) | (q1 != q1) | (q2 != q2) | (q3 != q3) | (q4 != q4);
+  const double lo = entire ? -INFINITY : isocloud_iv_down(isocloud_iv_min4(q1, q2, q3, q4));
+  const double hi = entire ? INFINITY : isocloud_iv_up(isocloud_iv_max4(q1, q2, q3, q4));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), lo, hi);
 }
 
 /* a^n for n >= 0 by binary exponentiation, the same sequence of products as
@@ -149,43 +160,41 @@ static inline double isocloud_iv_pow_chain(double a, int n, int* products) {
   return result;
 }
 
-ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {
-  if (isocloud_iv_is_empty(a)) return isocloud_iv_empty();
-  if (n == 0) return isocloud_iv_const(1.0);
-  if (n < 0) return isocloud_iv_div(isocloud_iv_const(1.0), isocloud_iv_pow_int(a, -n));
-  double lo = a.lo, hi = a.hi, floor_value = -INFINITY;
-  if (n % 2 == 0) {
-    /* even powers are even functions: work on |a|, and never below 0 */
-    const double m = fmax(-a.lo, a.hi);
-    lo = (a.lo <= 0 && a.hi >= 0) ? 0.0 : fmin(fabs(a.lo), fabs(a.hi));
-    hi = m;
-    floor_value = 0.0;
-  }
+/* a^n for n >= 0; n is a constant in generated code, so its tests fold away. */
+static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a, int n) {
+  const int even = n % 2 == 0;
+  /* even powers are even functions: work on |a|, and never below 0 */
+  const double lo = even ? ((a.lo <= 0 && a.hi >= 0) ? 0.0 : fmin(fabs(a.lo), fabs(a.hi))) : a.lo;
+  const double hi = even ? fmax(-a.lo, a.hi) : a.hi;
   int products = 0;
   const double plo = isocloud_iv_pow_chain(lo, n, &products);
   const double phi = isocloud_iv_pow_chain(hi, n, &products);
   const double ulps = products + 1.0;
-  return isocloud_iv_make(fmax(isocloud_iv_down_by(plo, ulps), floor_value), isocloud_iv_up_by(phi, ulps));
+  const double low = isocloud_iv_down_by(plo, ulps);
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? fmax(low, 0.0) : low, isocloud_iv_up_by(phi, ulps));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {
+  if (n < 0) return isocloud_iv_div(isocloud_iv_const(1.0), isocloud_iv_pow_nonnegative(a, -n));
+  return isocloud_iv_pow_nonnegative(a, n);
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_sqrt(isocloud_interval a) {
-  if (isocloud_iv_is_empty(a) || a.hi < 0) return isocloud_iv_empty();
-  const double lo = fmax(a.lo, 0.0);
-  return isocloud_iv_make(fmax(isocloud_iv_down(sqrt(lo)), 0.0), isocloud_iv_up(sqrt(a.hi)));
+  const double lo = fmax(a.lo, 0.0), hi = fmax(a.hi, 0.0);
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a) | (a.hi < 0), fmax(isocloud_iv_down(sqrt(lo)), 0.0),
+                                  isocloud_iv_up(sqrt(hi)));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_abs(isocloud_interval a) {
-  if (a.lo >= 0) return a;
-  if (a.hi <= 0) return isocloud_iv_make(-a.hi, -a.lo);
-  if (isocloud_iv_is_empty(a)) return a;
-  return isocloud_iv_make(0.0, fmax(-a.lo, a.hi));
+  const double lo = a.lo >= 0 ? a.lo : (a.hi <= 0 ? -a.hi : 0.0);
+  const double hi = a.lo >= 0 ? a.hi : (a.hi <= 0 ? -a.lo : fmax(-a.lo, a.hi));
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), lo, hi);
 }
 
 static inline double isocloud_iv_sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_sign(isocloud_interval a) {
-  if (isocloud_iv_is_empty(a)) return a;
-  return isocloud_iv_make(isocloud_iv_sign_of(a.lo), isocloud_iv_sign_of(a.hi));
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), isocloud_iv_sign_of(a.lo), isocloud_iv_sign_of(a.hi));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_exp(isocloud_interval a) {
@@ -291,13 +300,11 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_tanh(isocloud_interval a) {
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_min(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
-  return isocloud_iv_make(fmin(a.lo, b.lo), fmin(a.hi, b.hi));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), fmin(a.lo, b.lo), fmin(a.hi, b.hi));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_max(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
-  return isocloud_iv_make(fmax(a.lo, b.lo), fmax(a.hi, b.hi));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), fmax(a.lo, b.lo), fmax(a.hi, b.hi));
 }
 
 /* a^b for a real exponent: defined for a >= 0 (and for negative a only at
@@ -362,9 +369,8 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval
 
 /* Both enclosures hold the range, so their intersection does too. */
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_intersect(isocloud_interval a, isocloud_interval b) {
-  if (isocloud_iv_is_empty(a) || isocloud_iv_is_empty(b)) return isocloud_iv_empty();
   const double lo = fmax(a.lo, b.lo), hi = fmin(a.hi, b.hi);
-  return lo <= hi ? isocloud_iv_make(lo, hi) : isocloud_iv_empty();
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b) | !(lo <= hi), lo, hi);
 }
 
 /* The midpoint of an interval, inside it when it is finite. */
@@ -383,8 +389,9 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_mean_value_term(isocloud_interval 
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_mean_value_finish(isocloud_interval form, isocloud_interval natural) {
-  if (isocloud_iv_is_empty(form)) return natural;
-  return isocloud_iv_intersect(form, natural);
+  const isocloud_interval both = isocloud_iv_intersect(form, natural);
+  const int use_natural = isocloud_iv_is_empty(form);
+  return isocloud_iv_make(use_natural ? natural.lo : both.lo, use_natural ? natural.hi : both.hi);
 }
 
 #endif
