@@ -6,7 +6,7 @@ find_program(ISOCLOUD_CLANG clang-19 REQUIRED)
 set(ops ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.h)
 set(bitcode ${CMAKE_CURRENT_BINARY_DIR}/evaluator_ops.bc)
 add_custom_command(OUTPUT ${bitcode}
-  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -std=c99 -c -emit-llvm
+  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -fno-vectorize -fno-slp-vectorize -std=c99 -c -emit-llvm
     ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c -o ${bitcode}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c ${ops}
   COMMENT "Compiling evaluator_ops.h to LLVM bitcode")

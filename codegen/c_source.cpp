@@ -74,7 +74,7 @@ std::string interval_function_body(const std::string& name, const ir::Tape& tape
   return s + "}\n\n";
 }
 
-std::string kernels(std::string_view name, bool continuous) {
+std::string kernels(std::string_view name, bool use_mean_value) {
   const std::string p(name);
   const auto head = [&](Kernel k) { return kernel_prototype(p, k) + " {\n"; };
   std::string s;
@@ -87,7 +87,7 @@ std::string kernels(std::string_view name, bool continuous) {
        "    gz[i] = v[3];\n  }\n}\n\n";
   s += head(Kernel::Interval) + "  isocloud_interval v[1];\n  " + p + "_interval_value_(x, y, z, v);\n  return v[0];\n}\n\n";
   s += head(Kernel::IntervalBatch) + "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_interval(x[i], y[i], z[i]);\n}\n\n";
-  if (!continuous) s += head(Kernel::MeanValue) + "  return " + p + "_interval(x, y, z);\n}\n\n";
+  if (!use_mean_value) s += head(Kernel::MeanValue) + "  return " + p + "_interval(x, y, z);\n}\n\n";
   else s += head(Kernel::MeanValue) + "  isocloud_interval g[4], c[1];\n  " + p + "_interval_gradient_(x, y, z, g);\n  " + p +
        "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)), "
        "isocloud_iv_const(isocloud_iv_mid(z)), c);\n"
@@ -114,7 +114,7 @@ std::string c_source(const KernelSources& sources, std::string_view name, std::s
   s += scalar_function(p + "_gradient_", sources.gradient_program);
   s += interval_function_body(p + "_interval_value_", sources.value);
   s += interval_function_body(p + "_interval_gradient_", sources.with_gradient);
-  return s + kernels(name, sources.continuous);
+  return s + kernels(name, sources.use_mean_value);
 }
 
 std::string c_header(std::string_view name, std::string_view formula) {

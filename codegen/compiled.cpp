@@ -45,7 +45,8 @@ std::shared_ptr<const CompiledExpression> compile(ir::Graph& graph, ir::NodeId f
   static std::map<std::string, std::weak_ptr<const CompiledExpression>> cache;
   // The printed formula is the structure of f, independent of node ids.
   const std::string key = std::to_string(set.gradient) + std::to_string(set.interval) +
-                          std::to_string(set.mean_value) + ir::to_formula(graph, f, " ");
+                          std::to_string(set.mean_value) + std::to_string(set.vectorized_intervals) +
+                          ir::to_formula(graph, f, " ");
   std::lock_guard lock(mutex);
   if (auto cached = cache[key].lock()) return cached;
   auto compiled = compile_now(graph, f, set);

@@ -79,6 +79,32 @@ std::string interval_function(ir::Op op) {
   }
 }
 
+namespace {
+
+bool is_continuous(const ir::Tape& tape) {
+  for (const ir::Instruction& in : tape.instructions()) {
+    if (in.op == ir::Op::Sign || in.op == ir::Op::Atan2) return false;
+  }
+  return true;
+}
+
+// Whether each variable occurs at most once in the expression written out as a
+// tree: the number of paths from the root to it, counted over the DAG.
+bool has_single_use_variables(const ir::Tape& tape) {
+  const auto program = tape.instructions();
+  std::vector<double> paths(program.size(), 0.0);
+  paths[tape.outputs()[0]] = 1;
+  for (std::size_t i = program.size(); i-- > 0;) {
+    const ir::Instruction& in = program[i];
+    if (in.op == ir::Op::Var && paths[i] > 1) return false;
+    if (ir::arity(in.op) >= 1) paths[in.a] += paths[i];
+    if (ir::arity(in.op) >= 2) paths[in.b] += paths[i];
+  }
+  return true;
+}
+
+}  // namespace
+
 KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
   std::vector<ir::NodeId> roots = {f};
   if (kernels.gradient || kernels.mean_value) {
@@ -89,10 +115,9 @@ KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& ke
   ir::Tape with_gradient(graph, roots);
   ScalarProgram value_program = lower_to_scalar(value);
   ScalarProgram gradient_program = lower_to_scalar(with_gradient);
-  bool continuous = true;
-  for (const ir::Instruction& in : value.instructions()) continuous = continuous && in.op != ir::Op::Sign && in.op != ir::Op::Atan2;
+  const bool use_mean_value = is_continuous(value) && !has_single_use_variables(value);
   return KernelSources{std::move(value), std::move(with_gradient), std::move(value_program),
-                       std::move(gradient_program), continuous};
+                       std::move(gradient_program), use_mean_value};
 }
 
 }  // namespace isocloud::codegen

@@ -36,6 +36,10 @@ struct KernelSet {
   bool gradient = true;    // P_grad, P_grad_batch
   bool interval = true;    // P_interval, P_interval_batch
   bool mean_value = true;  // P_mvf, P_mvf_batch
+  // Batch interval and mean-value kernels vectorised across boxes: several
+  // times the throughput, for two to five times the compile time. Worth it
+  // for the octree engine's long runs, not for a quick evaluation.
+  bool vectorized_intervals = false;
 
   bool contains(Kernel kernel) const;
 };
@@ -59,10 +63,13 @@ struct KernelSources {
   ir::Tape with_gradient;  // roots f, df/dx, df/dy, df/dz (f alone if no kernel needs the gradient)
   ScalarProgram value_program;
   ScalarProgram gradient_program;
-  // The mean-value theorem needs f continuous on the box: with sign or
-  // atan2 (which jumps across the negative x axis) in f, the mean-value
-  // kernels give the natural enclosure instead.
-  bool continuous;
+  // Whether the mean-value kernels compute the mean-value form. They give the
+  // natural enclosure instead where the form is invalid (it needs f
+  // continuous: not with sign, or atan2, which jumps across the negative x
+  // axis) or cannot help: where each variable occurs once in f, the natural
+  // enclosure is already the exact range (up to rounding), as for
+  // T(n, x) + T(n, y) + T(n, z).
+  bool use_mean_value;
 };
 
 // Differentiates f in `graph` (which gains the derivative nodes) where the

@@ -1,6 +1,7 @@
 #include "isocloud/runtime/surface_compiler.h"
 
 #include <memory>
+#include <vector>
 
 #include "isocloud/codegen/affine.h"
 
@@ -13,9 +14,41 @@ std::optional<ExclusionTest> parse_exclusion_test(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// The natural enclosure first, since it is several times cheaper; the
+// mean-value form for the boxes it cannot exclude, gathered into one batch.
+struct MeanValueAfterNatural {
+  codegen::IntervalBatchFn natural;
+  codegen::IntervalBatchFn form;
+  std::vector<isocloud_interval> x, y, z, out;
+  std::vector<std::size_t> index;
+
+  void operator()(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by, const isocloud_interval* bz,
+                  isocloud_interval* result) {
+    natural(n, bx, by, bz, result);
+    x.clear();
+    y.clear();
+    z.clear();
+    index.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(result[i].lo <= 0 && result[i].hi >= 0)) continue;
+      x.push_back(bx[i]);
+      y.push_back(by[i]);
+      z.push_back(bz[i]);
+      index.push_back(i);
+    }
+    out.resize(index.size());
+    form(index.size(), x.data(), y.data(), z.data(), out.data());
+    for (std::size_t k = 0; k < index.size(); ++k) result[index[k]] = out[k];
+  }
+};
+
+}  // namespace
+
 SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test) {
   const codegen::KernelSet set{.gradient = true, .interval = test != ExclusionTest::Affine,
-                               .mean_value = test == ExclusionTest::MeanValue};
+                               .mean_value = test == ExclusionTest::MeanValue, .vectorized_intervals = true};
   auto compiled = codegen::compile(graph, f, set);
   const codegen::Kernels& k = compiled->kernels();
   SurfaceFunctions s{k.point, k.batch, k.gradient, {}, compiled};
@@ -24,16 +57,8 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
       s.make_enclosure = [fn = k.interval_batch] { return BoxEnclosure(fn); };
       break;
     case ExclusionTest::MeanValue:
-      // The natural enclosure first, since it is several times cheaper: the
-      // mean-value form only for the boxes it cannot exclude.
-      s.make_enclosure = [natural = k.interval_batch, form = k.mean_value] {
-        return BoxEnclosure([natural, form](std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
-                                            const isocloud_interval* z, isocloud_interval* out) {
-          natural(n, x, y, z, out);
-          for (std::size_t i = 0; i < n; ++i) {
-            if (out[i].lo <= 0 && out[i].hi >= 0) out[i] = form(x[i], y[i], z[i]);
-          }
-        });
+      s.make_enclosure = [natural = k.interval_batch, form = k.mean_value_batch] {
+        return BoxEnclosure(MeanValueAfterNatural{natural, form, {}, {}, {}, {}, {}});
       };
       break;
     case ExclusionTest::Affine: {

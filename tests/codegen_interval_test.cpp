@@ -99,11 +99,14 @@ TEST_CASE("interval kernels enclose every sampled value: over a million checks")
   CHECK(checks >= 1000000);
 }
 
-TEST_CASE("the batch interval kernels give the single-box results") {
+TEST_CASE("the batch interval kernels, vectorised or not, give the single-box results") {
   std::mt19937 rng(82);
-  for (int e = 0; e < 50; ++e) {
+  for (int e = 0; e < 100; ++e) {
     ir::Graph g;
-    const auto compiled = codegen::compile(g, testing::random_expression(g, rng));
+    const ir::NodeId f = testing::random_expression(g, rng);
+    codegen::KernelSet set;
+    set.vectorized_intervals = e % 2 == 1;
+    const auto compiled = codegen::compile(g, f, set);
     std::vector<isocloud_interval> x, y, z, natural(64), mean(64);
     for (int i = 0; i < 64; ++i) {
       const Box b = random_box(rng);

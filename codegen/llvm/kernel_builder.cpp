@@ -71,13 +71,30 @@ class KernelBuilder {
       gradient(s.gradient_program);
       gradient_batch(s.gradient_program);
     }
-    if (set.interval) {
-      interval_kernel(Kernel::Interval, [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
-      interval_batch(Kernel::IntervalBatch, Kernel::Interval);
-    }
-    if (set.mean_value) {
-      mean_value_kernel(s);
-      interval_batch(Kernel::MeanValueBatch, Kernel::MeanValue);
+    if (set.interval)
+      interval_kernels(Kernel::Interval, Kernel::IntervalBatch, set.vectorized_intervals,
+                       [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
+    if (set.mean_value)
+      interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, set.vectorized_intervals,
+                       [&](const std::vector<IntervalValue>& box) { return mean_value(s, box); });
+  }
+
+  using IntervalBody = std::function<IntervalValue(const std::vector<IntervalValue>&)>;
+
+  // A single-box and a batch kernel with one copy of the interval code: in the
+  // batch loop (vectorised; the single kernel calls it on one box) or in the
+  // single kernel (which the batch loop calls).
+  void interval_kernels(Kernel single, Kernel batch, bool vectorized, const IntervalBody& body) {
+    if (vectorized) {
+      batch_loop(batch, [&](const std::vector<IntervalValue>& box) { return body(box); });
+      single_through_batch(single, batch);
+    } else {
+      single_kernel(single, body);
+      llvm::Function* one = module_.getFunction(kernel_symbol(prefix_, single));
+      batch_loop(batch, [&](const std::vector<IntervalValue>& box) {
+        llvm::Value* r = b_.CreateCall(one, {box[0].lo, box[0].hi, box[1].lo, box[1].hi, box[2].lo, box[2].hi});
+        return IntervalValue{b_.CreateExtractValue(r, 0), b_.CreateExtractValue(r, 1)};
+      });
     }
   }
 
@@ -92,8 +109,6 @@ class KernelBuilder {
     b_.SetInsertPoint(llvm::BasicBlock::Create(context_, "entry", f));
     return f;
   }
-
-  llvm::Function* kernel(Kernel k) const { return module_.getFunction(kernel_symbol(prefix_, k)); }
 
   llvm::Value* constant(double v) { return llvm::ConstantFP::get(f64_, v); }
 
@@ -235,48 +250,61 @@ class KernelBuilder {
     });
   }
 
-  // An interval kernel taking the box as three intervals (six doubles, as the
-  // C calling convention passes isocloud_interval by value) and returning one.
-  void interval_kernel(Kernel kernel, const std::function<IntervalValue(const std::vector<IntervalValue>&)>& body) {
-    llvm::Function* f = define(kernel, interval_, std::vector<llvm::Type*>(6, f64_));
-    const std::vector<IntervalValue> box = {
-        {f->getArg(0), f->getArg(1)}, {f->getArg(2), f->getArg(3)}, {f->getArg(4), f->getArg(5)}};
-    const IntervalValue r = body(box);
+  // A single-box kernel takes the box as three intervals: six doubles, as the
+  // C calling convention passes isocloud_interval by value.
+  llvm::Function* define_single(Kernel kernel) { return define(kernel, interval_, std::vector<llvm::Type*>(6, f64_)); }
+
+  void single_kernel(Kernel kernel, const IntervalBody& body) {
+    llvm::Function* f = define_single(kernel);
+    const IntervalValue r = body({{f->getArg(0), f->getArg(1)}, {f->getArg(2), f->getArg(3)}, {f->getArg(4), f->getArg(5)}});
     llvm::Value* result = b_.CreateInsertValue(llvm::UndefValue::get(interval_), r.lo, 0);
     b_.CreateRet(b_.CreateInsertValue(result, r.hi, 1));
   }
 
-  void mean_value_kernel(const KernelSources& s) {
-    interval_kernel(Kernel::MeanValue, [&](const std::vector<IntervalValue>& box) {
-      if (!s.continuous) return interval_tape(s.value, box)[0];
-      const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
-      std::vector<IntervalValue> center;
-      for (const IntervalValue& side : box) {
-        llvm::Value* mid = helper("isocloud_iv_mid", {side.lo, side.hi});
-        center.push_back({mid, mid});
-      }
-      IntervalValue form = interval_tape(s.value, center)[0];
-      for (std::size_t i = 0; i < 3; ++i)
-        form = call_interval("isocloud_iv_mean_value_term", {form.lo, form.hi, g[i + 1].lo, g[i + 1].hi, box[i].lo, box[i].hi});
-      return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
-    });
+  // The single-box kernel as the batch kernel on one box.
+  void single_through_batch(Kernel kernel, Kernel batch) {
+    llvm::Function* f = define_single(kernel);
+    llvm::Value* in[3];
+    for (unsigned a = 0; a < 3; ++a) {
+      in[a] = b_.CreateAlloca(interval_);
+      b_.CreateStore(f->getArg(2 * a), b_.CreateStructGEP(interval_, in[a], 0));
+      b_.CreateStore(f->getArg(2 * a + 1), b_.CreateStructGEP(interval_, in[a], 1));
+    }
+    llvm::Value* out = b_.CreateAlloca(interval_);
+    llvm::Function* many = module_.getFunction(kernel_symbol(prefix_, batch));
+    llvm::CallInst* call = b_.CreateCall(many, {llvm::ConstantInt::get(i64_, 1), in[0], in[1], in[2], out});
+    call->setIsNoInline();
+    b_.CreateRet(b_.CreateLoad(interval_, out));
   }
 
-  // out[i] = single(x[i], y[i], z[i]) over arrays of isocloud_interval.
-  void interval_batch(Kernel kernel, Kernel single) {
+  IntervalValue mean_value(const KernelSources& s, const std::vector<IntervalValue>& box) {
+    if (!s.use_mean_value) return interval_tape(s.value, box)[0];
+    const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
+    std::vector<IntervalValue> center;
+    for (const IntervalValue& side : box) {
+      llvm::Value* mid = helper("isocloud_iv_mid", {side.lo, side.hi});
+      center.push_back({mid, mid});
+    }
+    IntervalValue form = interval_tape(s.value, center)[0];
+    for (std::size_t i = 0; i < 3; ++i)
+      form = call_interval("isocloud_iv_mean_value_term", {form.lo, form.hi, g[i + 1].lo, g[i + 1].hi, box[i].lo, box[i].hi});
+    return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
+  }
+
+  // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval.
+  void batch_loop(Kernel kernel, const IntervalBody& body) {
     llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
-    llvm::Function* one = this->kernel(single);
     loop(f, [&](llvm::Value* i) {
-      std::vector<llvm::Value*> args;
+      std::vector<IntervalValue> box;
       for (unsigned a = 1; a <= 3; ++a) {
         llvm::Value* element = b_.CreateGEP(interval_, f->getArg(a), i);
-        args.push_back(b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 0)));
-        args.push_back(b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 1)));
+        box.push_back({b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 0)),
+                       b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 1))});
       }
-      llvm::Value* r = b_.CreateCall(one, args);
+      const IntervalValue r = body(box);
       llvm::Value* out = b_.CreateGEP(interval_, f->getArg(4), i);
-      b_.CreateStore(b_.CreateExtractValue(r, 0), b_.CreateStructGEP(interval_, out, 0));
-      b_.CreateStore(b_.CreateExtractValue(r, 1), b_.CreateStructGEP(interval_, out, 1));
+      b_.CreateStore(r.lo, b_.CreateStructGEP(interval_, out, 0));
+      b_.CreateStore(r.hi, b_.CreateStructGEP(interval_, out, 1));
     });
   }
 
