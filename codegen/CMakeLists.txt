@@ -22,7 +22,7 @@ isocloud_embed(${ops} isocloud_evaluator_ops_text)
 
 isocloud_layer(codegen
   SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp
-    llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp
+    llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp llvm/object_writer.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir

@@ -9,13 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include <llvm/IR/LegacyPassManager.h>
-#include <llvm/Support/FileSystem.h>
-#include <llvm/Support/raw_ostream.h>
-
 #include "isocloud/codegen/c_source.h"
-#include "isocloud/codegen/llvm/kernel_builder.h"
-#include "isocloud/codegen/llvm/target.h"
+#include "isocloud/codegen/llvm/object_writer.h"
 
 extern char** environ;
 
@@ -37,29 +32,6 @@ void write_text(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(std::strerror(errno));
 }
 
-// LLVM IR or an object file of the kernels, optimised for the host.
-void write_llvm(const KernelSources& sources, std::string_view name, EmitFormat format, const fs::path& path) {
-  auto machine = llvm_backend::host_target_machine(true);
-  llvm::LLVMContext context;
-  llvm::Module module(std::string(name), context);
-  llvm_backend::prepare_module(module, *machine);
-  llvm_backend::build_kernels(module, sources, name);
-  llvm_backend::optimize(module, *machine);
-  std::error_code error;
-  llvm::raw_fd_ostream out(path.string(), error, llvm::sys::fs::OF_None);
-  if (error) throw std::runtime_error(error.message());
-  if (format == EmitFormat::LlvmIr) {
-    module.print(out, nullptr);
-  } else {
-    llvm::legacy::PassManager passes;
-    if (machine->addPassesToEmitFile(passes, out, nullptr, llvm::CodeGenFileType::ObjectFile))
-      throw std::runtime_error("LLVM cannot write object files for this host");
-    passes.run(module);
-  }
-  out.close();
-  if (out.has_error()) throw std::runtime_error(out.error().message());
-}
-
 void run_program(const std::vector<std::string>& argv) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -78,11 +50,11 @@ void write(const KernelSources& sources, std::string_view name, std::string_view
     case EmitFormat::C: return write_text(path, c_source(sources, name, formula));
     case EmitFormat::Header: return write_text(path, c_header(name, formula));
     case EmitFormat::LlvmIr:
-    case EmitFormat::Object: return write_llvm(sources, name, format, path);
+    case EmitFormat::Object: return llvm_backend::write_module(sources, name, format == EmitFormat::LlvmIr, path);
     case EmitFormat::SharedLibrary: {
       const fs::path object = path.string() + ".o";  // beside the temporary, removed in any case
       try {
-        write_llvm(sources, name, EmitFormat::Object, object);
+        llvm_backend::write_module(sources, name, false, object);
         run_program({"cc", "-shared", "-o", path.string(), object.string(), "-lm"});
       } catch (...) {
         fs::remove(object);

@@ -51,7 +51,7 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
                                .mean_value = test == ExclusionTest::MeanValue, .vectorized_intervals = true};
   auto compiled = codegen::compile(graph, f, set);
   const codegen::Kernels& k = compiled->kernels();
-  SurfaceFunctions s{k.point, k.batch, k.gradient, {}, compiled};
+  SurfaceFunctions s{k.batch, k.gradient, {}, compiled};
   switch (test) {
     case ExclusionTest::Interval:
       s.make_enclosure = [fn = k.interval_batch] { return BoxEnclosure(fn); };

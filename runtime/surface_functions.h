@@ -1,4 +1,4 @@
-// What the engine needs of a surface: batch evaluators behind plain function
+// What the engine needs of a surface: evaluators behind plain function
 // pointers, so that the runtime never sees how they were made (JIT, emitted
 // code or a test double).
 #pragma once
@@ -17,7 +17,6 @@ using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* 
                                         const isocloud_interval* z, isocloud_interval* out)>;
 
 struct SurfaceFunctions {
-  codegen::PointFn point;
   codegen::BatchFn batch;
   codegen::GradientFn gradient;
   // Makes the exclusion test for one thread.
