@@ -23,7 +23,8 @@ std::shared_ptr<const CompiledExpression> compile_now(ir::Graph& graph, ir::Node
   auto& engine = llvm_backend::JitEngine::instance();
   const std::string prefix = engine.unique_prefix();
   auto [context, module] = engine.new_module(prefix);
-  llvm_backend::build_kernels(*module, kernel_sources(graph, f, set), prefix, set);
+  const KernelSources sources = kernel_sources(graph, f, set);
+  llvm_backend::build_kernels(*module, sources, prefix, set);
   std::vector<std::string> symbols;
   for (Kernel k : all_kernels) {
     if (set.contains(k)) symbols.push_back(kernel_symbol(prefix, k));
@@ -34,7 +35,7 @@ std::shared_ptr<const CompiledExpression> compile_now(ir::Graph& graph, ir::Node
   for (std::size_t i = 0, next = 0; i < std::size(all_kernels); ++i) a.push_back(set.contains(all_kernels[i]) ? found[next++] : nullptr);
   const Kernels kernels{as<PointFn>(a[0]),         as<BatchFn>(a[1]),    as<GradientFn>(a[2]),
                         as<GradientBatchFn>(a[3]), as<IntervalFn>(a[4]), as<IntervalBatchFn>(a[5]),
-                        as<IntervalFn>(a[6]),      as<IntervalBatchFn>(a[7])};
+                        as<IntervalFn>(a[6]),      as<IntervalBatchFn>(a[7]), !sources.use_mean_value};
   return std::make_shared<const CompiledExpression>(std::move(code), kernels);
 }
 

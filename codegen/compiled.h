@@ -34,6 +34,9 @@ struct Kernels {
   // as sound, and much tighter on small boxes.
   IntervalFn mean_value;
   IntervalBatchFn mean_value_batch;
+  // The mean-value kernels give the natural enclosure (kernels.h,
+  // KernelSources::use_mean_value): calling them adds nothing.
+  bool mean_value_is_natural;
 };
 
 class CompiledExpression {

@@ -52,6 +52,7 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
   auto compiled = codegen::compile(graph, f, set);
   const codegen::Kernels& k = compiled->kernels();
   SurfaceFunctions s{k.batch, k.gradient, {}, compiled};
+  if (test == ExclusionTest::MeanValue && k.mean_value_is_natural) test = ExclusionTest::Interval;
   switch (test) {
     case ExclusionTest::Interval:
       s.make_enclosure = [fn = k.interval_batch] { return BoxEnclosure(fn); };
