@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "formula_options.h"
 #include "interruption.h"
-#include "isocloud/parser/parser.h"
+#include "isocloud/parser/surface_file.h"
 #include "isocloud/runtime/engine.h"
 #include "isocloud/runtime/ply_writer.h"
 #include "isocloud/runtime/surface_compiler.h"
@@ -32,28 +32,11 @@ struct PointsOptions {
   std::string stats;
 };
 
-// "x0,x1" (a cube) or "x0,x1,y0,y1,z0,z1", each a constant expression.
-runtime::Box parse_box(const std::string& text, const parser::Box& fallback) {
-  runtime::Box box{fallback.lo, fallback.hi};
-  if (text.empty()) return box;
-  std::vector<std::string> parts;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = text.find(',', start);
-    parts.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (parts.size() != 2 && parts.size() != 6) throw std::runtime_error("--box takes x0,x1 or x0,x1,y0,y1,z0,z1");
-  for (std::size_t a = 0; a < 3; ++a) {
-    const std::size_t k = parts.size() == 2 ? 0 : 2 * a;
-    const auto value = [&](const std::string& s) {
-      const parser::SourcePtr source = parser::make_source("--box", s);
-      return parser::parse_constant(source, 0, s.size(), parser::Environment{});
-    };
-    box.lo[a] = value(parts[k]);
-    box.hi[a] = value(parts[k + 1]);
-  }
-  return box;
+// The --box option, or else the surface's own box.
+runtime::Box engine_box(const std::string& option, const parser::Box& surface_box) {
+  const parser::Box box = option.empty() ? surface_box
+                                         : parser::parse_box(parser::make_source("--box", option), {0, option.size()});
+  return runtime::Box{box.lo, box.hi};
 }
 
 void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
@@ -74,7 +57,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
 void run_points(const PointsOptions& o) {
   LoadedFormula f = load(o.formula);
   runtime::EngineOptions options;
-  options.box = parse_box(o.box, f.surface.box);
+  options.box = engine_box(o.box, f.surface.box);
   options.depth = o.depth;
   options.prune = !o.no_prune;
   options.render_point = o.render_point == "center" ? runtime::RenderPoint::Center : runtime::RenderPoint::Centroid;

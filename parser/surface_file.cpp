@@ -28,6 +28,21 @@ bool valid_surface_name(std::string_view name) {
   return true;
 }
 
+// Numbers separated by spaces or commas; each may be a constant expression without spaces.
+std::vector<double> separated_numbers(const SourcePtr& source, Span value) {
+  const std::string& text = source->text;
+  std::vector<double> out;
+  std::size_t i = value.begin;
+  while (i < value.end) {
+    while (i < value.end && (is_space(text[i]) || text[i] == ',')) ++i;
+    std::size_t j = i;
+    while (j < value.end && !is_space(text[j]) && text[j] != ',') ++j;
+    if (j > i) out.push_back(parse_constant(source, i, j, Environment{}));
+    i = j;
+  }
+  return out;
+}
+
 class HeaderReader {
  public:
   HeaderReader(const SourcePtr& source, Surface& surface) : source_(source), text_(source->text), surface_(surface) {}
@@ -86,31 +101,9 @@ class HeaderReader {
     throw FormulaError(source_, key_span, message);
   }
 
-  // Numbers separated by spaces or commas; each may be a constant expression without spaces.
-  std::vector<double> numbers(Span value) {
-    std::vector<double> out;
-    std::size_t i = value.begin;
-    while (i < value.end) {
-      while (i < value.end && (is_space(text_[i]) || text_[i] == ',')) ++i;
-      std::size_t j = i;
-      while (j < value.end && !is_space(text_[j]) && text_[j] != ',') ++j;
-      if (j > i) out.push_back(parse_constant(source_, i, j, Environment{}));
-      i = j;
-    }
-    return out;
-  }
+  std::vector<double> numbers(Span value) const { return separated_numbers(source_, value); }
 
-  void box(Span value) {
-    const std::vector<double> v = numbers(value);
-    if (v.size() != 2 && v.size() != 6)
-      throw FormulaError(source_, value, "a box is 'lo hi' (a cube) or 'x0 x1 y0 y1 z0 z1'");
-    for (int axis = 0; axis < 3; ++axis) {
-      const std::size_t k = v.size() == 2 ? 0 : 2 * static_cast<std::size_t>(axis);
-      surface_.box.lo[axis] = v[k];
-      surface_.box.hi[axis] = v[k + 1];
-      if (!(v[k] < v[k + 1])) throw FormulaError(source_, value, "each lower bound of the box must be below its upper bound");
-    }
-  }
+  void box(Span value) { surface_.box = parse_box(source_, value); }
 
   void view(Span value) {
     const std::vector<double> v = numbers(value);
@@ -138,6 +131,20 @@ class HeaderReader {
 };
 
 }  // namespace
+
+Box parse_box(const SourcePtr& source, Span value) {
+  const std::vector<double> v = separated_numbers(source, value);
+  if (v.size() != 2 && v.size() != 6)
+    throw FormulaError(source, value, "a box is 'lo hi' (a cube) or 'x0 x1 y0 y1 z0 z1'");
+  Box box;
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const std::size_t k = v.size() == 2 ? 0 : 2 * axis;
+    box.lo[axis] = v[k];
+    box.hi[axis] = v[k + 1];
+    if (!(v[k] < v[k + 1])) throw FormulaError(source, value, "each lower bound of the box must be below its upper bound");
+  }
+  return box;
+}
 
 Surface parse_surface_file(const SourcePtr& text, const std::string& default_name) {
   Surface surface;

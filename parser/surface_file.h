@@ -8,6 +8,11 @@
 
 namespace isocloud::parser {
 
+// A viewing box: "lo hi" (a cube) or "x0 x1 y0 y1 z0 z1", separated by spaces
+// or commas, each a constant expression; source->text[span]. Throws
+// FormulaError positioned in the source.
+Box parse_box(const SourcePtr& source, Span span);
+
 // Reads and checks a surface file. Throws FormulaError for a malformed header
 // (positioned in the file) and std::runtime_error when the file cannot be read.
 // The formula itself is parsed later, by build().
