@@ -1,6 +1,9 @@
 // The tables that isocloud-bench prints, one function per subcommand.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "isocloud/parser/library.h"
 
 namespace isocloud::bench {
@@ -8,6 +11,7 @@ namespace isocloud::bench {
 int run_ir_bench(const parser::SurfaceLibrary& library);
 int run_eval_bench(const parser::SurfaceLibrary& library);
 int run_mvf_bench(const parser::SurfaceLibrary& library);
-int run_tables_bench(const parser::SurfaceLibrary& library);
+// `only`: the surfaces to measure (all of the paper's when empty).
+int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only);
 
 }  // namespace isocloud::bench

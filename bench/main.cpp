@@ -17,9 +17,10 @@ int main(int argc, char** argv) {
   app.add_subcommand("mvf", "how much the mean-value form and affine arithmetic tighten intervals")->callback([&] {
     status = isocloud::bench::run_mvf_bench(library);
   });
-  app.add_subcommand("tables", "the paper's Tables I-III at depth 9, beside its figures")->callback([&] {
-    status = isocloud::bench::run_tables_bench(library);
-  });
+  std::vector<std::string> only;
+  CLI::App* tables = app.add_subcommand("tables", "the paper's Tables I-III at depth 9, beside its figures");
+  tables->add_option("surfaces", only, "measure only these surfaces");
+  tables->callback([&] { status = isocloud::bench::run_tables_bench(library, only); });
   CLI11_PARSE(app, argc, argv);
   return status;
 }

@@ -3,6 +3,8 @@
 // evaluating every corner of the depth-9 grid for scale.
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 
@@ -42,12 +44,12 @@ const std::map<std::string, PaperFigures> paper = {
 constexpr int depth = 9;
 
 struct Run {
-  double seconds;
+  double seconds;  // median of the runs
   double million_points;
 };
 
 Run run(ir::Graph& g, ir::NodeId f, const parser::Surface& s, runtime::ExclusionTest test, bool prune,
-        runtime::RenderPoint point) {
+        runtime::RenderPoint point, int runs) {
   runtime::EngineOptions o;
   o.box = {s.box.lo, s.box.hi};
   o.depth = depth;
@@ -55,8 +57,19 @@ Run run(ir::Graph& g, ir::NodeId f, const parser::Surface& s, runtime::Exclusion
   o.render_point = point;
   o.threads = 2;
   const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, test);
-  const runtime::PointCloud cloud = runtime::generate(functions, o);
-  return {cloud.stats.seconds, static_cast<double>(cloud.points.size()) / 1e6};
+  std::size_t points = 0;
+  const double seconds = median_seconds(runs, [&] { points = runtime::generate(functions, o).points.size(); });
+  return {seconds, static_cast<double>(points) / 1e6};
+}
+
+// Seconds to compile the engine's kernels for the mvf test, timed in a fresh
+// graph since compiled expressions are cached.
+double compile_seconds(const parser::Surface& s) {
+  ir::Graph g;
+  const ir::NodeId f = parser::build(s, g, {});
+  const auto start = std::chrono::steady_clock::now();
+  const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // f at all (2^depth + 1)^3 corners of the grid, batch by batch, on 2 threads.
@@ -82,40 +95,85 @@ double brute_force(ir::Graph& g, ir::NodeId f, const parser::Box& box) {
   });
 }
 
-}  // namespace
 
-int run_tables_bench(const parser::SurfaceLibrary& library) {
-  std::printf("Plot depth 9, 2 threads; ours beside the paper's CPU (Tables I, II) and CUDA (Table III) figures.\n");
-  std::printf("s: seconds; Mpt: millions of points (the paper's \"nodes\"). Boxes: the surface files'.\n\n");
-  std::printf("%-14s | %-23s | %-31s | %-31s | %-31s | %-26s | %s\n", "", "Table I: s, NC / PC",
-              "Table II intervals: s, Mpt", "Table II affine: s, Mpt", "Table II pruning: s, Mpt",
-              "Table III mvf+pruning: s", "brute s");
-  std::printf("%-14s | %11s %11s | %15s %15s | %15s %15s | %15s %15s | %8s %8s %8s | %s\n", "surface", "ours",
-              "paper", "ours", "paper", "ours", "paper", "ours", "paper", "ours", "CUDA", "CUDA/5", "");
+struct Measured {
+  std::string name;
+  Run nc, pc, intervals, affine, mvf;
+  double compile, brute;
+};
+
+Measured measure(const parser::SurfaceLibrary& library, const std::string& name) {
   using runtime::ExclusionTest;
   using runtime::RenderPoint;
-  for (const std::string& name : paper_surfaces()) {
-    const parser::Surface s = parser::read_surface_file(*library.find(name));
-    ir::Graph g;
-    const ir::NodeId f = parser::build(s, g, {});
-    const PaperFigures& p = paper.at(name);
-    const Run nc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Center);
-    const Run pc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Centroid);
-    const Run intervals = run(g, f, s, ExclusionTest::Interval, false, RenderPoint::Centroid);
-    const Run affine = run(g, f, s, ExclusionTest::Affine, false, RenderPoint::Centroid);
-    const Run mvf = run(g, f, s, ExclusionTest::MeanValue, true, RenderPoint::Centroid);
-    std::printf("%-14s | %5.2f/%5.2f %5.4g/%5.4g | %6.2f %6.2f  %6.4g %6.4g | %6.2f %6.2f  %6.4g %6.4g | %6.2f %6.2f  "
-                "%6.4g %6.4g | %8.3f %8.2f %8.3f | %.3f\n",
-                name.c_str(), nc.seconds, pc.seconds, p.nc, p.pc, intervals.seconds, intervals.million_points,
-                p.interval_s, p.interval_nodes, affine.seconds, affine.million_points, p.affine_s, p.affine_nodes,
-                pc.seconds, pc.million_points, p.pruning_s, p.pruning_nodes, mvf.seconds, p.cuda_s, p.cuda_s / 5,
-                brute_force(g, f, s.box));
-    std::fflush(stdout);
+  const parser::Surface s = parser::read_surface_file(*library.find(name));
+  ir::Graph g;
+  const ir::NodeId f = parser::build(s, g, {});
+  Measured m{name, {}, {}, {}, {}, {}, compile_seconds(s), 0};
+  m.nc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Center, 3);
+  m.pc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Centroid, 3);
+  m.intervals = run(g, f, s, ExclusionTest::Interval, false, RenderPoint::Centroid, 3);
+  m.affine = run(g, f, s, ExclusionTest::Affine, false, RenderPoint::Centroid, 1);
+  m.mvf = run(g, f, s, ExclusionTest::MeanValue, true, RenderPoint::Centroid, 5);
+  m.brute = brute_force(g, f, s.box);
+  return m;
+}
+
+void print_table_one(const std::vector<Measured>& rows) {
+  std::printf("Table I: interval test with pruning; node centre (NC) against polygon centroid (PC)\n");
+  std::printf("%-14s %8s %8s %6s | %8s %8s %6s\n", "surface", "NC s", "PC s", "NC/PC", "paper NC", "PC", "NC/PC");
+  for (const Measured& m : rows) {
+    const PaperFigures& p = paper.at(m.name);
+    if (p.nc == 0) continue;
+    std::printf("%-14s %8.3f %8.3f %6.2f | %8.2f %8.2f %6.2f\n", m.name.c_str(), m.nc.seconds, m.pc.seconds,
+                m.nc.seconds / m.pc.seconds, p.nc, p.pc, p.nc / p.pc);
   }
+}
+
+// Node counts scale with the box, which the paper does not give; the ratio
+// of two tests' counts on the same box does not, so it is printed too.
+void print_table_two(const std::vector<Measured>& rows) {
+  std::printf("\nTable II: seconds and millions of points (the paper's \"nodes\"), ours | paper (CPU)\n");
+  std::printf("%-14s %7s %6s %7s %6s %7s %6s | %6s %6s %6s %6s %6s %6s | %9s %13s\n", "surface", "int s", "Mpt",
+              "aff s", "Mpt", "prune s", "Mpt", "int s", "Mpt", "aff s", "Mpt", "prn s", "Mpt", "prune/pap",
+              "int/prune o|p");
+  for (const Measured& m : rows) {
+    const PaperFigures& p = paper.at(m.name);
+    if (p.nc == 0) continue;
+    std::printf("%-14s %7.3f %6.3f %7.3f %6.3f %7.3f %6.3f | %6.2f %6.2f %6.1f %6.2f %6.2f %6.2f | %9.2f %6.2f %6.2f\n",
+                m.name.c_str(), m.intervals.seconds, m.intervals.million_points, m.affine.seconds,
+                m.affine.million_points, m.pc.seconds, m.pc.million_points, p.interval_s, p.interval_nodes, p.affine_s,
+                p.affine_nodes, p.pruning_s, p.pruning_nodes, m.pc.million_points / p.pruning_nodes,
+                m.intervals.million_points / m.pc.million_points, p.interval_nodes / p.pruning_nodes);
+  }
+}
+
+void print_table_three(const std::vector<Measured>& rows) {
+  std::printf("\nTable III: mvf test with pruning, 2 threads, median of 5 runs; target: at most the paper's CUDA/5\n");
+  std::printf("%-14s %8s %6s %9s %8s %8s %5s | %7s\n", "surface", "ours s", "Mpt", "compile s", "CUDA s", "CUDA/5",
+              "met", "brute s");
+  for (const Measured& m : rows) {
+    const double target = paper.at(m.name).cuda_s / 5;
+    std::printf("%-14s %8.3f %6.3f %9.3f %8.2f %8.3f %5s | %7.3f\n", m.name.c_str(), m.mvf.seconds,
+                m.mvf.million_points, m.compile, paper.at(m.name).cuda_s, target, m.mvf.seconds <= target ? "yes" : "no",
+                m.brute);
+  }
+}
+
+}  // namespace
+
+int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only) {
+  std::printf("Plot depth 9, 2 threads, the surface files' boxes. Engine seconds (compiling is apart).\n");
+  std::printf("brute s: f at every corner of the 513^3 grid, for scale.\n\n");
+  std::vector<Measured> rows;
+  for (const std::string& name : paper_surfaces()) {
+    if (only.empty() || std::find(only.begin(), only.end(), name) != only.end()) rows.push_back(measure(library, name));
+  }
+  print_table_one(rows);
+  print_table_two(rows);
+  print_table_three(rows);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::printf("\nPeak memory of the whole run: %.0f MB. chmutov14 is not in Tables I and II (zeros there).\n",
-              static_cast<double>(usage.ru_maxrss) / 1024);
+  std::printf("\nPeak memory of the whole run: %.0f MB.\n", static_cast<double>(usage.ru_maxrss) / 1024);
   return 0;
 }
 

@@ -86,7 +86,7 @@ void add_points_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("points", "Subdivide the box into an octree and write the point cloud (PLY)");
   o->formula.add_to(*command);
   command->add_option("--depth", o->depth, "plot depth: 2^depth cells along each side of the box")
-      ->check(CLI::Range(1, 16));
+      ->check(CLI::Range(2, 16));
   command->add_option("--box", o->box, "the box: x0,x1 (a cube) or x0,x1,y0,y1,z0,z1; default the surface's")
       ->type_name("BOX");
   command->add_option("--test", o->test, "exclusion test")->check(CLI::IsMember({"interval", "affine", "mvf"}));

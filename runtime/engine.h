@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "isocloud/runtime/large_allocator.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::runtime {
@@ -42,6 +43,8 @@ struct CloudPoint {
   std::uint8_t flags;
 };
 
+using PointList = std::vector<CloudPoint, LargeAllocator<CloudPoint>>;
+
 struct DepthStats {
   std::uint64_t nodes = 0;               // nodes whose children were tested
   std::uint64_t interval_evaluations = 0;  // exclusion tests of boxes
@@ -57,7 +60,7 @@ struct EngineStats {
 };
 
 struct PointCloud {
-  std::vector<CloudPoint> points;  // in octree (Morton) order: the same for any number of threads
+  PointList points;  // in octree (Morton) order: the same for any number of threads
   EngineStats stats;
 };
 

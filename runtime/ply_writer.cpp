@@ -16,7 +16,7 @@ static_assert(std::endian::native == std::endian::little, "binary PLY output ass
 
 namespace {
 
-void write_points(std::ofstream& out, const std::vector<CloudPoint>& points, bool ascii) {
+void write_points(std::ofstream& out, std::span<const CloudPoint> points, bool ascii) {
   out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
       << "comment isocloud point cloud; flags: 1 sign change, 2 quandary node kept, 4 singular\n"
       << "element vertex " << points.size() << "\n"
@@ -37,7 +37,7 @@ void write_points(std::ofstream& out, const std::vector<CloudPoint>& points, boo
 
 }  // namespace
 
-void write_ply(const std::vector<CloudPoint>& points, const fs::path& path, bool ascii) {
+void write_ply(std::span<const CloudPoint> points, const fs::path& path, bool ascii) {
   const fs::path temporary = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
   std::ofstream out(temporary, std::ios::binary);
   if (out) {

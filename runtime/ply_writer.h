@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 
 #include "isocloud/runtime/engine.h"
 
@@ -11,6 +12,6 @@ namespace isocloud::runtime {
 
 // Writes the file whole or not at all (a temporary beside it is renamed).
 // Throws std::runtime_error naming the path.
-void write_ply(const std::vector<CloudPoint>& points, const std::filesystem::path& path, bool ascii);
+void write_ply(std::span<const CloudPoint> points, const std::filesystem::path& path, bool ascii);
 
 }  // namespace isocloud::runtime

@@ -51,7 +51,7 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
                                .mean_value = test == ExclusionTest::MeanValue, .vectorized_intervals = true};
   auto compiled = codegen::compile(graph, f, set);
   const codegen::Kernels& k = compiled->kernels();
-  SurfaceFunctions s{k.batch, k.gradient, {}, compiled};
+  SurfaceFunctions s{k.batch, k.gradient_batch, {}, compiled};
   if (test == ExclusionTest::MeanValue && k.mean_value_is_natural) test = ExclusionTest::Interval;
   switch (test) {
     case ExclusionTest::Interval:

@@ -18,7 +18,7 @@ using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* 
 
 struct SurfaceFunctions {
   codegen::BatchFn batch;
-  codegen::GradientFn gradient;
+  codegen::GradientBatchFn gradient_batch;
   // Makes the exclusion test for one thread.
   std::function<BoxEnclosure()> make_enclosure;
   std::shared_ptr<const void> keep_alive;  // whatever owns the code behind the pointers

@@ -172,6 +172,63 @@ TEST_CASE("no false exclusion: every root on random lines has a point within a n
   CHECK(roots > 300);
 }
 
+// The oracle: f at every corner of the plot grid, by the interpreter; a cell
+// holds the surface by point sampling when its corners change sign.
+std::set<std::array<long, 3>> sign_change_cells(Surface& s, int depth, double half_width) {
+  ir::Interpreter f(ir::Tape(s.graph, std::vector<ir::NodeId>{s.root}));
+  const long n = 1L << depth;
+  const double h = cell_width(depth, half_width);
+  std::vector<double> value(static_cast<std::size_t>((n + 1) * (n + 1) * (n + 1)));
+  const auto at = [&](long i, long j, long k) { return static_cast<std::size_t>(i + (n + 1) * (j + (n + 1) * k)); };
+  for (long k = 0; k <= n; ++k)
+    for (long j = 0; j <= n; ++j)
+      for (long i = 0; i <= n; ++i) {
+        const auto x = [&](long c) { return -half_width + h * static_cast<double>(c); };
+        value[at(i, j, k)] = f(x(i), x(j), x(k));
+      }
+  std::set<std::array<long, 3>> cells;
+  for (long k = 0; k < n; ++k)
+    for (long j = 0; j < n; ++j)
+      for (long i = 0; i < n; ++i) {
+        bool negative = false, positive = false;
+        for (int c = 0; c < 8; ++c) {
+          const double v = value[at(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))];
+          negative = negative || v <= 0;
+          positive = positive || v >= 0;
+        }
+        if (negative && positive) cells.insert({i, j, k});
+      }
+  return cells;
+}
+
+TEST_CASE("property: the sign-change points are exactly the grid's sign-change cells, with or without pruning") {
+  std::mt19937 rng(2027);
+  const int depth = 5;
+  const double h = cell_width(depth, 1.0);
+  for (int e = 0; e < 16; ++e) {
+    Surface s("0");
+    s.root = s.graph.sub(testing::random_expression(s.graph, rng, {.max_depth = 4, .functions = false}),
+                         s.graph.constant(0.05 * e));
+    const std::set<std::array<long, 3>> expected = sign_change_cells(s, depth, 1.0);
+    for (bool prune : {false, true}) {
+      runtime::EngineOptions options;
+      options.depth = depth;
+      options.prune = prune;
+      options.render_point = runtime::RenderPoint::Center;
+      const runtime::PointCloud cloud =
+          runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue), options);
+      std::set<std::array<long, 3>> found;
+      for (const auto& p : cloud.points) {
+        if ((p.flags & runtime::SignChange) == 0) continue;
+        std::array<long, 3> cell{};
+        for (int a = 0; a < 3; ++a) cell[a] = std::lround(std::floor((p.position[a] + 1.0) / h));
+        CHECK(found.insert(cell).second);
+      }
+      CHECK_MESSAGE(found == expected, "surface " << e << (prune ? " with" : " without") << " pruning");
+    }
+  }
+}
+
 TEST_CASE("the same point set with 1 and 2 threads") {
   Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
   const runtime::PointCloud one = run(s, 7, 1.0, true, runtime::ExclusionTest::Interval, 1);

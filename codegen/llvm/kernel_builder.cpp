@@ -213,9 +213,25 @@ class KernelBuilder {
     body(i);
     llvm::Value* next = b_.CreateAdd(i, llvm::ConstantInt::get(i64_, 1), "", true, true);
     i->addIncoming(next, b_.GetInsertBlock());
-    b_.CreateCondBr(b_.CreateICmpULT(next, n), header, exit);
+    llvm::BranchInst* latch = b_.CreateCondBr(b_.CreateICmpULT(next, n), header, exit);
+    latch->setMetadata(llvm::LLVMContext::MD_loop, vectorize_with_masked_tail());
     b_.SetInsertPoint(exit);
     b_.CreateRetVoid();
+  }
+
+  // Loop metadata: vectorise without interleaving, and run the remainder
+  // iterations as one masked vector iteration rather than one by one, since
+  // the engine calls the batch kernels on a few to a few dozen elements.
+  llvm::MDNode* vectorize_with_masked_tail() {
+    llvm::Metadata* const options[] = {
+        llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.predicate.enable"),
+                                     llvm::ConstantAsMetadata::get(b_.getTrue())}),
+        llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.interleave.count"),
+                                     llvm::ConstantAsMetadata::get(b_.getInt32(1))})};
+    llvm::SmallVector<llvm::Metadata*, 3> operands = {nullptr, options[0], options[1]};
+    llvm::MDNode* loop = llvm::MDNode::getDistinct(context_, operands);
+    loop->replaceOperandWith(0, loop);
+    return loop;
   }
 
   llvm::Value* load(llvm::Value* array, llvm::Value* i) { return b_.CreateLoad(f64_, b_.CreateGEP(f64_, array, i)); }
