@@ -103,6 +103,7 @@ class KernelBuilder {
     auto* type = llvm::FunctionType::get(result, params, false);
     auto* f = llvm::Function::Create(type, llvm::GlobalValue::ExternalLinkage, kernel_symbol(prefix_, kernel), module_);
     f->addFnAttr(llvm::Attribute::NoUnwind);
+    f->addFnAttr("prefer-vector-width", "512");
     for (unsigned i = 0; i < params.size(); ++i) {
       if (params[i]->isPointerTy()) f->addParamAttr(i, llvm::Attribute::NoAlias);
     }
