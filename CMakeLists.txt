@@ -28,6 +28,7 @@ add_subdirectory(ir)
 add_subdirectory(parser)
 add_subdirectory(codegen)
 add_subdirectory(runtime)
+add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

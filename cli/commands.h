@@ -2,6 +2,8 @@
 // subcommand with its options and the callback that runs it.
 #pragma once
 
+#include <ostream>
+
 #include <CLI/CLI.hpp>
 
 namespace isocloud::cli {
@@ -12,5 +14,10 @@ void add_print_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_points_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_repl_command(CLI::App& app);
+
+// The named surfaces with their titles (and descriptions), as `list` prints them.
+void list_surfaces(std::ostream& out, bool verbose);
 
 }  // namespace isocloud::cli

@@ -15,12 +15,9 @@ extern "C" void on_interrupt(int) { interrupted.store(true); }
 
 }  // namespace
 
-Interruption::Interruption() {
-  interrupted.store(false);
-  std::signal(SIGINT, on_interrupt);
-}
+Interruption::Interruption() : previous_(std::signal(SIGINT, on_interrupt)) { interrupted.store(false); }
 
-Interruption::~Interruption() { std::signal(SIGINT, SIG_DFL); }
+Interruption::~Interruption() { std::signal(SIGINT, previous_); }
 
 const std::atomic<bool>* Interruption::flag() const { return &interrupted; }
 

@@ -8,7 +8,8 @@
 
 namespace isocloud::cli {
 
-// While alive, SIGINT sets cancelled() instead of killing the process.
+// While alive, SIGINT sets the flag instead of what it did before (killing
+// the process, or nothing at the REPL's prompt), which comes back after.
 class Interruption {
  public:
   Interruption();
@@ -17,6 +18,9 @@ class Interruption {
   Interruption& operator=(const Interruption&) = delete;
 
   const std::atomic<bool>* flag() const;
+
+ private:
+  void (*previous_)(int);
 };
 
 // A progress callback drawing "label [#####     ] 50%" on stderr when it is

@@ -9,9 +9,7 @@
 
 namespace isocloud::cli {
 
-namespace {
-
-void run_list(bool verbose) {
+void list_surfaces(std::ostream& out, bool verbose) {
   const parser::SurfaceLibrary library = standard_library();
   const std::vector<std::string> names = library.names();
   std::size_t width = 0;
@@ -20,8 +18,8 @@ void run_list(bool verbose) {
   for (const std::string& name : names) {
     try {
       const parser::Surface s = parser::read_surface_file(*library.find(name));
-      std::cout << name << std::string(width + 2 - name.size(), ' ') << s.title << "\n";
-      if (verbose && !s.description.empty()) std::cout << std::string(width + 2, ' ') << s.description << "\n";
+      out << name << std::string(width + 2 - name.size(), ' ') << s.title << "\n";
+      if (verbose && !s.description.empty()) out << std::string(width + 2, ' ') << s.description << "\n";
     } catch (const std::exception& e) {
       std::cerr << e.what() << "\n";
       all_read = false;
@@ -30,13 +28,11 @@ void run_list(bool verbose) {
   if (!all_read) throw std::runtime_error("some surface files could not be read");
 }
 
-}  // namespace
-
 void add_list_command(CLI::App& app) {
   auto verbose = std::make_shared<bool>(false);
   CLI::App* command = app.add_subcommand("list", "List the named surfaces");
   command->add_flag("-v,--verbose", *verbose, "also print each surface's description");
-  command->callback([verbose] { run_list(*verbose); });
+  command->callback([verbose] { list_surfaces(std::cout, *verbose); });
 }
 
 }  // namespace isocloud::cli

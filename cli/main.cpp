@@ -8,7 +8,7 @@
 #include "isocloud/parser/source.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"isocloud: implicit surfaces, from formula to point cloud"};
+  CLI::App app{"isocloud: implicit surfaces, from formula to point cloud and picture"};
   app.set_version_flag("--version", std::string("isocloud ") + ISOCLOUD_VERSION);
   app.require_subcommand(1);
   isocloud::cli::add_eval_command(app);
@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   isocloud::cli::add_list_command(app);
   isocloud::cli::add_compile_command(app);
   isocloud::cli::add_points_command(app);
+  isocloud::cli::add_render_command(app);
+  isocloud::cli::add_repl_command(app);
   try {
     // CLI11 takes a vector of arguments in reverse order.
     std::vector<std::string> words = isocloud::cli::protect_formulas(argc, argv);

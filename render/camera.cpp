@@ -1,0 +1,67 @@
+#include "isocloud/render/camera.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+namespace isocloud::render {
+
+namespace {
+
+double radians(double degrees) { return degrees * std::numbers::pi / 180; }
+
+}  // namespace
+
+Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>& box_hi, const ViewOptions& view)
+    : orthographic_(view.orthographic), centre_x_(0.5 * view.width), centre_y_(0.5 * view.height),
+      width_(view.width), height_(view.height) {
+  if (view.width < 1 || view.height < 1) throw std::invalid_argument("the image size must be at least 1x1");
+  const glm::dvec3 lo(box_lo[0], box_lo[1], box_lo[2]), hi(box_hi[0], box_hi[1], box_hi[2]);
+  const glm::dvec3 target = 0.5 * (lo + hi);
+  const double radius = 0.5 * glm::length(hi - lo) * 1.02;  // a little margin round the bounding sphere
+  const double half_fov = radians(view.fov) / 2;
+  if (!(half_fov > 0 && half_fov < std::numbers::pi / 2)) throw std::invalid_argument("the field of view must be in (0, 180) degrees");
+  glm::dvec3 direction;  // from the target to the eye
+  double distance = 0;
+  if (view.look_from) {
+    const glm::dvec3 from((*view.look_from)[0], (*view.look_from)[1], (*view.look_from)[2]);
+    distance = glm::length(from - target);
+    if (!(distance > 0)) throw std::invalid_argument("the eye must not be at the centre of the box");
+    direction = (from - target) / distance;
+  } else {
+    const double az = radians(view.azimuth), el = radians(view.elevation);
+    direction = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+    distance = view.distance > 0 ? view.distance : radius / std::sin(half_fov);
+  }
+  eye_ = target + distance * direction;
+  forward_ = -direction;
+  // z is up, unless the view looks along it.
+  const glm::dvec3 world_up = std::abs(forward_.z) > 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+  right_ = glm::normalize(glm::cross(forward_, world_up));
+  up_ = glm::cross(right_, forward_);
+  const double half_extent = 0.5 * std::min(view.width, view.height);
+  focal_ = half_extent / std::tan(half_fov);
+  scale_ = half_extent / radius;
+}
+
+Projected Camera::project(const glm::dvec3& p) const {
+  const glm::dvec3 q = p - eye_;
+  const double depth = glm::dot(q, forward_);
+  const double k = orthographic_ ? scale_ : focal_ / depth;
+  return {centre_x_ + k * glm::dot(q, right_), centre_y_ - k * glm::dot(q, up_), depth};
+}
+
+glm::dvec3 Camera::towards_eye(const glm::dvec3& p) const {
+  return orthographic_ ? -forward_ : glm::normalize(eye_ - p);
+}
+
+Camera Camera::jittered(double dx, double dy) const {
+  Camera c = *this;
+  c.centre_x_ += dx;
+  c.centre_y_ += dy;
+  return c;
+}
+
+}  // namespace isocloud::render

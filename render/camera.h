@@ -1,0 +1,53 @@
+// A camera fitted to a box: the box's bounding sphere fills the image from
+// any direction, so that one view setting suits every surface.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <glm/vec3.hpp>
+
+namespace isocloud::render {
+
+struct ViewOptions {
+  double azimuth = 30;    // degrees about the z axis, from the x axis
+  double elevation = 20;  // degrees above the xy plane
+  bool orthographic = false;
+  double fov = 30;                                // perspective: vertical field of view, degrees
+  double distance = 0;                            // perspective: eye to box centre; 0: fit the box
+  std::optional<std::array<double, 3>> look_from;  // the eye, instead of azimuth, elevation and distance
+  int width = 1200, height = 1200;
+};
+
+struct Projected {
+  double x, y;   // pixels, y downwards
+  double depth;  // along the view direction; > 0 in front of the eye
+};
+
+class Camera {
+ public:
+  Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>& box_hi, const ViewOptions& view);
+
+  Projected project(const glm::dvec3& p) const;
+  // Pixels per unit length at a depth, for sizing splats.
+  double pixels_per_unit(double depth) const { return orthographic_ ? scale_ : focal_ / depth; }
+  // The unit vector from p towards the eye.
+  glm::dvec3 towards_eye(const glm::dvec3& p) const;
+  // The same camera moved by a fraction of a pixel (jitter antialiasing).
+  Camera jittered(double dx, double dy) const;
+
+  const glm::dvec3& right() const { return right_; }
+  const glm::dvec3& up() const { return up_; }
+  const glm::dvec3& forward() const { return forward_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  glm::dvec3 eye_, right_, up_, forward_;
+  bool orthographic_;
+  double focal_ = 0, scale_ = 0;  // perspective focal length in pixels; orthographic pixels per unit
+  double centre_x_, centre_y_;
+  int width_, height_;
+};
+
+}  // namespace isocloud::render

@@ -1,0 +1,85 @@
+#include "isocloud/render/point_fields.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "isocloud/codegen/compiled.h"
+
+namespace isocloud::render {
+
+namespace {
+
+constexpr std::size_t chunk = 4096;
+
+// Calls `evaluate(first, count, x, y, z)` on the points in chunks, in parallel.
+template <class Evaluate>
+void over_points(const runtime::PointList& points, Evaluate&& evaluate) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), chunk), [&](const auto& range) {
+    std::vector<double> x, y, z;
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      x.push_back(points[i].position[0]);
+      y.push_back(points[i].position[1]);
+      z.push_back(points[i].position[2]);
+    }
+    evaluate(range.begin(), x.size(), x.data(), y.data(), z.data());
+  });
+}
+
+}  // namespace
+
+std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points) {
+  const auto compiled = codegen::compile(graph, expression, {.gradient = false, .interval = false, .mean_value = false});
+  std::vector<float> field(points.size());
+  over_points(points, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
+    std::vector<double> out(n);
+    compiled->kernels().batch(n, x, y, z, out.data());
+    for (std::size_t i = 0; i < n; ++i) field[first + i] = static_cast<float>(out[i]);
+  });
+  return field;
+}
+
+double symmetric_range(const std::vector<float>& field) {
+  std::vector<float> magnitude;
+  magnitude.reserve(field.size());
+  for (float v : field) {
+    if (std::isfinite(v)) magnitude.push_back(std::fabs(v));
+  }
+  if (magnitude.empty()) return 1;
+  const auto at = magnitude.begin() + static_cast<std::ptrdiff_t>(0.98 * static_cast<double>(magnitude.size() - 1));
+  std::nth_element(magnitude.begin(), at, magnitude.end());
+  return *at > 0 ? *at : 1;
+}
+
+std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band) {
+  std::vector<Mark> marks(points.size(), Mark::Shown);
+  if (clipping.box) {
+    const std::array<double, 6>& b = *clipping.box;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const double v = points[i].position[a];
+        if (!(v >= b[static_cast<std::size_t>(2 * a)] && v <= b[static_cast<std::size_t>(2 * a + 1)])) marks[i] = Mark::Hidden;
+      }
+    }
+  }
+  if (!clipping.surface) return marks;
+  const auto compiled = codegen::compile(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false});
+  over_points(points, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
+    std::vector<double> value(n), gx(n), gy(n), gz(n);
+    compiled->kernels().gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      Mark& m = marks[first + i];
+      if (m == Mark::Hidden) continue;
+      if (!(value[i] <= 0)) {
+        m = Mark::Hidden;
+      } else if (-value[i] <= band * std::hypot(gx[i], gy[i], gz[i])) {
+        m = Mark::Cut;
+      }
+    }
+  });
+  return marks;
+}
+
+}  // namespace isocloud::render

@@ -1,0 +1,89 @@
+// isocloud render and isocloud repl, run as a user runs them.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "support/program.h"
+
+using isocloud::testing::run_command;
+using isocloud::testing::run_isocloud;
+using isocloud::testing::shell_quote;
+using isocloud::testing::TempFolder;
+
+TEST_CASE("render writes the image and a one-line summary") {
+  TempFolder dir("render");
+  const auto r = run_isocloud("render steiner --depth 6 --size 200x150 --aa 2 --view 40,25 -o " + dir / "s.png");
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find(" points, engine ") != std::string::npos);
+  CHECK(r.out.find(" s, render ") != std::string::npos);
+  CHECK(std::filesystem::file_size(dir.path / "s.png") > 1000);
+  for (const char* options : {"--color-by gauss --clip 'x + y + z'", "--color-by 'x*y' --orthographic --front red --back '#2040ff'",
+                              "--look-from 3,2,1 --clip-box -1,1,-1,1,-1,0 --test interval --no-prune -D r=1.5"}) {
+    CAPTURE(std::string(options));
+    const auto c = run_isocloud("render steiner --depth 6 --size 120 " + std::string(options) + " -o " + dir / "c.exr");
+    CHECK(c.status == 0);
+    CHECK(c.err.empty());
+  }
+}
+
+TEST_CASE("render refuses bad requests with a clear message and writes nothing") {
+  TempFolder dir("render-bad");
+  const std::string out = " -o " + dir / "x.png";
+  const struct {
+    const char* arguments;
+    const char* message;
+  } cases[] = {
+      {"render sphere --size 0", "--size '0'"},
+      {"render sphere --size 10x", "expected W or WxH"},
+      {"render sphere --front mauve", "unknown colour 'mauve'"},
+      {"render sphere --view 30", "expected AZ,EL"},
+      {"render sphere --color-by 'x +* y'", "--color-by:1:"},
+      {"render sphere --clip 'sqr(x)'", "did you mean 'sqrt'"},
+      {"render sphere --aa 0", "--aa"},
+      {"render nosuchsurface", "nosuchsurface"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(std::string(c.arguments));
+    const auto r = run_isocloud(std::string(c.arguments) + " --depth 4" + out);
+    CHECK(r.status != 0);
+    CHECK(r.err.find(c.message) != std::string::npos);
+  }
+  const auto unwritable = run_isocloud("render sphere --depth 4 -o /nonexistent/x.png");
+  CHECK(unwritable.status != 0);
+  CHECK(unwritable.err.find("cannot write '/nonexistent/x.png'") != std::string::npos);
+  const auto format = run_isocloud("render sphere --depth 4 -o " + dir / "x.nosuchformat");
+  CHECK(format.status != 0);
+  CHECK(format.err.find("no image format") != std::string::npos);
+  CHECK(std::filesystem::is_empty(dir.path));
+}
+
+TEST_CASE("the REPL, driven from a script, renders twice with a changed view and reuses the cloud") {
+  TempFolder dir("repl");
+  const std::string script = "surface steiner\n"
+                             "set depth 6\n"
+                             "set size 160\n"
+                             "render " + (dir.path / "a.png").string() + "\n"
+                             "bogus command\n"
+                             "set depth 99\n"
+                             "view 70,35\n"
+                             "render " + (dir.path / "b.png").string() + "\n"
+                             "eval 0.3,0.2,0.1\n"
+                             "diff x 0.3,0.2,0.1\n"
+                             "surface x^2 + sqr(y)\n"
+                             "stats\n"
+                             "quit\n";
+  const auto r = run_command("printf '%s' " + shell_quote(script) + " | " + shell_quote(ISOCLOUD_PROGRAM) + " repl");
+  REQUIRE(r.status == 0);
+  const std::size_t first = r.out.find("a.png: "), second = r.out.find("b.png: ");
+  REQUIRE(first != std::string::npos);
+  REQUIRE(second != std::string::npos);
+  CHECK(r.out.find("(engine ", first) < second);
+  CHECK(r.out.find("reused the point cloud", second) != std::string::npos);
+  CHECK(r.out.find("unknown command 'bogus'") != std::string::npos);
+  CHECK(r.out.find("not in range 2 to 16") != std::string::npos);
+  CHECK(r.out.find("f = -0.0011") != std::string::npos);
+  CHECK(r.out.find("^~~") != std::string::npos);  // the formula error, with its caret
+  CHECK(r.out.find(" points in ") != std::string::npos);  // stats of the cloud kept
+  CHECK(std::filesystem::exists(dir.path / "a.png"));
+  CHECK(std::filesystem::exists(dir.path / "b.png"));
+}
