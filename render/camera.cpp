@@ -1,5 +1,6 @@
 #include "isocloud/render/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -20,7 +21,7 @@ Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>&
   if (view.width < 1 || view.height < 1) throw std::invalid_argument("the image size must be at least 1x1");
   const glm::dvec3 lo(box_lo[0], box_lo[1], box_lo[2]), hi(box_hi[0], box_hi[1], box_hi[2]);
   const glm::dvec3 target = 0.5 * (lo + hi);
-  const double radius = 0.5 * glm::length(hi - lo) * 1.02;  // a little margin round the bounding sphere
+  const double radius = 0.5 * glm::length(hi - lo);  // of the box's bounding sphere
   const double half_fov = radians(view.fov) / 2;
   if (!(half_fov > 0 && half_fov < std::numbers::pi / 2)) throw std::invalid_argument("the field of view must be in (0, 180) degrees");
   glm::dvec3 direction;  // from the target to the eye
@@ -41,9 +42,31 @@ Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>&
   const glm::dvec3 world_up = std::abs(forward_.z) > 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
   right_ = glm::normalize(glm::cross(forward_, world_up));
   up_ = glm::cross(right_, forward_);
-  const double half_extent = 0.5 * std::min(view.width, view.height);
-  focal_ = half_extent / std::tan(half_fov);
-  scale_ = half_extent / radius;
+  fit(lo, hi, half_fov);
+}
+
+// The scale at which the box's eight corners fill the image, with a margin:
+// the view sets the direction and the perspective, the box the framing.
+void Camera::fit(const glm::dvec3& lo, const glm::dvec3& hi, double half_fov) {
+  double x_extent = 0, y_extent = 0;
+  bool behind = false;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 corner((c & 1) != 0 ? hi.x : lo.x, (c & 2) != 0 ? hi.y : lo.y, (c & 4) != 0 ? hi.z : lo.z);
+    const glm::dvec3 q = corner - eye_;
+    const double depth = glm::dot(q, forward_);
+    behind = behind || !(depth > 0);
+    const double k = orthographic_ ? 1 : 1 / depth;
+    x_extent = std::max(x_extent, std::abs(k * glm::dot(q, right_)));
+    y_extent = std::max(y_extent, std::abs(k * glm::dot(q, up_)));
+  }
+  const double margin = 0.94;
+  const double fitted = margin * std::min(0.5 * width_ / x_extent, 0.5 * height_ / y_extent);
+  // An eye inside the box (a look-from point there) sees the field of view instead.
+  if (orthographic_) {
+    scale_ = fitted;
+  } else {
+    focal_ = behind ? 0.5 * std::min(width_, height_) / std::tan(half_fov) : fitted;
+  }
 }
 
 Projected Camera::project(const glm::dvec3& p) const {

@@ -1,5 +1,6 @@
-// A camera fitted to a box: the box's bounding sphere fills the image from
-// any direction, so that one view setting suits every surface.
+// A camera fitted to a box: from any direction the box fills the image, so
+// that one view setting suits every surface. The eye is far enough for the
+// box's bounding sphere to lie within the field of view.
 #pragma once
 
 #include <array>
@@ -13,7 +14,7 @@ struct ViewOptions {
   double azimuth = 30;    // degrees about the z axis, from the x axis
   double elevation = 20;  // degrees above the xy plane
   bool orthographic = false;
-  double fov = 30;                                // perspective: vertical field of view, degrees
+  double fov = 30;                                // perspective: sets the eye's distance (degrees)
   double distance = 0;                            // perspective: eye to box centre; 0: fit the box
   std::optional<std::array<double, 3>> look_from;  // the eye, instead of azimuth, elevation and distance
   int width = 1200, height = 1200;
@@ -39,10 +40,13 @@ class Camera {
   const glm::dvec3& right() const { return right_; }
   const glm::dvec3& up() const { return up_; }
   const glm::dvec3& forward() const { return forward_; }
+  const glm::dvec3& eye() const { return eye_; }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
+  void fit(const glm::dvec3& lo, const glm::dvec3& hi, double half_fov);
+
   glm::dvec3 eye_, right_, up_, forward_;
   bool orthographic_;
   double focal_ = 0, scale_ = 0;  // perspective focal length in pixels; orthographic pixels per unit

@@ -34,7 +34,7 @@ struct EngineOptions {
 enum PointFlag : std::uint8_t {
   SignChange = 1,  // the plotting node's corners change sign
   Quandary = 2,    // kept although its corners do not change sign (rays, cusps, isolated points)
-  Singular = 4,    // the gradient (nearly) vanishes: self-intersections and singular points
+  Singular = 4,    // no meaningful normal: the gradient (nearly) vanishes, or the node is a quandary
 };
 
 struct CloudPoint {

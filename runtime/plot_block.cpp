@@ -119,7 +119,8 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
     out.push_back({render_point(u, v, w, corner), SignChange, spread(corner)});
   } else if (!options_.prune || !pruned(u, v, w, stats)) {
     // The paper's quandary: no sign change, yet the test cannot exclude it.
-    out.push_back({centre(u, v, w), Quandary, spread(corner)});
+    // f does not cross zero there, so no normal is meaningful: singular.
+    out.push_back({centre(u, v, w), static_cast<std::uint8_t>(Quandary | Singular), spread(corner)});
   } else {
     ++stats.pruned;
   }

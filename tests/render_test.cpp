@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 
 #include <OpenImageIO/imageio.h>
 #include <glm/geometric.hpp>
@@ -62,7 +61,6 @@ void check_disc(const render::Image& image, double radius) {
 TEST_CASE("a sphere's silhouette has its analytic radius, with no background inside it") {
   const double r = 0.8;
   const Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 8);
-  const double bounding = std::sqrt(3.0) * 1.02;  // the camera's fitted sphere (camera.cpp)
   for (bool orthographic : {true, false}) {
     for (double azimuth : {0.0, 37.0, 120.0}) {
       render::RenderOptions options;
@@ -70,11 +68,12 @@ TEST_CASE("a sphere's silhouette has its analytic radius, with no background ins
       options.view.orthographic = orthographic;
       options.view.azimuth = azimuth;
       options.view.elevation = azimuth / 3;
-      const render::Image image = render::render(sphere.scene(), options);
-      const double half = 200, half_fov = options.view.fov * std::numbers::pi / 360;
-      const double distance = bounding / std::sin(half_fov);
-      const double radius = orthographic ? r * half / bounding
-                                         : half / std::tan(half_fov) * r / std::sqrt(distance * distance - r * r);
+      const render::Scene scene = sphere.scene();
+      const render::Image image = render::render(scene, options);
+      // The silhouette of a sphere at distance d: radius f r / sqrt(d^2 - r^2) in perspective.
+      const render::Camera camera(scene.box_lo, scene.box_hi, options.view);
+      const double d = glm::length(camera.eye()), f = camera.pixels_per_unit(1);
+      const double radius = orthographic ? r * f : f * r / std::sqrt(d * d - r * r);
       CAPTURE(orthographic);
       CAPTURE(azimuth);
       check_disc(image, radius);
@@ -101,8 +100,8 @@ TEST_CASE("the z-buffer keeps the nearest point, whatever the order") {
     CHECK(centre[3] == 1);
     CHECK(centre[0] > 0.5F);
     CHECK(centre[2] == doctest::Approx(0).epsilon(0.01));
-    const double distance = std::sqrt(3.0) * 1.02 / std::sin(15 * std::numbers::pi / 180);
-    CHECK(image.depth[32 * 64 + 32] == doctest::Approx(distance - 0.5).epsilon(1e-5));
+    const render::Camera camera(scene.box_lo, scene.box_hi, options.view);
+    CHECK(image.depth[32 * 64 + 32] == doctest::Approx(glm::length(camera.eye()) - 0.5).epsilon(1e-5));
   }
 }
 
