@@ -11,6 +11,7 @@ namespace isocloud::bench {
 int run_ir_bench(const parser::SurfaceLibrary& library);
 int run_eval_bench(const parser::SurfaceLibrary& library);
 int run_mvf_bench(const parser::SurfaceLibrary& library);
+int run_render_bench(const parser::SurfaceLibrary& library);
 // `only`: the surfaces to measure (all of the paper's when empty).
 int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only);
 

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_subcommand("mvf", "how much the mean-value form and affine arithmetic tighten intervals")->callback([&] {
     status = isocloud::bench::run_mvf_bench(library);
   });
+  app.add_subcommand("render", "the renderer on 2 million points, and formula to PNG for the paper's surfaces")->callback([&] {
+    status = isocloud::bench::run_render_bench(library);
+  });
   std::vector<std::string> only;
   CLI::App* tables = app.add_subcommand("tables", "the paper's Tables I-III at depth 9, beside its figures");
   tables->add_option("surfaces", only, "measure only these surfaces");

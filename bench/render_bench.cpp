@@ -1,0 +1,97 @@
+// isocloud-bench render: the renderer's speed on a 2-million-point cloud,
+// and formula to PNG for each of the paper's surfaces at depth 9.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "isocloud/parser/parser.h"
+#include "isocloud/parser/surface_file.h"
+#include "isocloud/render/renderer.h"
+#include "isocloud/runtime/surface_compiler.h"
+#include "paper_surfaces.h"
+#include "timing.h"
+
+namespace isocloud::bench {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+render::Scene scene_of(const runtime::PointCloud& cloud, const runtime::EngineOptions& o) {
+  double side = 0;
+  for (std::size_t a = 0; a < 3; ++a) side = std::max(side, o.box.hi[a] - o.box.lo[a]);
+  return {cloud.points, std::ldexp(side, -o.depth), o.box.lo, o.box.hi, {}, {}, 1};
+}
+
+// A sphere whose cloud at depth 10 has about two million points.
+void render_two_million() {
+  ir::Graph g;
+  const ir::NodeId f = parser::parse_formula(g, parser::make_source("bench", "x^2 + y^2 + z^2 - 0.405"));
+  runtime::EngineOptions o;
+  o.depth = 10;
+  o.threads = 2;
+  const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue), o);
+  const render::Scene scene = scene_of(cloud, o);
+  std::printf("Rendering %.2f million points to 1200x1200, 2 threads (median of 5 runs; target below 1 s with --aa 4)\n",
+              static_cast<double>(cloud.points.size()) / 1e6);
+  std::printf("%6s %10s\n", "aa", "seconds");
+  for (int aa : {1, 4, 16}) {
+    render::RenderOptions options;
+    options.antialias = aa;
+    options.threads = 2;
+    std::printf("%6d %10.3f\n", aa, median_seconds(5, [&] { render::render(scene, options); }));
+  }
+}
+
+// Formula to PNG in this process: parse, compile, subdivide, render, write.
+void end_to_end(const parser::SurfaceLibrary& library) {
+  std::printf("\nFormula to PNG at depth 9, 1200x1200, --aa 1 and 4, the mvf test, 2 threads (one run each)\n");
+  std::printf("%-14s %8s %9s %8s %8s %9s %9s\n", "surface", "Mpt", "compile s", "engine s", "render s", "total s", "aa 4 s");
+  const std::filesystem::path png = std::filesystem::temp_directory_path() / ("isocloud-bench-" + std::to_string(getpid()) + ".png");
+  for (const std::string& name : paper_surfaces()) {
+    for (int aa : {1, 4}) {
+      const auto start = std::chrono::steady_clock::now();
+      const parser::Surface s = parser::read_surface_file(*library.find(name));
+      ir::Graph g;
+      const ir::NodeId f = parser::build(s, g, {});
+      const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue);
+      const double compiled = seconds_since(start);
+      runtime::EngineOptions o;
+      o.box = {s.box.lo, s.box.hi};
+      o.threads = 2;
+      const runtime::PointCloud cloud = runtime::generate(functions, o);
+      const auto rendering = std::chrono::steady_clock::now();
+      render::RenderOptions options;
+      options.view.azimuth = s.view.azimuth;
+      options.view.elevation = s.view.elevation;
+      options.antialias = aa;
+      options.threads = 2;
+      render::write_image(render::render(scene_of(cloud, o), options), png);
+      const double rendered = seconds_since(rendering), total = seconds_since(start);
+      if (aa == 1) {
+        std::printf("%-14s %8.3f %9.3f %8.3f %8.3f %9.3f", name.c_str(), static_cast<double>(cloud.points.size()) / 1e6,
+                    compiled, cloud.stats.seconds, rendered, total);
+      } else {
+        std::printf(" %9.3f\n", total);
+      }
+      std::fflush(stdout);
+    }
+  }
+  std::filesystem::remove(png);
+}
+
+}  // namespace
+
+int run_render_bench(const parser::SurfaceLibrary& library) {
+  render_two_million();
+  end_to_end(library);
+  return 0;
+}
+
+}  // namespace isocloud::bench
