@@ -18,7 +18,8 @@ void RenderSettings::add_to(CLI::App& command) {
   command.add_option("--view", view, "azimuth and elevation in degrees (default: the surface's)")->type_name("AZ,EL");
   command.add_option("--look-from", look_from, "the eye's position, instead of --view")->type_name("X,Y,Z");
   command.add_flag("--orthographic", orthographic, "orthographic instead of perspective projection");
-  command.add_option("--fov", fov, "vertical field of view in degrees (perspective)")->check(CLI::Range(1.0, 150.0));
+  command.add_option("--fov", fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
+  command.add_option("--distance", distance, "the eye's distance from the box centre, instead of --fov")->check(CLI::PositiveNumber);
   command.add_option("--aa", aa, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, 64));
   command.add_option("--color-by", color_by, "colour by gauss, mean or any formula, on a diverging map")->type_name("FIELD");
   command.add_option("--clip", clip, "keep only where this formula is <= 0 (e.g. \"x+y+z\")")->type_name("FORMULA");
@@ -59,6 +60,7 @@ render::ViewOptions view_options(const RenderSettings& s, const parser::View& su
   if (!s.look_from.empty()) view.look_from = parse_point(s.look_from, "--look-from");
   view.orthographic = s.orthographic;
   view.fov = s.fov;
+  view.distance = s.distance;
   return view;
 }
 

@@ -18,6 +18,7 @@ struct RenderSettings {
   std::string look_from;      // X,Y,Z instead of the view
   bool orthographic = false;
   double fov = 30;
+  double distance = 0;  // eye to box centre; 0: from the field of view
   int aa = 1;
   std::string color_by;  // gauss, mean or a formula; empty: front and back colours
   std::string clip;      // a formula: keeps where it is <= 0

@@ -18,7 +18,8 @@ TEST_CASE("render writes the image and a one-line summary") {
   CHECK(r.out.find(" s, render ") != std::string::npos);
   CHECK(std::filesystem::file_size(dir.path / "s.png") > 1000);
   for (const char* options : {"--color-by gauss --clip 'x + y + z'", "--color-by 'x*y' --orthographic --front red --back '#2040ff'",
-                              "--look-from 3,2,1 --clip-box -1,1,-1,1,-1,0 --test interval --no-prune -D r=1.5"}) {
+                              "--look-from 3,2,1 --clip-box -1,1,-1,1,-1,0 --test interval --no-prune -D r=1.5",
+                              "--distance 6 --fov 50 --singular black --background 0.1,0.1,0.1"}) {
     CAPTURE(std::string(options));
     const auto c = run_isocloud("render steiner --depth 6 --size 120 " + std::string(options) + " -o " + dir / "c.exr");
     CHECK(c.status == 0);
