@@ -63,4 +63,10 @@ std::string format_value(double value) {
   return buffer;
 }
 
+std::string format_seconds(double seconds) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f s", seconds);
+  return buffer;
+}
+
 }  // namespace isocloud::cli

@@ -39,4 +39,7 @@ std::array<double, 3> parse_point(const std::string& text, const std::string& op
 // Numbers as printed by the commands: 15 significant digits.
 std::string format_value(double value);
 
+// Durations as the commands report them: milliseconds' precision.
+std::string format_seconds(double seconds);
+
 }  // namespace isocloud::cli

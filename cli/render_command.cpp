@@ -24,9 +24,10 @@ void run_render(const RenderCommandOptions& o) {
   const runtime::EngineOptions options = engine_options(o.engine, f.surface.box);
   const auto surface = runtime::compile_surface(f.graph, f.root, *runtime::parse_exclusion_test(o.engine.test));
   const runtime::PointCloud cloud = run_engine(surface, options, "nothing written");
+  if (cloud.points.empty()) std::cerr << "isocloud: warning: no points: the surface does not meet the box\n";
   const RenderSummary summary = render_to_file(f, cloud, options, o.render, o.output, o.engine.threads);
-  std::cout << "isocloud: " << o.output << ": " << cloud.points.size() << " points, engine " << cloud.stats.seconds
-            << " s, render " << summary.seconds << " s";
+  std::cout << "isocloud: " << o.output << ": " << cloud.points.size() << " points, engine "
+            << format_seconds(cloud.stats.seconds) << ", render " << format_seconds(summary.seconds);
   if (!o.render.color_by.empty()) std::cout << ", " << o.render.color_by << " saturates at +-" << summary.field_range;
   if (!cloud.stats.stopped.empty()) std::cout << "; stopped early: " << cloud.stats.stopped << ", the cloud is partial";
   std::cout << "\n";

@@ -189,8 +189,8 @@ void ReplSession::render(const std::string& output) {
   const runtime::PointCloud& points = cloud(reused);
   const RenderSummary summary = render_to_file(computed_->surface, points, computed_->options, render_, output, engine_.threads);
   out_ << output << ": " << points.points.size() << " points ("
-       << (reused ? "reused the point cloud" : "engine " + std::to_string(points.stats.seconds) + " s") << "), render "
-       << summary.seconds << " s\n";
+       << (reused ? "reused the point cloud" : "engine " + format_seconds(points.stats.seconds)) << "), render "
+       << format_seconds(summary.seconds) << "\n";
 }
 
 void ReplSession::write_points(const std::string& output) {
@@ -203,7 +203,7 @@ void ReplSession::write_points(const std::string& output) {
 void ReplSession::print_stats() {
   if (!computed_ || !computed_->cloud) throw std::runtime_error("stats: no point cloud yet (try 'render FILE')");
   const runtime::EngineStats& s = computed_->cloud->stats;
-  out_ << computed_->cloud->points.size() << " points in " << s.seconds << " s; " << s.plotting_nodes
+  out_ << computed_->cloud->points.size() << " points in " << format_seconds(s.seconds) << "; " << s.plotting_nodes
        << " plotting nodes, " << s.pruned << " pruned" << (s.stopped.empty() ? "" : "; stopped: " + s.stopped) << "\n";
   for (std::size_t d = 0; d < s.depths.size(); ++d)
     out_ << "  depth " << d << ": " << s.depths[d].nodes << " nodes, " << s.depths[d].interval_evaluations

@@ -82,7 +82,8 @@ class Pass {
   // neighbouring nodes' splats meet: no holes, and rays stay a node wide.
   void splat_point(std::size_t i) {
     const Projected p = camera_.project(vec(scene_.points[i].position));
-    if (!(p.depth > 0)) return;
+    // Behind the eye, or projected absurdly far off the image (or NaN).
+    if (!(p.depth > 0) || !(std::abs(p.x) < 1e7 && std::abs(p.y) < 1e7)) return;
     const double side = std::max(1.0, scene_.node_size * std::sqrt(3.0) * camera_.pixels_per_unit(p.depth) * options_.splat_scale);
     const double half = 0.5 * side;
     // The pixels whose centres the square covers (at least the one under the point).

@@ -215,6 +215,7 @@ std::array<double, 3> BlockPlotter::render_point(int u, int v, int w, const Corn
       const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
       if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb) continue;
       const double t = fa / (fa - fb);
+      if (!std::isfinite(t)) continue;  // an infinite corner value (a pole on the corner)
       for (std::size_t k = 0; k < 3; ++k) {
         const auto& coordinate = axis_[k];
         const std::size_t i = static_cast<std::size_t>(lo[k] + ((a >> k) & 1) + 1);

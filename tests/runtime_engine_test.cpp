@@ -252,3 +252,19 @@ TEST_CASE("a point budget stops the run with a partial result and says so") {
   CHECK(runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::Interval), options).stats.stopped ==
         "cancelled");
 }
+
+TEST_CASE("poles on the lattice give no NaN or infinite points") {
+  // 1/x is infinite on the lattice plane x = 0, where corner values are +-inf.
+  Surface s("1/x + 1/y + 1/z");
+  for (auto render_point : {runtime::RenderPoint::Centroid, runtime::RenderPoint::Center}) {
+    runtime::EngineOptions options;
+    options.depth = 6;
+    options.render_point = render_point;
+    const runtime::PointCloud cloud =
+        runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue), options);
+    CHECK(cloud.points.size() > 1000);
+    for (const auto& p : cloud.points) {
+      for (int a = 0; a < 3; ++a) REQUIRE(std::isfinite(p.position[a]));
+    }
+  }
+}
