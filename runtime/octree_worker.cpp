@@ -78,9 +78,11 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     CloudPoint point{};
     point.flags = pending_[i].flags;
     // Singular where the gradient predicts much less change across the node
-    // than its corners show (f varies to second order there):
+    // than its corners show. One smooth sheet through the node keeps every
+    // corner within sqrt(3)/2 node widths of it, so |grad| h >= 1.15 max|f|
+    // to first order; below half that, f varies to second order, as at
     // self-intersections, rays and singular points.
-    if (!(length * cell_size_ > 0.1 * pending_[i].corner_spread) || !std::isfinite(length)) point.flags |= Singular;
+    if (!(length * cell_size_ > 0.5 * pending_[i].corner_spread) || !std::isfinite(length)) point.flags |= Singular;
     for (std::size_t a = 0; a < 3; ++a) {
       point.position[a] = static_cast<float>(pending_[i].position[a]);
       point.normal[a] = length > 0 && std::isfinite(length) ? static_cast<float>(g[a] / length) : 0.0F;

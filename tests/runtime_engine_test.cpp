@@ -268,3 +268,28 @@ TEST_CASE("poles on the lattice give no NaN or infinite points") {
     }
   }
 }
+
+TEST_CASE("singular flags: none on smooth surfaces, all along a curve where two sheets cross") {
+  for (const char* smooth : {"x^2 + y^2 + z^2 - 0.64", "(x^2 + y^2 + z^2 + 0.25 - 0.04)^2 - 4*0.25*(x^2 + y^2)"}) {
+    Surface s(smooth);
+    std::size_t singular = 0;
+    for (const auto& p : run(s, 7, 1.0).points) singular += (p.flags & runtime::Singular) != 0;
+    CAPTURE(std::string(smooth));
+    CHECK(singular == 0);
+  }
+  // The planes x = 0 and y = 0 cross along the z axis; the box is off the
+  // lattice's symmetry so that no corner lies on them.
+  Surface planes("(x - 0.013) (y + 0.007)");
+  runtime::EngineOptions options;
+  options.box = {{-1, -1, -1}, {1, 1, 1}};
+  options.depth = 6;
+  const runtime::PointCloud cloud =
+      runtime::generate(runtime::compile_surface(planes.graph, planes.root, runtime::ExclusionTest::MeanValue), options);
+  const double h = cell_width(6, 1.0);
+  std::set<long> marked;
+  for (const auto& p : cloud.points) {
+    if ((p.flags & runtime::Singular) != 0 && std::hypot(p.position[0] - 0.013, p.position[1] + 0.007) <= h)
+      marked.insert(std::lround(std::floor(p.position[2] / h)));
+  }
+  CHECK(marked.size() == 64);  // every node along the crossing
+}
