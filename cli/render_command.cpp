@@ -20,6 +20,7 @@ struct RenderCommandOptions {
 };
 
 void run_render(const RenderCommandOptions& o) {
+  o.render.check();  // before the long part
   LoadedFormula f = load(o.formula);
   const runtime::EngineOptions options = engine_options(o.engine, f.surface.box);
   const auto surface = runtime::compile_surface(f.graph, f.root, *runtime::parse_exclusion_test(o.engine.test));

@@ -1,7 +1,9 @@
 #include "render_settings.h"
 
+#include <charconv>
 #include <chrono>
-#include <cstdio>
+#include <optional>
+#include <string_view>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,16 +35,23 @@ void RenderSettings::add_to(CLI::App& command) {
 
 namespace {
 
+// A whole number, all of `text`; nothing where it is not one or is too large.
+std::optional<int> whole_number(std::string_view text) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
 void parse_size(const std::string& text, render::ViewOptions& view) {
-  int w = 0, h = 0, used = 0;
-  const bool square = std::sscanf(text.c_str(), "%d%n", &w, &used) == 1 && static_cast<std::size_t>(used) == text.size();
-  const bool sides = std::sscanf(text.c_str(), "%dx%d%n", &w, &h, &used) == 2 && static_cast<std::size_t>(used) == text.size();
-  if (!square && !sides) throw std::runtime_error("--size '" + text + "': expected W or WxH, such as 1200 or 800x600");
-  if (square) h = w;
-  if (w < 16 || h < 16 || w > 16384 || h > 16384)
+  const std::size_t x = text.find('x');
+  const std::optional<int> w = whole_number(std::string_view(text).substr(0, x));
+  const std::optional<int> h = x == std::string::npos ? w : whole_number(std::string_view(text).substr(x + 1));
+  if (!w || !h) throw std::runtime_error("--size '" + text + "': expected W or WxH, such as 1200 or 800x600");
+  if (*w < 16 || *h < 16 || *w > 16384 || *h > 16384)
     throw std::runtime_error("--size '" + text + "': each side must be from 16 to 16384 pixels");
-  view.width = w;
-  view.height = h;
+  view.width = *w;
+  view.height = *h;
 }
 
 render::ViewOptions view_options(const RenderSettings& s, const parser::View& surface_view) {
@@ -116,10 +125,10 @@ RenderSummary render_to_file(LoadedFormula& surface, const runtime::PointCloud& 
   for (int a = 0; a < 3; ++a) side = std::max(side, engine.box.hi[static_cast<std::size_t>(a)] - engine.box.lo[static_cast<std::size_t>(a)]);
   render::Scene scene{cloud.points, std::ldexp(side, -engine.depth), engine.box.lo, engine.box.hi, {}, {}, 1};
   const render::Clipping clip = clipping(surface, settings);
-  if (clip.surface || clip.box) scene.marks = render::clip_marks(surface.graph, clip, cloud.points, scene.node_size);
+  if (clip.surface || clip.box) scene.marks = render::clip_marks(surface.graph, clip, cloud.points, scene.node_size, threads);
   RenderSummary summary;
   if (!settings.color_by.empty()) {
-    scene.field = render::evaluate_at_points(surface.graph, color_field(surface, settings.color_by), cloud.points);
+    scene.field = render::evaluate_at_points(surface.graph, color_field(surface, settings.color_by), cloud.points, threads);
     scene.field_range = summary.field_range = render::symmetric_range(scene.field);
   }
   render::Image image = render::render(scene, options);

@@ -1,5 +1,6 @@
 #include "repl_session.h"
 
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +20,7 @@ struct ReplSession::Computed {
   EngineSettings engine;  // what `cloud` was computed with
   runtime::EngineOptions options;
   std::unique_ptr<runtime::SurfaceFunctions> functions;
+  std::string functions_test;  // the exclusion test `functions` were compiled for
   std::unique_ptr<runtime::PointCloud> cloud;
 };
 
@@ -31,7 +33,8 @@ constexpr const char* help_text = R"(Commands:
                               render-point, closeness, threads, max-points, size, view,
                               look-from, orthographic, fov, aa, color-by, clip, clip-box,
                               front, back, singular, background, splat
-                              ('set color-by none', 'set clip none' switch those off)
+                              ('none' switches off color-by, clip, clip-box, look-from
+                              and distance)
   view AZ,EL                  the same as 'set view AZ,EL'
   render FILE                 render to an image (the cloud is reused when only the view,
                               colours or clipping changed)
@@ -143,14 +146,22 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
   for (std::size_t i = 3; i < words.size(); ++i) value += " " + words[i];
   EngineSettings engine = engine_;
   RenderSettings render = render_;
-  if ((words[1] == "color-by" || words[1] == "clip" || words[1] == "clip-box") && value == "none") value.clear();
-  CLI::App parser;
-  engine.add_to(parser);
-  render.add_to(parser);
-  try {
-    parser.parse(std::vector<std::string>{"--" + words[1] + "=" + value});
-  } catch (const CLI::ParseError& e) {
-    throw std::runtime_error("set " + words[1] + ": " + e.what());
+  // Settings that 'none' switches off, which no command-line value can say.
+  const std::map<std::string, std::string*> clearable = {{"color-by", &render.color_by}, {"clip", &render.clip},
+                                                         {"clip-box", &render.clip_box}, {"look-from", &render.look_from}};
+  if (value == "none" && clearable.contains(words[1])) {
+    clearable.at(words[1])->clear();
+  } else if (value == "none" && words[1] == "distance") {
+    render.distance = 0;
+  } else {
+    CLI::App parser;
+    engine.add_to(parser);
+    render.add_to(parser);
+    try {
+      parser.parse(std::vector<std::string>{"--" + words[1] + "=" + value});
+    } catch (const CLI::ParseError& e) {
+      throw std::runtime_error("set " + words[1] + ": " + e.what());
+    }
   }
   render.check();
   if (!engine.box.empty()) engine_box(engine.box, {});
@@ -173,9 +184,11 @@ const runtime::PointCloud& ReplSession::cloud(bool& reused) {
   Computed& c = *computed_;
   reused = c.cloud && c.engine == engine_;
   if (reused) return *c.cloud;
-  if (!c.functions || c.engine.test != engine_.test)
+  if (!c.functions || c.functions_test != engine_.test) {
     c.functions = std::make_unique<runtime::SurfaceFunctions>(
         runtime::compile_surface(f.graph, f.root, *runtime::parse_exclusion_test(engine_.test)));
+    c.functions_test = engine_.test;
+  }
   const runtime::EngineOptions options = engine_options(engine_, f.surface.box);
   auto cloud = std::make_unique<runtime::PointCloud>(run_engine(*c.functions, options, "the session goes on"));
   c.cloud = std::move(cloud);
@@ -250,10 +263,13 @@ void ReplSession::show() const {
   for (const std::string& d : formula_.defines) out_ << "param " << d << "\n";
   out_ << "depth " << engine_.depth << ", test " << engine_.test << (engine_.no_prune ? ", no pruning" : "")
        << ", box " << (engine_.box.empty() ? "(the surface's)" : engine_.box) << "\n";
-  out_ << "size " << render_.size << ", view " << (render_.view.empty() ? "(the surface's)" : render_.view) << ", aa "
+  out_ << "size " << render_.size << ", view " << (render_.view.empty() ? "(the surface's)" : render_.view)
+       << (render_.look_from.empty() ? "" : ", look-from " + render_.look_from)
+       << (render_.distance > 0 ? ", distance " + format_value(render_.distance) : "") << ", aa "
        << render_.aa << ", front " << render_.front << ", back " << render_.back
        << (render_.color_by.empty() ? "" : ", color-by " + render_.color_by)
-       << (render_.clip.empty() ? "" : ", clip " + render_.clip) << "\n";
+       << (render_.clip.empty() ? "" : ", clip " + render_.clip)
+       << (render_.clip_box.empty() ? "" : ", clip-box " + render_.clip_box) << "\n";
 }
 
 }  // namespace isocloud::cli

@@ -36,6 +36,8 @@ Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>&
     direction = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
     distance = view.distance > 0 ? view.distance : radius / std::sin(half_fov);
   }
+  // In parallel projection only the direction counts: the eye stays clear of the box.
+  if (view.orthographic) distance = radius / std::sin(half_fov);
   eye_ = target + distance * direction;
   forward_ = -direction;
   // z is up, unless the view looks along it.

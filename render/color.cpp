@@ -40,8 +40,9 @@ Rgb parse_color(const std::string& text) {
   if (text.size() == 7 && text[0] == '#' && std::sscanf(text.c_str() + 1, "%6x%n", &hex, &used) == 1 && used == 6)
     return from_hex(hex);
   float r = 0, g = 0, b = 0;
+  const auto unit = [](float c) { return c >= 0 && c <= 1; };  // false for NaN
   if (std::sscanf(text.c_str(), "%f,%f,%f%n", &r, &g, &b, &used) == 3 && static_cast<std::size_t>(used) == text.size() &&
-      std::min({r, g, b}) >= 0 && std::max({r, g, b}) <= 1)
+      unit(r) && unit(g) && unit(b))
     return {r, g, b};
   std::string names;
   for (const auto& entry : named) names += std::string(names.empty() ? "" : ", ") + entry.first;

@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -20,14 +19,20 @@ Image::Image(int w, int h)
 
 namespace {
 
-// The channels that the format keeps: RGB, then A where it has alpha, then
-// Z where it keeps float channels (EXR).
-std::vector<float> interleave(const Image& image, int channels) {
+// EXR keeps the premultiplied RGBA and the depth; the other formats get
+// the colour over the background, opaque.
+std::vector<float> channels_for(const Image& image, bool exr) {
   std::vector<float> out;
-  out.reserve(image.depth.size() * static_cast<std::size_t>(channels));
+  out.reserve(image.depth.size() * (exr ? 5 : 3));
+  const float background[3] = {image.background.r, image.background.g, image.background.b};
   for (std::size_t i = 0; i < image.depth.size(); ++i) {
-    for (int c = 0; c < std::min(channels, 4); ++c) out.push_back(image.rgba[4 * i + static_cast<std::size_t>(c)]);
-    if (channels == 5) out.push_back(image.depth[i]);
+    const float* px = &image.rgba[4 * i];
+    if (exr) {
+      out.insert(out.end(), px, px + 4);
+      out.push_back(image.depth[i]);
+    } else {
+      for (int c = 0; c < 3; ++c) out.push_back(px[c] + (1 - px[3]) * background[c]);
+    }
   }
   return out;
 }
@@ -35,15 +40,15 @@ std::vector<float> interleave(const Image& image, int channels) {
 void write_with_oiio(const Image& image, const fs::path& path, const std::string& shown_name) {
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) throw std::runtime_error("cannot write '" + shown_name + "': no image format for its extension (try .png or .exr)");
-  const bool floats = path.extension() == ".exr";
-  const int channels = floats ? 5 : out->supports("alpha") != 0 ? 4 : 3;
-  OIIO::ImageSpec spec(image.width, image.height, channels, floats ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  const std::vector<std::string> names = {"R", "G", "B", "A", "Z"};
-  spec.channelnames.assign(names.begin(), names.begin() + channels);
-  spec.alpha_channel = channels >= 4 ? 3 : -1;
-  spec.z_channel = floats ? 4 : -1;
+  const bool exr = path.extension() == ".exr";
+  OIIO::ImageSpec spec(image.width, image.height, exr ? 5 : 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (exr) {
+    spec.channelnames = {"R", "G", "B", "A", "Z"};
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+  }
   spec.attribute("Software", "isocloud");
-  const std::vector<float> pixels = interleave(image, channels);
+  const std::vector<float> pixels = channels_for(image, exr);
   if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close())
     throw std::runtime_error("cannot write '" + shown_name + "': " + out->geterror());
 }

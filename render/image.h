@@ -1,6 +1,6 @@
-// A rendered image: linear RGBA floats (colour composited over the
-// background, alpha the fraction of samples that hit the surface) and the
-// depth of the nearest point per pixel (infinity where none).
+// A rendered image: linear RGBA floats, premultiplied (alpha is the
+// fraction of samples that hit the surface), the background to composite
+// them over, and the depth of the nearest point per pixel (infinity where none).
 #pragma once
 
 #include <filesystem>
@@ -14,14 +14,16 @@ struct Image {
   int width = 0, height = 0;
   std::vector<float> rgba;   // row by row, top row first
   std::vector<float> depth;  // per pixel
+  Rgb background{1, 1, 1};
 
   Image(int w, int h);
   float* pixel(int x, int y) { return &rgba[4 * (static_cast<std::size_t>(y) * width + x)]; }
   const float* pixel(int x, int y) const { return &rgba[4 * (static_cast<std::size_t>(y) * width + x)]; }
 };
 
-// Writes the image in the format its extension names (PNG: 8-bit RGBA; EXR:
-// float RGBA and a Z channel), whole or not at all: a temporary file beside
+// Writes the image in the format its extension names (EXR: float RGBA,
+// premultiplied, and a Z channel; PNG and the others: 8-bit RGB over the
+// background), whole or not at all: a temporary file beside
 // it is renamed. Throws std::runtime_error naming the path and the reason.
 void write_image(const Image& image, const std::filesystem::path& path);
 

@@ -5,6 +5,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "isocloud/codegen/compiled.h"
 
@@ -16,24 +17,28 @@ constexpr std::size_t chunk = 4096;
 
 // Calls `evaluate(first, count, x, y, z)` on the points in chunks, in parallel.
 template <class Evaluate>
-void over_points(const runtime::PointList& points, Evaluate&& evaluate) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), chunk), [&](const auto& range) {
-    std::vector<double> x, y, z;
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      x.push_back(points[i].position[0]);
-      y.push_back(points[i].position[1]);
-      z.push_back(points[i].position[2]);
-    }
-    evaluate(range.begin(), x.size(), x.data(), y.data(), z.data());
+void over_points(const runtime::PointList& points, int threads, Evaluate&& evaluate) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), chunk), [&](const auto& range) {
+      std::vector<double> x, y, z;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        x.push_back(points[i].position[0]);
+        y.push_back(points[i].position[1]);
+        z.push_back(points[i].position[2]);
+      }
+      evaluate(range.begin(), x.size(), x.data(), y.data(), z.data());
+    });
   });
 }
 
 }  // namespace
 
-std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points) {
+std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points,
+                                      int threads) {
   const auto compiled = codegen::compile(graph, expression, {.gradient = false, .interval = false, .mean_value = false});
   std::vector<float> field(points.size());
-  over_points(points, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
+  over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> out(n);
     compiled->kernels().batch(n, x, y, z, out.data());
     for (std::size_t i = 0; i < n; ++i) field[first + i] = static_cast<float>(out[i]);
@@ -53,7 +58,8 @@ double symmetric_range(const std::vector<float>& field) {
   return *at > 0 ? *at : 1;
 }
 
-std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band) {
+std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
+                             int threads) {
   std::vector<Mark> marks(points.size(), Mark::Shown);
   if (clipping.box) {
     const std::array<double, 6>& b = *clipping.box;
@@ -66,7 +72,7 @@ std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const r
   }
   if (!clipping.surface) return marks;
   const auto compiled = codegen::compile(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false});
-  over_points(points, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
+  over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> value(n), gx(n), gy(n), gz(n);
     compiled->kernels().gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
     for (std::size_t i = 0; i < n; ++i) {

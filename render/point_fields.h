@@ -12,8 +12,10 @@
 
 namespace isocloud::render {
 
-// The expression's value at each point (NaN where it is undefined).
-std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points);
+// The expression's value at each point (NaN where it is undefined), on
+// `threads` threads (0: all cores).
+std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points,
+                                      int threads = 0);
 
 // The value at which the diverging map saturates: the 98th percentile of
 // |field|, so that the blow-up at singular points does not wash out the rest.
@@ -27,6 +29,7 @@ struct Clipping {
 // Which points a clipping keeps; those within `band` of the clipping
 // surface (by its first-order distance |c| / |grad c|) are marked Cut, so
 // the cut shows in a colour of its own.
-std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band);
+std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
+                             int threads = 0);
 
 }  // namespace isocloud::render

@@ -61,13 +61,14 @@ class Pass {
     tbb::parallel_for(0, camera_.height(), [&](int y) {
       for (int x = 0; x < camera_.width(); ++x) {
         const Entry e = zbuffer_[static_cast<std::size_t>(y) * camera_.width() + x].load(std::memory_order_relaxed);
-        const Rgb c = e == empty_entry ? options_.shading.background : shade(entry_index(e));
+        if (e == empty_entry) continue;
+        const Rgb c = shade(entry_index(e));
         float* px = image.pixel(x, y);
         px[0] += c.r;
         px[1] += c.g;
         px[2] += c.b;
-        px[3] += e == empty_entry ? 0.0F : 1.0F;
-        if (first && e != empty_entry) image.depth[static_cast<std::size_t>(y) * image.width + x] = entry_depth(e);
+        px[3] += 1.0F;
+        if (first) image.depth[static_cast<std::size_t>(y) * image.width + x] = entry_depth(e);
       }
     });
   }
@@ -84,17 +85,21 @@ class Pass {
     const Projected p = camera_.project(vec(scene_.points[i].position));
     // Behind the eye, or projected absurdly far off the image (or NaN).
     if (!(p.depth > 0) || !(std::abs(p.x) < 1e7 && std::abs(p.y) < 1e7)) return;
-    const double side = std::max(1.0, scene_.node_size * std::sqrt(3.0) * camera_.pixels_per_unit(p.depth) * options_.splat_scale);
+    // At most the image's size, however near the eye the point is.
+    const double limit = std::max(camera_.width(), camera_.height());
+    const double side = std::clamp(scene_.node_size * std::sqrt(3.0) * camera_.pixels_per_unit(p.depth) * options_.splat_scale, 1.0, limit);
     const double half = 0.5 * side;
-    // The pixels whose centres the square covers (at least the one under the point).
-    int x0 = static_cast<int>(std::ceil(p.x - half - 0.5)), x1 = static_cast<int>(std::floor(p.x + half - 0.5));
-    int y0 = static_cast<int>(std::ceil(p.y - half - 0.5)), y1 = static_cast<int>(std::floor(p.y + half - 0.5));
-    if (x1 < x0) x0 = x1 = static_cast<int>(std::floor(p.x));
-    if (y1 < y0) y0 = y1 = static_cast<int>(std::floor(p.y));
-    x0 = std::max(x0, 0);
-    y0 = std::max(y0, 0);
-    x1 = std::min(x1, camera_.width() - 1);
-    y1 = std::min(y1, camera_.height() - 1);
+    // The pixels whose centres the square covers (at least the one under the
+    // point), clamped to the image while still in doubles.
+    const auto span = [&](double centre, int size, int& first, int& last) {
+      double lo = std::ceil(centre - half - 0.5), hi = std::floor(centre + half - 0.5);
+      if (hi < lo) lo = hi = std::floor(centre);
+      first = static_cast<int>(std::max(lo, 0.0));
+      last = static_cast<int>(std::min(hi, size - 1.0));
+    };
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    span(p.x, camera_.width(), x0, x1);
+    span(p.y, camera_.height(), y0, y1);
     const Entry e = entry(static_cast<float>(p.depth), i);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) keep_nearest(zbuffer_[static_cast<std::size_t>(y) * camera_.width() + x], e);
@@ -163,6 +168,7 @@ Image render(const Scene& scene, const RenderOptions& options) {
   if (scene.points.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("too many points to render (at most 2^32 - 1)");
   const Camera camera(scene.box_lo, scene.box_hi, options.view);
   Image image(camera.width(), camera.height());
+  image.background = options.shading.background;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {

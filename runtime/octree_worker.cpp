@@ -1,5 +1,6 @@
 #include "isocloud/runtime/octree_worker.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace isocloud::runtime {
@@ -27,7 +28,9 @@ Cell child_of(const Cell& parent, int c) {
 OctreeWorker::OctreeWorker(SharedRun& run)
     : run_(run), options_(run.options), surface_(run.surface), enclose_(surface_.make_enclosure()),
       plotter_(surface_, enclose_, options_),
-      cell_size_((options_.box.hi[0] - options_.box.lo[0]) * std::ldexp(1.0, -options_.depth)) {}
+      cell_size_(std::ldexp(std::max({options_.box.hi[0] - options_.box.lo[0], options_.box.hi[1] - options_.box.lo[1],
+                                       options_.box.hi[2] - options_.box.lo[2]}),
+                             -options_.depth)) {}
 
 void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) { subdivide(cell, depth, out); }
 

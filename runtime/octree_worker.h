@@ -40,6 +40,9 @@ struct TaskResult {
 class OctreeWorker {
  public:
   explicit OctreeWorker(SharedRun& run);
+  // plotter_ refers to enclose_: a copy would refer to the original's.
+  OctreeWorker(const OctreeWorker&) = delete;
+  OctreeWorker& operator=(const OctreeWorker&) = delete;
 
   // One depth-first task from a node at `depth` that may hold the surface.
   void run_task(const Cell& cell, int depth, TaskResult& out);
@@ -60,7 +63,7 @@ class OctreeWorker {
   const SurfaceFunctions& surface_;
   BoxEnclosure enclose_;
   BlockPlotter plotter_;
-  double cell_size_;  // of a plotting node, along x
+  double cell_size_;  // of a plotting node: its largest side
   std::vector<PendingPoint> pending_;
   std::array<std::array<isocloud_interval, 8>, 3> boxes_{};
   std::array<isocloud_interval, 8> enclosures_{};

@@ -37,6 +37,8 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
       {"render sphere --size 0", "--size '0'"},
       {"render sphere --size 10x", "expected W or WxH"},
       {"render sphere --front mauve", "unknown colour 'mauve'"},
+      {"render sphere --background 1,nan,1", "unknown colour '1,nan,1'"},
+      {"render sphere --size 99999999999", "expected W or WxH"},
       {"render sphere --view 30", "expected AZ,EL"},
       {"render sphere --color-by 'x +* y'", "--color-by:1:"},
       {"render sphere --clip 'sqr(x)'", "did you mean 'sqrt'"},
@@ -68,6 +70,13 @@ TEST_CASE("the REPL, driven from a script, renders twice with a changed view and
                              "set depth 99\n"
                              "view 70,35\n"
                              "render " + (dir.path / "b.png").string() + "\n"
+                             "set color-by gauss\n"
+                             "set look-from 3,2,1\n"
+                             "render " + (dir.path / "c.png").string() + "\n"
+                             "set color-by none\n"
+                             "set look-from none\n"
+                             "render " + (dir.path / "d.png").string() + "\n"
+                             "show\n"
                              "eval 0.3,0.2,0.1\n"
                              "diff x 0.3,0.2,0.1\n"
                              "surface x^2 + sqr(y)\n"
@@ -80,6 +89,17 @@ TEST_CASE("the REPL, driven from a script, renders twice with a changed view and
   REQUIRE(second != std::string::npos);
   CHECK(r.out.find("(engine ", first) < second);
   CHECK(r.out.find("reused the point cloud", second) != std::string::npos);
+  for (const char* later : {"c.png: ", "d.png: "}) {
+    const std::size_t at = r.out.find(later);
+    REQUIRE(at != std::string::npos);
+    CHECK(r.out.find("reused the point cloud", at) == r.out.find("(", at) + 1);
+  }
+  CHECK(r.out.find("error: set color-by") == std::string::npos);  // 'none' is accepted
+  CHECK(r.out.find("error: set look-from") == std::string::npos);
+  const std::size_t shown = r.out.find("size 160");
+  REQUIRE(shown != std::string::npos);
+  CHECK(r.out.find("color-by", shown) == std::string::npos);  // switched off again
+  CHECK(r.out.find("look-from", shown) == std::string::npos);
   CHECK(r.out.find("unknown command 'bogus'") != std::string::npos);
   CHECK(r.out.find("not in range 2 to 16") != std::string::npos);
   CHECK(r.out.find("f = -0.0011") != std::string::npos);

@@ -189,12 +189,23 @@ TEST_CASE("an image written as PNG and EXR reads back with its size and channels
     const OIIO::ImageSpec& spec = in->spec();
     CHECK(spec.width == 120);
     CHECK(spec.height == 80);
-    CHECK(spec.nchannels == (path.extension() == ".png" ? 4 : 5));
+    const bool exr = path.extension() == ".exr";
+    CHECK(spec.nchannels == (exr ? 5 : 3));
     std::vector<float> pixels(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
     REQUIRE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
-    const std::size_t centre = (40 * 120 + 60) * static_cast<std::size_t>(spec.nchannels);
-    CHECK(pixels[centre + 3] == doctest::Approx(1));
-    CHECK(pixels[centre] == doctest::Approx(image.pixel(60, 40)[0]).epsilon(1.0 / 255));
+    // EXR keeps the premultiplied colour and coverage; PNG has the colour over the background.
+    for (const auto& [x, y] : {std::pair{60, 40}, std::pair{2, 2}, std::pair{60, 12}}) {
+      const float* px = image.pixel(x, y);
+      const std::size_t at = (static_cast<std::size_t>(y) * 120 + x) * static_cast<std::size_t>(spec.nchannels);
+      CAPTURE(x);
+      CAPTURE(y);
+      if (exr) {
+        CHECK(pixels[at] == doctest::Approx(px[0]));
+        CHECK(pixels[at + 3] == doctest::Approx(px[3]));
+      } else {
+        CHECK(pixels[at] == doctest::Approx(px[0] + (1 - px[3]) * image.background.r).epsilon(0.5 / 255));
+      }
+    }
   }
   CHECK_THROWS_WITH_AS(render::write_image(image, dir / "no-such-folder" / "x.png"), doctest::Contains("no such folder"), std::runtime_error);
   CHECK_THROWS_WITH_AS(render::write_image(image, dir / "x.unknown-format"), doctest::Contains("no image format"), std::runtime_error);
