@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -23,12 +22,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-render::Scene scene_of(const runtime::PointCloud& cloud, const runtime::EngineOptions& o) {
-  double side = 0;
-  for (std::size_t a = 0; a < 3; ++a) side = std::max(side, o.box.hi[a] - o.box.lo[a]);
-  return {cloud.points, std::ldexp(side, -o.depth), o.box.lo, o.box.hi, {}, {}, 1};
-}
-
 // A sphere whose cloud at depth 10 has about two million points.
 void render_two_million() {
   ir::Graph g;
@@ -37,7 +30,7 @@ void render_two_million() {
   o.depth = 10;
   o.threads = 2;
   const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue), o);
-  const render::Scene scene = scene_of(cloud, o);
+  const render::Scene scene = render::scene_of(cloud, o);
   std::printf("Rendering %.2f million points to 1200x1200, 2 threads (median of 5 runs; target below 1 s with --aa 4)\n",
               static_cast<double>(cloud.points.size()) / 1e6);
   std::printf("%6s %10s\n", "aa", "seconds");
@@ -72,7 +65,7 @@ void end_to_end(const parser::SurfaceLibrary& library) {
       options.view.elevation = s.view.elevation;
       options.antialias = aa;
       options.threads = 2;
-      render::write_image(render::render(scene_of(cloud, o), options), png);
+      render::write_image(render::render(render::scene_of(cloud, o), options), png);
       const double rendered = seconds_since(rendering), total = seconds_since(start);
       if (aa == 1) {
         std::printf("%-14s %8.3f %9.3f %8.3f %8.3f %9.3f", name.c_str(), static_cast<double>(cloud.points.size()) / 1e6,

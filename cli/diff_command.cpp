@@ -1,13 +1,12 @@
 // isocloud diff FORMULA --wrt ...: symbolic derivatives and curvature, printed
 // one component per line in the formula language.
 #include <iostream>
-#include <map>
 #include <memory>
 #include <vector>
 
 #include "commands.h"
+#include "derivatives.h"
 #include "formula_options.h"
-#include "isocloud/ir/curvature.h"
 #include "isocloud/ir/printer.h"
 #include "isocloud/ir/tape.h"
 
@@ -21,35 +20,12 @@ struct DiffOptions {
   bool nodes = false;
 };
 
-struct Component {
-  ir::NodeId node;
-  std::string label;  // empty for a single result
-};
-
-std::vector<Component> components(ir::Differentiator& d, ir::NodeId f, const std::string& wrt) {
-  const char* axes = "xyz";
-  if (wrt.size() == 1) return {{d.derivative(f, static_cast<ir::Var>(wrt[0] - 'x')), ""}};
-  if (wrt == "gauss") return {{ir::gaussian_curvature(d, f), ""}};
-  if (wrt == "mean") return {{ir::mean_curvature(d, f), ""}};
-  std::vector<Component> out;
-  if (wrt == "grad") {
-    const ir::Gradient g = d.gradient(f);
-    for (int i = 0; i < 3; ++i) out.push_back({g[i], std::string("df/d") + axes[i]});
-  } else {
-    const ir::Hessian h = d.hessian(f);
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) out.push_back({h[i][j], std::string("d2f/d") + axes[i] + "d" + axes[j]});
-    }
-  }
-  return out;
-}
-
 void run_diff(const DiffOptions& options) {
   LoadedFormula f = load(options.formula);
   ir::Differentiator d(f.graph);
-  const std::vector<Component> parts = components(d, f.root, options.wrt);
+  const std::vector<DerivativeComponent> parts = derivative_components(d, f.root, options.wrt);
   std::vector<ir::NodeId> roots;
-  for (const Component& c : parts) {
+  for (const DerivativeComponent& c : parts) {
     std::cout << ir::to_formula(f.graph, c.node, " ");
     if (!c.label.empty()) std::cout << "  # " << c.label;
     std::cout << "\n";

@@ -121,9 +121,7 @@ RenderSummary render_to_file(LoadedFormula& surface, const runtime::PointCloud& 
   options.antialias = settings.aa;
   options.splat_scale = settings.splat;
   options.threads = threads;
-  double side = 0;
-  for (int a = 0; a < 3; ++a) side = std::max(side, engine.box.hi[static_cast<std::size_t>(a)] - engine.box.lo[static_cast<std::size_t>(a)]);
-  render::Scene scene{cloud.points, std::ldexp(side, -engine.depth), engine.box.lo, engine.box.hi, {}, {}, 1};
+  render::Scene scene = render::scene_of(cloud, engine);
   const render::Clipping clip = clipping(surface, settings);
   if (clip.surface || clip.box) scene.marks = render::clip_marks(surface.graph, clip, cloud.points, scene.node_size, threads);
   RenderSummary summary;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "commands.h"
-#include "isocloud/ir/curvature.h"
+#include "derivatives.h"
 #include "isocloud/ir/derivative.h"
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
@@ -41,7 +41,7 @@ constexpr const char* help_text = R"(Commands:
   points FILE                 write the point cloud as PLY
   stats                       statistics of the last point cloud
   eval X,Y,Z                  f and its gradient at a point
-  diff WRT [X,Y,Z]            a derivative (x, y, z, grad, gauss, mean) as a formula, or its value
+  diff WRT [X,Y,Z]            x, y, z, grad, hessian, gauss or mean: formulas, or values at a point
   list                        the named surfaces
   show                        the current settings
   help                        this text
@@ -237,24 +237,14 @@ void ReplSession::differentiate(const std::vector<std::string>& words) {
   if (words.size() < 2 || words.size() > 3) throw std::runtime_error("diff: expected WRT [X,Y,Z] (see 'help')");
   LoadedFormula& f = surface();
   ir::Differentiator d(f.graph);
-  std::vector<ir::NodeId> results;
-  const std::string& wrt = words[1];
-  if (wrt == "x" || wrt == "y" || wrt == "z") {
-    results.push_back(d.derivative(f.root, static_cast<ir::Var>(wrt[0] - 'x')));
-  } else if (wrt == "grad") {
-    for (ir::NodeId c : d.gradient(f.root)) results.push_back(c);
-  } else if (wrt == "gauss" || wrt == "mean") {
-    results.push_back(ir::curvature(d, f.root, wrt == "gauss" ? ir::Curvature::Gauss : ir::Curvature::Mean));
-  } else {
-    throw std::runtime_error("diff: cannot differentiate with respect to '" + wrt + "' (x, y, z, grad, gauss or mean)");
-  }
-  for (ir::NodeId r : results) {
+  for (const DerivativeComponent& c : derivative_components(d, f.root, words[1])) {
     if (words.size() == 3) {
       const std::array<double, 3> p = parse_point(words[2], "diff");
-      out_ << format_value(ir::evaluate(f.graph, r, p[0], p[1], p[2])) << "\n";
+      out_ << format_value(ir::evaluate(f.graph, c.node, p[0], p[1], p[2]));
     } else {
-      out_ << ir::to_formula(f.graph, r) << "\n";
+      out_ << ir::to_formula(f.graph, c.node, " ");
     }
+    out_ << (c.label.empty() ? "" : "  # " + c.label) << "\n";
   }
 }
 

@@ -1,5 +1,6 @@
 #include "isocloud/render/renderer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -162,6 +163,12 @@ std::vector<std::array<double, 2>> jitter_offsets(int passes) {
 }
 
 }  // namespace
+
+Scene scene_of(const runtime::PointCloud& cloud, const runtime::EngineOptions& engine) {
+  double side = 0;
+  for (std::size_t a = 0; a < 3; ++a) side = std::max(side, engine.box.hi[a] - engine.box.lo[a]);
+  return {cloud.points, std::ldexp(side, -engine.depth), engine.box.lo, engine.box.hi, {}, {}, 1};
+}
 
 Image render(const Scene& scene, const RenderOptions& options) {
   if (options.antialias < 1 || options.antialias > 256) throw std::invalid_argument("--aa must be from 1 to 256");

@@ -49,6 +49,9 @@ struct Scene {
   double field_range = 1;                // the field value drawn fully saturated
 };
 
+// The scene of a cloud as the engine made it: its box, and node size from its depth.
+Scene scene_of(const runtime::PointCloud& cloud, const runtime::EngineOptions& engine);
+
 Image render(const Scene& scene, const RenderOptions& options);
 
 }  // namespace isocloud::render

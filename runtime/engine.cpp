@@ -87,7 +87,7 @@ PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& option
     surface.make_enclosure()(1, &x, &y, &z, &out);
     cloud.stats.depths.resize(1);
     cloud.stats.depths[0].interval_evaluations = 1;
-    if (OctreeWorker::may_hold_surface(out)) tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(threads), cloud.stats, options);
+    if (may_hold_surface(out)) tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(threads), cloud.stats, options);
   }
 
   results.resize(tasks.size());

@@ -51,8 +51,6 @@ class OctreeWorker {
   // that the exclusion test cannot exclude, in Morton order.
   std::vector<Cell> surviving_children(const Cell& cell, int depth, EngineStats& stats);
 
-  static bool may_hold_surface(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
-
  private:
   void subdivide(const Cell& cell, int depth, TaskResult& out);
   void emit_pending(TaskResult& out);

@@ -7,8 +7,6 @@ namespace isocloud::runtime {
 
 namespace {
 
-bool may_hold_surface(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
-
 bool changes_sign(const std::array<double, 8>& corner) {
   bool negative = false, positive = false;
   for (double v : corner) {

@@ -16,6 +16,10 @@ namespace isocloud::runtime {
 using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
                                         const isocloud_interval* z, isocloud_interval* out)>;
 
+// Whether an enclosure leaves room for a zero: the exclusion test's verdict
+// (NaN bounds, f defined nowhere in the box, exclude it).
+inline bool may_hold_surface(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
+
 struct SurfaceFunctions {
   codegen::BatchFn batch;
   codegen::GradientBatchFn gradient_batch;

@@ -22,21 +22,16 @@ namespace {
 struct Cloud {
   ir::Graph graph;
   ir::NodeId root;
+  runtime::EngineOptions options;
   runtime::PointCloud cloud;
-  double half_width;
-  int depth;
 
-  Cloud(const std::string& formula, double half, int d) : half_width(half), depth(d) {
+  Cloud(const std::string& formula, double half, int depth) {
     root = parser::parse_formula(graph, parser::make_source("test", formula));
-    runtime::EngineOptions o;
-    o.box = {{-half, -half, -half}, {half, half, half}};
-    o.depth = d;
-    cloud = runtime::generate(runtime::compile_surface(graph, root, runtime::ExclusionTest::MeanValue), o);
+    options.box = {{-half, -half, -half}, {half, half, half}};
+    options.depth = depth;
+    cloud = runtime::generate(runtime::compile_surface(graph, root, runtime::ExclusionTest::MeanValue), options);
   }
-  render::Scene scene() const {
-    return {cloud.points, 2 * half_width / std::ldexp(1.0, depth), {-half_width, -half_width, -half_width},
-            {half_width, half_width, half_width}, {}, {}, 1};
-  }
+  render::Scene scene() const { return render::scene_of(cloud, options); }
 };
 
 bool covered(const render::Image& image, int x, int y) { return image.pixel(x, y)[3] > 0; }
