@@ -19,7 +19,7 @@ struct EngineSettings {
   std::string render_point = "centroid";
   std::string closeness = "value";
   int threads = 0;
-  std::size_t max_points = 50'000'000;
+  std::size_t max_points = runtime::default_point_budget;
 
   void add_to(CLI::App& command);
   bool operator==(const EngineSettings&) const = default;
@@ -29,6 +29,9 @@ struct EngineSettings {
 runtime::Box engine_box(const std::string& option, const parser::Box& surface_box);
 
 runtime::EngineOptions engine_options(const EngineSettings& settings, const parser::Box& surface_box);
+
+// Why a run stopped early, as the commands say it; empty when it finished.
+std::string stop_reason_text(runtime::StopReason reason);
 
 // Runs the engine with a progress bar on a terminal and Ctrl-C as a request
 // to stop, which throws std::runtime_error("interrupted; " + on_interrupt).

@@ -33,7 +33,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
   }
   const nlohmann::json j = {{"points", cloud.points.size()},       {"seconds", cloud.stats.seconds},
                             {"plotting_nodes", cloud.stats.plotting_nodes}, {"pruned", cloud.stats.pruned},
-                            {"stopped", cloud.stats.stopped},       {"depths", depths}};
+                            {"stopped", stop_reason_text(cloud.stats.stopped)},       {"depths", depths}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
@@ -48,7 +48,9 @@ void run_points(const PointsOptions& o) {
   if (!o.stats.empty()) write_stats(cloud, o.stats);
   std::cerr << "isocloud: " << cloud.points.size() << " points in " << cloud.stats.seconds << " s ("
             << cloud.stats.plotting_nodes << " plotting nodes, " << cloud.stats.pruned << " pruned)"
-            << (cloud.stats.stopped.empty() ? "" : "; stopped early: " + cloud.stats.stopped + ", the cloud is partial")
+            << (cloud.stats.stopped == runtime::StopReason::Finished
+                    ? ""
+                    : "; stopped early: " + stop_reason_text(cloud.stats.stopped) + ", the cloud is partial")
             << "\n";
 }
 

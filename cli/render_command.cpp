@@ -30,7 +30,8 @@ void run_render(const RenderCommandOptions& o) {
   std::cout << "isocloud: " << o.output << ": " << cloud.points.size() << " points, engine "
             << format_seconds(cloud.stats.seconds) << ", render " << format_seconds(summary.seconds);
   if (!o.render.color_by.empty()) std::cout << ", " << o.render.color_by << " saturates at +-" << summary.field_range;
-  if (!cloud.stats.stopped.empty()) std::cout << "; stopped early: " << cloud.stats.stopped << ", the cloud is partial";
+  if (cloud.stats.stopped != runtime::StopReason::Finished)
+    std::cout << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";
   std::cout << "\n";
 }
 

@@ -22,7 +22,7 @@ void RenderSettings::add_to(CLI::App& command) {
   command.add_flag("--orthographic", orthographic, "orthographic instead of perspective projection");
   command.add_option("--fov", fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
   command.add_option("--distance", distance, "the eye's distance from the box centre, instead of --fov")->check(CLI::PositiveNumber);
-  command.add_option("--aa", aa, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, 64));
+  command.add_option("--aa", aa, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, render::max_antialias));
   command.add_option("--color-by", color_by, "colour by gauss, mean or any formula, on a diverging map")->type_name("FIELD");
   command.add_option("--clip", clip, "keep only where this formula is <= 0 (e.g. \"x+y+z\")")->type_name("FORMULA");
   command.add_option("--clip-box", clip_box, "keep only the points in this box")->type_name("BOX");
@@ -48,8 +48,9 @@ void parse_size(const std::string& text, render::ViewOptions& view) {
   const std::optional<int> w = whole_number(std::string_view(text).substr(0, x));
   const std::optional<int> h = x == std::string::npos ? w : whole_number(std::string_view(text).substr(x + 1));
   if (!w || !h) throw std::runtime_error("--size '" + text + "': expected W or WxH, such as 1200 or 800x600");
-  if (*w < 16 || *h < 16 || *w > 16384 || *h > 16384)
-    throw std::runtime_error("--size '" + text + "': each side must be from 16 to 16384 pixels");
+  if (*w < render::min_image_side || *h < render::min_image_side || *w > render::max_image_side || *h > render::max_image_side)
+    throw std::runtime_error("--size '" + text + "': each side must be from " + std::to_string(render::min_image_side) +
+                             " to " + std::to_string(render::max_image_side) + " pixels");
   view.width = *w;
   view.height = *h;
 }

@@ -217,7 +217,7 @@ void ReplSession::print_stats() {
   if (!computed_ || !computed_->cloud) throw std::runtime_error("stats: no point cloud yet (try 'render FILE')");
   const runtime::EngineStats& s = computed_->cloud->stats;
   out_ << computed_->cloud->points.size() << " points in " << format_seconds(s.seconds) << "; " << s.plotting_nodes
-       << " plotting nodes, " << s.pruned << " pruned" << (s.stopped.empty() ? "" : "; stopped: " + s.stopped) << "\n";
+       << " plotting nodes, " << s.pruned << " pruned" << (s.stopped == runtime::StopReason::Finished ? "" : "; stopped: " + stop_reason_text(s.stopped)) << "\n";
   for (std::size_t d = 0; d < s.depths.size(); ++d)
     out_ << "  depth " << d << ": " << s.depths[d].nodes << " nodes, " << s.depths[d].interval_evaluations
          << " exclusion tests, " << s.depths[d].point_evaluations << " point evaluations\n";

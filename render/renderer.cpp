@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
@@ -171,7 +172,8 @@ Scene scene_of(const runtime::PointCloud& cloud, const runtime::EngineOptions& e
 }
 
 Image render(const Scene& scene, const RenderOptions& options) {
-  if (options.antialias < 1 || options.antialias > 256) throw std::invalid_argument("--aa must be from 1 to 256");
+  if (options.antialias < 1 || options.antialias > max_antialias)
+    throw std::invalid_argument("antialiasing must be from 1 to " + std::to_string(max_antialias) + " passes");
   if (scene.points.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("too many points to render (at most 2^32 - 1)");
   const Camera camera(scene.box_lo, scene.box_hi, options.view);
   Image image(camera.width(), camera.height());

@@ -29,6 +29,10 @@ struct Shading {
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };
 
+// The limits of a picture, the same for every front end.
+inline constexpr int max_antialias = 64;  // jittered passes
+inline constexpr int min_image_side = 16, max_image_side = 16384;
+
 struct RenderOptions {
   ViewOptions view;
   int antialias = 1;  // jittered passes averaged

@@ -64,7 +64,9 @@ void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena
 }  // namespace
 
 PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& options) {
-  if (options.depth < 2 || options.depth > 20) throw std::invalid_argument("the plot depth must be from 2 to 20");
+  if (options.depth < min_plot_depth || options.depth > max_plot_depth)
+    throw std::invalid_argument("the plot depth must be from " + std::to_string(min_plot_depth) + " to " +
+                                std::to_string(max_plot_depth));
   for (int a = 0; a < 3; ++a) {
     if (!(options.box.lo[static_cast<std::size_t>(a)] < options.box.hi[static_cast<std::size_t>(a)]))
       throw std::invalid_argument("each lower bound of the box must be below its upper bound");

@@ -13,6 +13,12 @@
 
 namespace isocloud::runtime {
 
+// The limits of a run, the same for every front end.
+inline constexpr int min_plot_depth = 2;
+inline constexpr int max_plot_depth = 16;
+inline constexpr std::size_t default_point_budget = 50'000'000;
+inline constexpr std::size_t max_point_budget = 2'000'000'000;
+
 enum class RenderPoint { Center, Centroid };
 // Closeness of a neighbour to the surface in the pruning test: |f| (the
 // paper), or the first-order distance |f| / |grad f|.
@@ -25,7 +31,7 @@ struct EngineOptions {
   RenderPoint render_point = RenderPoint::Centroid;
   Closeness closeness = Closeness::Value;
   int threads = 0;  // 0: all cores
-  std::size_t max_points = 100'000'000;
+  std::size_t max_points = default_point_budget;
   const std::atomic<bool>* cancel = nullptr;           // set to stop early
   std::function<void(double fraction)> progress = {};  // called from one thread at a time
 };
@@ -37,11 +43,19 @@ enum PointFlag : std::uint8_t {
   Singular = 4,    // no meaningful normal: the gradient (nearly) vanishes, or the node is a quandary
 };
 
+// What a point belongs to: a surface f = 0, a curve f = g = 0 between two
+// surfaces, or a contour line drawn on a surface.
+enum class ObjectKind : std::uint8_t { Surface = 0, Curve = 1, Contour = 2 };
+
 struct CloudPoint {
   float position[3];
   float normal[3];  // unit gradient, or 0 at singular points
   std::uint8_t flags;
+  std::uint8_t depth;  // the plot depth it was found at: its node's side is the box's over 2^depth
+  ObjectKind kind;
+  std::uint8_t object;  // which of the scene's objects of that kind
 };
+static_assert(sizeof(CloudPoint) == 28);
 
 using PointList = std::vector<CloudPoint, LargeAllocator<CloudPoint>>;
 
@@ -51,12 +65,15 @@ struct DepthStats {
   std::uint64_t point_evaluations = 0;
 };
 
+// Why a run ended.
+enum class StopReason : std::uint8_t { Finished, Cancelled, PointBudget };
+
 struct EngineStats {
   std::vector<DepthStats> depths;  // index: depth
   std::uint64_t plotting_nodes = 0;  // nodes at the plot depth that survived the exclusion test
   std::uint64_t pruned = 0;
   double seconds = 0;
-  std::string stopped;  // why the run stopped early ("cancelled", "--max-points reached"), or empty
+  StopReason stopped = StopReason::Finished;
 };
 
 struct PointCloud {

@@ -7,13 +7,13 @@ namespace isocloud::runtime {
 
 bool SharedRun::stopping() {
   if (stop.load(std::memory_order_relaxed)) return true;
-  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) halt("cancelled");
+  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) halt(StopReason::Cancelled);
   return stop.load(std::memory_order_relaxed);
 }
 
-void SharedRun::halt(const std::string& why) {
+void SharedRun::halt(StopReason why) {
   std::lock_guard lock(mutex);
-  if (stopped.empty()) stopped = why;
+  if (stopped == StopReason::Finished) stopped = why;
   stop = true;
 }
 
@@ -67,7 +67,7 @@ void OctreeWorker::emit_pending(TaskResult& out) {
   if (n == 0) return;
   const std::size_t before = run_.points.fetch_add(n, std::memory_order_relaxed);
   if (before + n > options_.max_points) {
-    run_.halt("--max-points reached");
+    run_.halt(StopReason::PointBudget);
     n = before >= options_.max_points ? 0 : options_.max_points - before;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,6 +80,8 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     const double length = std::hypot(g[0], g[1], g[2]);
     CloudPoint point{};
     point.flags = pending_[i].flags;
+    point.depth = static_cast<std::uint8_t>(options_.depth);
+    point.kind = ObjectKind::Surface;
     // Singular where the gradient predicts much less change across the node
     // than its corners show. One smooth sheet through the node keeps every
     // corner within sqrt(3)/2 node widths of it, so |grad| h >= 1.15 max|f|

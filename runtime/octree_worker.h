@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
-#include <string>
 #include <vector>
 
 #include "isocloud/runtime/engine.h"
@@ -23,11 +22,11 @@ struct SharedRun {
   const EngineOptions& options;
   std::atomic<std::size_t> points{0};
   std::atomic<bool> stop{false};
-  std::string stopped;
+  StopReason stopped = StopReason::Finished;
   std::mutex mutex;  // for `stopped` and the progress callback
 
   bool stopping();
-  void halt(const std::string& why);
+  void halt(StopReason why);
 };
 
 // The output of one depth-first task.

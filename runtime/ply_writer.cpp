@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -12,6 +13,7 @@ namespace isocloud::runtime {
 
 namespace fs = std::filesystem;
 
+static_assert(offsetof(CloudPoint, object) == offsetof(CloudPoint, flags) + 3, "flags, depth, kind, object are written as 4 bytes");
 static_assert(std::endian::native == std::endian::little, "binary PLY output assumes a little-endian host");
 
 namespace {
@@ -19,18 +21,20 @@ namespace {
 void write_points(std::ofstream& out, std::span<const CloudPoint> points, bool ascii) {
   out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
       << "comment isocloud point cloud; flags: 1 sign change, 2 quandary node kept, 4 singular\n"
+      << "comment depth: the plot depth of the point's node; kind: 0 surface, 1 curve, 2 contour; object: its index\n"
       << "element vertex " << points.size() << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
-      << "property uchar flags\nend_header\n";
+      << "property uchar flags\nproperty uchar depth\nproperty uchar kind\nproperty uchar object\nend_header\n";
   for (const CloudPoint& p : points) {
     if (ascii) {
       out << p.position[0] << ' ' << p.position[1] << ' ' << p.position[2] << ' ' << p.normal[0] << ' '
-          << p.normal[1] << ' ' << p.normal[2] << ' ' << static_cast<int>(p.flags) << '\n';
+          << p.normal[1] << ' ' << p.normal[2] << ' ' << static_cast<int>(p.flags) << ' ' << static_cast<int>(p.depth) << ' '
+          << static_cast<int>(p.kind) << ' ' << static_cast<int>(p.object) << '\n';
     } else {
       out.write(reinterpret_cast<const char*>(p.position), sizeof p.position);
       out.write(reinterpret_cast<const char*>(p.normal), sizeof p.normal);
-      out.write(reinterpret_cast<const char*>(&p.flags), 1);
+      out.write(reinterpret_cast<const char*>(&p.flags), 4);  // flags, depth, kind, object
     }
   }
 }

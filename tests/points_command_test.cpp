@@ -26,7 +26,10 @@ TEST_CASE("points writes a binary PLY cloud and JSON statistics") {
   const long count = std::stol(ply.substr(count_at));
   const std::size_t body = ply.find("end_header\n") + 11;
   CHECK(count > 1000);
-  CHECK(ply.size() - body == static_cast<std::size_t>(count) * 25);  // 6 floats and a byte per point
+  // 6 floats and 4 bytes per point: flags, depth, kind, object
+  CHECK(ply.size() - body == static_cast<std::size_t>(count) * 28);
+  CHECK(ply.find("property uchar depth\nproperty uchar kind\nproperty uchar object\n") != std::string::npos);
+  CHECK(ply[body + 25] == 6);  // the first point's depth
   const std::string stats = read_file(file(dir, "s.json"));
   for (const char* key : {"\"points\"", "\"seconds\"", "\"depths\"", "\"nodes\"", "\"interval_evaluations\"",
                           "\"point_evaluations\""})

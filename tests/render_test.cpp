@@ -80,8 +80,8 @@ TEST_CASE("the z-buffer keeps the nearest point, whatever the order") {
   runtime::PointList points(2);
   // Two points on the line of sight through the centre, seen from +x: the
   // nearer faces the viewer (front colour), the farther faces away.
-  points[0] = {{0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange};
-  points[1] = {{-0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange};
+  points[0] = {{0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange, 9, runtime::ObjectKind::Surface, 0};
+  points[1] = {{-0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange, 9, runtime::ObjectKind::Surface, 0};
   for (int order = 0; order < 2; ++order) {
     if (order == 1) std::swap(points[0], points[1]);
     render::Scene scene{points, 0.1, {-1, -1, -1}, {1, 1, 1}, {}, {}, 1};

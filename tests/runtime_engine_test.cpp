@@ -245,12 +245,12 @@ TEST_CASE("a point budget stops the run with a partial result and says so") {
   options.max_points = 1000;
   const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::Interval), options);
   CHECK(cloud.points.size() <= 1000);
-  CHECK(cloud.stats.stopped == "--max-points reached");
+  CHECK(cloud.stats.stopped == runtime::StopReason::PointBudget);
   std::atomic<bool> cancel{true};
   options.max_points = 100'000'000;
   options.cancel = &cancel;
   CHECK(runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::Interval), options).stats.stopped ==
-        "cancelled");
+        runtime::StopReason::Cancelled);
 }
 
 TEST_CASE("poles on the lattice give no NaN or infinite points") {
