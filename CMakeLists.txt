@@ -29,6 +29,7 @@ add_subdirectory(parser)
 add_subdirectory(codegen)
 add_subdirectory(runtime)
 add_subdirectory(render)
+add_subdirectory(scene)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

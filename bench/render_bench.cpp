@@ -7,10 +7,8 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "isocloud/parser/parser.h"
-#include "isocloud/parser/surface_file.h"
 #include "isocloud/render/renderer.h"
-#include "isocloud/runtime/surface_compiler.h"
+#include "isocloud/scene/session.h"
 #include "paper_surfaces.h"
 #include "timing.h"
 
@@ -23,14 +21,15 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // A sphere whose cloud at depth 10 has about two million points.
-void render_two_million() {
-  ir::Graph g;
-  const ir::NodeId f = parser::parse_formula(g, parser::make_source("bench", "x^2 + y^2 + z^2 - 0.405"));
-  runtime::EngineOptions o;
-  o.depth = 10;
-  o.threads = 2;
-  const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue), o);
-  const render::Scene scene = render::scene_of(cloud, o);
+void render_two_million(const parser::SurfaceLibrary& library) {
+  scene::Session session(library, 2);
+  scene::Scene sphere = scene::scene_of({{"bench", "x^2 + y^2 + z^2 - 0.405"}, {}});
+  sphere.box = runtime::Box{};
+  scene::Run run;
+  run.depth = 10;
+  const scene::CloudResult result = session.cloud(sphere, run);
+  const runtime::PointCloud& cloud = result.cloud;
+  const render::Drawing drawing = render::drawing_of(cloud, result.box);
   std::printf("Rendering %.2f million points to 1200x1200, 2 threads (median of 5 runs; target below 1 s with --aa 4)\n",
               static_cast<double>(cloud.points.size()) / 1e6);
   std::printf("%6s %10s\n", "aa", "seconds");
@@ -38,7 +37,7 @@ void render_two_million() {
     render::RenderOptions options;
     options.antialias = aa;
     options.threads = 2;
-    std::printf("%6d %10.3f\n", aa, median_seconds(5, [&] { render::render(scene, options); }));
+    std::printf("%6d %10.3f\n", aa, median_seconds(5, [&] { render::render(drawing, options); }));
   }
 }
 
@@ -50,22 +49,16 @@ void end_to_end(const parser::SurfaceLibrary& library) {
   for (const std::string& name : paper_surfaces()) {
     for (int aa : {1, 4}) {
       const auto start = std::chrono::steady_clock::now();
-      const parser::Surface s = parser::read_surface_file(*library.find(name));
-      ir::Graph g;
-      const ir::NodeId f = parser::build(s, g, {});
-      const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue);
+      scene::Session session(library, 2);
+      const scene::Scene surface = scene::scene_of({{"surface", name}, {}});
+      const scene::Run run;
+      session.functions(session.load(surface.surfaces.front()).root, run.test, run.backend);
       const double compiled = seconds_since(start);
-      runtime::EngineOptions o;
-      o.box = {s.box.lo, s.box.hi};
-      o.threads = 2;
-      const runtime::PointCloud cloud = runtime::generate(functions, o);
+      const runtime::PointCloud& cloud = session.cloud(surface, run).cloud;
       const auto rendering = std::chrono::steady_clock::now();
-      render::RenderOptions options;
-      options.view.azimuth = s.view.azimuth;
-      options.view.elevation = s.view.elevation;
-      options.antialias = aa;
-      options.threads = 2;
-      render::write_image(render::render(render::scene_of(cloud, o), options), png);
+      scene::View view;
+      view.antialias = aa;
+      render::write_image(session.image(surface, run, view).image, png);
       const double rendered = seconds_since(rendering), total = seconds_since(start);
       if (aa == 1) {
         std::printf("%-14s %8.3f %9.3f %8.3f %8.3f %9.3f", name.c_str(), static_cast<double>(cloud.points.size()) / 1e6,
@@ -82,7 +75,7 @@ void end_to_end(const parser::SurfaceLibrary& library) {
 }  // namespace
 
 int run_render_bench(const parser::SurfaceLibrary& library) {
-  render_two_million();
+  render_two_million(library);
   end_to_end(library);
   return 0;
 }

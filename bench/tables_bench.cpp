@@ -14,7 +14,7 @@
 #include "commands.h"
 #include "isocloud/parser/surface_file.h"
 #include "isocloud/runtime/engine.h"
-#include "isocloud/runtime/surface_compiler.h"
+#include "isocloud/scene/session.h"
 #include "paper_surfaces.h"
 #include "timing.h"
 
@@ -48,27 +48,26 @@ struct Run {
   double million_points;
 };
 
-Run run(ir::Graph& g, ir::NodeId f, const parser::Surface& s, runtime::ExclusionTest test, bool prune,
+Run run(scene::Session& session, const scene::Scene& surface, runtime::ExclusionTest test, bool prune,
         runtime::RenderPoint point, int runs) {
-  runtime::EngineOptions o;
-  o.box = {s.box.lo, s.box.hi};
-  o.depth = depth;
-  o.prune = prune;
-  o.render_point = point;
-  o.threads = 2;
-  const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, test);
+  scene::Run r;
+  r.depth = depth;
+  r.test = test;
+  r.prune = prune;
+  r.render_point = point;
   std::size_t points = 0;
-  const double seconds = median_seconds(runs, [&] { points = runtime::generate(functions, o).points.size(); });
+  session.functions(session.load(surface.surfaces.front()).root, test, r.backend);  // compiled before timing
+  const double seconds = median_seconds(runs, [&] { points = session.fresh_cloud(surface, r).points.size(); });
   return {seconds, static_cast<double>(points) / 1e6};
 }
 
 // Seconds to compile the engine's kernels for the mvf test, timed in a fresh
-// graph since compiled expressions are cached.
-double compile_seconds(const parser::Surface& s) {
-  ir::Graph g;
-  const ir::NodeId f = parser::build(s, g, {});
+// session since compiled expressions are cached.
+double compile_seconds(const scene::Scene& surface) {
+  scene::Session session(parser::SurfaceLibrary({ISOCLOUD_SOURCE_SURFACES}), 2);
+  const ir::NodeId f = session.load(surface.surfaces.front()).root;
   const auto start = std::chrono::steady_clock::now();
-  const runtime::SurfaceFunctions functions = runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue);
+  session.functions(f, runtime::ExclusionTest::MeanValue, codegen::Backend::Jit);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -105,16 +104,16 @@ struct Measured {
 Measured measure(const parser::SurfaceLibrary& library, const std::string& name) {
   using runtime::ExclusionTest;
   using runtime::RenderPoint;
-  const parser::Surface s = parser::read_surface_file(*library.find(name));
-  ir::Graph g;
-  const ir::NodeId f = parser::build(s, g, {});
-  Measured m{name, {}, {}, {}, {}, {}, compile_seconds(s), 0};
-  m.nc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Center, 3);
-  m.pc = run(g, f, s, ExclusionTest::Interval, true, RenderPoint::Centroid, 3);
-  m.intervals = run(g, f, s, ExclusionTest::Interval, false, RenderPoint::Centroid, 3);
-  m.affine = run(g, f, s, ExclusionTest::Affine, false, RenderPoint::Centroid, 1);
-  m.mvf = run(g, f, s, ExclusionTest::MeanValue, true, RenderPoint::Centroid, 5);
-  m.brute = brute_force(g, f, s.box);
+  scene::Session session(library, 2);
+  const scene::Scene surface = scene::scene_of({{"surface", name}, {}});
+  const scene::LoadedSurface& loaded = session.load(surface.surfaces.front());
+  Measured m{name, {}, {}, {}, {}, {}, compile_seconds(surface), 0};
+  m.nc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Center, 3);
+  m.pc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Centroid, 3);
+  m.intervals = run(session, surface, ExclusionTest::Interval, false, RenderPoint::Centroid, 3);
+  m.affine = run(session, surface, ExclusionTest::Affine, false, RenderPoint::Centroid, 1);
+  m.mvf = run(session, surface, ExclusionTest::MeanValue, true, RenderPoint::Centroid, 5);
+  m.brute = brute_force(session.graph(), loaded.root, loaded.surface.box);
   return m;
 }
 

@@ -4,7 +4,8 @@
 #include <memory>
 
 #include "commands.h"
-#include "formula_options.h"
+#include "scene_options.h"
+#include "command_support.h"
 #include "isocloud/codegen/emit.h"
 #include "isocloud/ir/printer.h"
 
@@ -13,7 +14,7 @@ namespace isocloud::cli {
 namespace {
 
 struct CompileOptions {
-  FormulaOptions formula;
+  scene::SurfaceSource formula;
   std::string name;
   std::string format;
   std::string output;
@@ -21,14 +22,16 @@ struct CompileOptions {
 };
 
 void run_compile(const CompileOptions& options) {
-  LoadedFormula f = load(options.formula);
-  const std::string text = ir::to_formula(f.graph, f.root, " ");
+  scene::Session session = make_session();
+  const scene::LoadedSurface& f = session.load(options.formula);
+  ir::Graph& graph = session.graph();
+  const std::string text = ir::to_formula(graph, f.root, " ");
   const auto format = *codegen::parse_emit_format(options.format);
-  codegen::emit(f.graph, f.root, options.name, text, format, options.output);
+  codegen::emit(graph, f.root, options.name, text, format, options.output);
   if (options.header) {
     std::filesystem::path header = options.output;
     header.replace_extension(".h");
-    codegen::emit(f.graph, f.root, options.name, text, codegen::EmitFormat::Header, header);
+    codegen::emit(graph, f.root, options.name, text, codegen::EmitFormat::Header, header);
   }
 }
 
@@ -37,7 +40,7 @@ void run_compile(const CompileOptions& options) {
 void add_compile_command(CLI::App& app) {
   auto options = std::make_shared<CompileOptions>();
   CLI::App* command = app.add_subcommand("compile", "Write the compiled evaluators as C, LLVM IR, object or shared library");
-  options->formula.add_to(*command);
+  add_surface_options(*command, options->formula);
   command->add_option("--name", options->name, "the C name of the functions (NAME, NAME_batch, NAME_grad, ...)")
       ->required();
   command->add_option("--emit", options->format, "c: C source, h: its header, ll: LLVM IR, obj: object file, so: shared library")

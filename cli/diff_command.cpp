@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "commands.h"
+#include "scene_options.h"
 #include "derivatives.h"
-#include "formula_options.h"
+#include "command_support.h"
 #include "isocloud/ir/printer.h"
 #include "isocloud/ir/tape.h"
 
@@ -15,25 +16,27 @@ namespace isocloud::cli {
 namespace {
 
 struct DiffOptions {
-  FormulaOptions formula;
+  scene::SurfaceSource formula;
   std::string wrt;
   bool nodes = false;
 };
 
 void run_diff(const DiffOptions& options) {
-  LoadedFormula f = load(options.formula);
-  ir::Differentiator d(f.graph);
+  scene::Session session = make_session();
+  const scene::LoadedSurface& f = session.load(options.formula);
+  ir::Graph& graph = session.graph();
+  ir::Differentiator d(graph);
   const std::vector<DerivativeComponent> parts = derivative_components(d, f.root, options.wrt);
   std::vector<ir::NodeId> roots;
   for (const DerivativeComponent& c : parts) {
-    std::cout << ir::to_formula(f.graph, c.node, " ");
+    std::cout << ir::to_formula(graph, c.node, " ");
     if (!c.label.empty()) std::cout << "  # " << c.label;
     std::cout << "\n";
     roots.push_back(c.node);
   }
   if (options.nodes) {
     roots.push_back(f.root);
-    std::cout << "# " << ir::reachable(f.graph, roots).size() << " DAG nodes, with the formula itself\n";
+    std::cout << "# " << ir::reachable(graph, roots).size() << " DAG nodes, with the formula itself\n";
   }
 }
 
@@ -42,7 +45,7 @@ void run_diff(const DiffOptions& options) {
 void add_diff_command(CLI::App& app) {
   auto options = std::make_shared<DiffOptions>();
   CLI::App* command = app.add_subcommand("diff", "Differentiate a formula symbolically");
-  options->formula.add_to(*command);
+  add_surface_options(*command, options->formula);
   command->add_option("--wrt", options->wrt, "what to compute")
       ->check(CLI::IsMember({"x", "y", "z", "grad", "hessian", "gauss", "mean"}))
       ->required();

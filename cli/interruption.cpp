@@ -21,17 +21,27 @@ Interruption::~Interruption() { std::signal(SIGINT, previous_); }
 
 const std::atomic<bool>* Interruption::flag() const { return &interrupted; }
 
-std::function<void(double)> progress_bar(const std::string& label) {
+std::function<void(scene::Stage, double)> stage_progress_bar() {
   if (isatty(STDERR_FILENO) == 0) return {};
-  return [label, last = -1](double fraction) mutable {
+  return [last = -1](scene::Stage stage, double fraction) mutable {
     const int percent = static_cast<int>(fraction * 100);
     if (percent == last) return;
     last = percent;
+    const std::string label = stage == scene::Stage::Subdivide ? "subdividing" : "rendering";
     const int filled = percent / 5;
     std::fprintf(stderr, "\r%s [%s%s] %3d%%", label.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(20 - filled), ' ').c_str(), percent);
     std::fflush(stderr);
   };
+}
+
+std::string stop_reason_text(runtime::StopReason reason) {
+  switch (reason) {
+    case runtime::StopReason::Finished: return "";
+    case runtime::StopReason::Cancelled: return "cancelled";
+    case runtime::StopReason::PointBudget: return "--max-points reached";
+  }
+  return "";
 }
 
 void finish_progress() {

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "isocloud/scene/session.h"
+
 namespace isocloud::cli {
 
 // While alive, SIGINT sets the flag instead of what it did before (killing
@@ -24,8 +26,12 @@ class Interruption {
 };
 
 // A progress callback drawing "label [#####     ] 50%" on stderr when it is
-// a terminal, and doing nothing otherwise. finish_progress clears the line.
-std::function<void(double)> progress_bar(const std::string& label);
+// a terminal, the label naming the session's stage, and doing nothing
+// otherwise. finish_progress clears the line.
+std::function<void(scene::Stage, double)> stage_progress_bar();
 void finish_progress();
+
+// Why a run stopped early, as the commands say it; empty when it finished.
+std::string stop_reason_text(runtime::StopReason reason);
 
 }  // namespace isocloud::cli

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "formula_options.h"
+#include "command_support.h"
 #include "isocloud/parser/surface_file.h"
 
 namespace isocloud::cli {

@@ -5,20 +5,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command_support.h"
 #include "commands.h"
-#include "engine_options.h"
-#include "formula_options.h"
-#include "isocloud/runtime/engine.h"
+#include "interruptible.h"
 #include "isocloud/runtime/ply_writer.h"
-#include "isocloud/runtime/surface_compiler.h"
+#include "scene_options.h"
 
 namespace isocloud::cli {
 
 namespace {
 
 struct PointsOptions {
-  FormulaOptions formula;
-  EngineSettings engine;
+  scene::Scene scene = scene::scene_of({});
+  scene::Run run;
+  int threads = 0;
   std::string output;
   bool ascii = false;
   std::string stats;
@@ -31,19 +31,21 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
     depths.push_back({{"depth", d}, {"nodes", s.nodes}, {"interval_evaluations", s.interval_evaluations},
                       {"point_evaluations", s.point_evaluations}});
   }
-  const nlohmann::json j = {{"points", cloud.points.size()},       {"seconds", cloud.stats.seconds},
-                            {"plotting_nodes", cloud.stats.plotting_nodes}, {"pruned", cloud.stats.pruned},
-                            {"stopped", stop_reason_text(cloud.stats.stopped)},       {"depths", depths}};
+  const nlohmann::json j = {{"points", cloud.points.size()},
+                            {"seconds", cloud.stats.seconds},
+                            {"plotting_nodes", cloud.stats.plotting_nodes},
+                            {"pruned", cloud.stats.pruned},
+                            {"stopped", stop_reason_text(cloud.stats.stopped)},
+                            {"depths", depths}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
 }
 
 void run_points(const PointsOptions& o) {
-  LoadedFormula f = load(o.formula);
-  const runtime::EngineOptions options = engine_options(o.engine, f.surface.box);
-  const auto surface = runtime::compile_surface(f.graph, f.root, *runtime::parse_exclusion_test(o.engine.test));
-  const runtime::PointCloud cloud = run_engine(surface, options, "nothing written");
+  scene::Session session = make_session(o.threads);
+  const scene::CloudResult result = interruptible(session, "nothing written", [&](scene::Session& s) { return s.cloud(o.scene, o.run); });
+  const runtime::PointCloud& cloud = result.cloud;
   runtime::write_ply(cloud.points, o.output, o.ascii);
   if (!o.stats.empty()) write_stats(cloud, o.stats);
   std::cerr << "isocloud: " << cloud.points.size() << " points in " << cloud.stats.seconds << " s ("
@@ -59,8 +61,9 @@ void run_points(const PointsOptions& o) {
 void add_points_command(CLI::App& app) {
   auto o = std::make_shared<PointsOptions>();
   CLI::App* command = app.add_subcommand("points", "Subdivide the box into an octree and write the point cloud (PLY)");
-  o->formula.add_to(*command);
-  o->engine.add_to(*command);
+  add_surface_options(*command, o->scene.surfaces.front());
+  add_box_option(*command, o->scene);
+  add_run_options(*command, o->run, o->threads);
   command->add_option("-o,--output", o->output, "the PLY file to write")->required();
   command->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary");
   command->add_option("--stats", o->stats, "also write statistics as JSON")->type_name("FILE");

@@ -1,35 +1,38 @@
 // isocloud render SURFACE -o out.png: formula to picture, the main job.
+#include <chrono>
 #include <iostream>
 #include <memory>
 
+#include "command_support.h"
 #include "commands.h"
-#include "engine_options.h"
-#include "formula_options.h"
-#include "isocloud/runtime/surface_compiler.h"
-#include "render_settings.h"
+#include "interruptible.h"
+#include "isocloud/render/image.h"
+#include "scene_options.h"
 
 namespace isocloud::cli {
 
 namespace {
 
 struct RenderCommandOptions {
-  FormulaOptions formula;
-  EngineSettings engine;
-  RenderSettings render;
+  scene::Scene scene = scene::scene_of({});
+  scene::Run run;
+  scene::View view;
+  int threads = 0;
   std::string output;
 };
 
 void run_render(const RenderCommandOptions& o) {
-  o.render.check();  // before the long part
-  LoadedFormula f = load(o.formula);
-  const runtime::EngineOptions options = engine_options(o.engine, f.surface.box);
-  const auto surface = runtime::compile_surface(f.graph, f.root, *runtime::parse_exclusion_test(o.engine.test));
-  const runtime::PointCloud cloud = run_engine(surface, options, "nothing written");
+  scene::Session session = make_session(o.threads);
+  const scene::ImageResult result =
+      interruptible(session, "nothing written", [&](scene::Session& s) { return s.image(o.scene, o.run, o.view); });
+  const runtime::PointCloud& cloud = result.cloud;
   if (cloud.points.empty()) std::cerr << "isocloud: warning: no points: the surface does not meet the box\n";
-  const RenderSummary summary = render_to_file(f, cloud, options, o.render, o.output, o.engine.threads);
+  const auto start = std::chrono::steady_clock::now();
+  render::write_image(result.image, o.output);
+  const double writing = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "isocloud: " << o.output << ": " << cloud.points.size() << " points, engine "
-            << format_seconds(cloud.stats.seconds) << ", render " << format_seconds(summary.seconds);
-  if (!o.render.color_by.empty()) std::cout << ", " << o.render.color_by << " saturates at +-" << summary.field_range;
+            << format_seconds(cloud.stats.seconds) << ", render " << format_seconds(result.seconds + writing);
+  if (o.scene.color_by) std::cout << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
   if (cloud.stats.stopped != runtime::StopReason::Finished)
     std::cout << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";
   std::cout << "\n";
@@ -40,9 +43,11 @@ void run_render(const RenderCommandOptions& o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* command = app.add_subcommand("render", "Render the surface's point cloud to an image (PNG, EXR, ...)");
-  o->formula.add_to(*command);
-  o->engine.add_to(*command);
-  o->render.add_to(*command);
+  add_surface_options(*command, o->scene.surfaces.front());
+  add_box_option(*command, o->scene);
+  add_run_options(*command, o->run, o->threads);
+  add_drawing_options(*command, o->scene);
+  add_view_options(*command, o->view);
   command->add_option("-o,--output", o->output, "the image to write; its extension names the format")->required();
   command->callback([o] { run_render(*o); });
 }

@@ -1,34 +1,26 @@
-// The state of an `isocloud repl` session and its commands. The compiled
-// evaluators and the last point cloud are kept, and reused for as long as
-// the surface, its parameters and the engine settings stay the same: a new
-// view or colour re-renders without re-running the octree.
+// The state of an `isocloud repl` session and its commands: the scene
+// values being edited, and a scene::Session that keeps the loaded surfaces,
+// compiled evaluators, the last point cloud and image, so that a new view or
+// colour re-renders without re-running the octree.
 #pragma once
 
-#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include "engine_options.h"
-#include "formula_options.h"
-#include "isocloud/runtime/engine.h"
-#include "isocloud/runtime/surface_functions.h"
-#include "render_settings.h"
+#include "isocloud/scene/session.h"
 
 namespace isocloud::cli {
 
 class ReplSession {
  public:
   explicit ReplSession(std::ostream& out);
-  ~ReplSession();
 
   // Runs one command line. Returns false when the session should end.
   // Throws FormulaError or std::runtime_error for a bad command.
   bool execute(const std::string& line);
 
  private:
-  struct Computed;  // the loaded surface, its evaluators and its cloud
-
   void set_surface(const std::string& formula);
   void set_parameter(const std::string& assignment);
   void set_option(const std::vector<std::string>& words);
@@ -36,17 +28,15 @@ class ReplSession {
   void write_points(const std::string& output);
   void evaluate(const std::string& point);
   void differentiate(const std::vector<std::string>& words);
-  void show() const;
   void print_stats();
-
-  LoadedFormula& surface();
-  const runtime::PointCloud& cloud(bool& reused);
+  const scene::LoadedSurface& surface();
 
   std::ostream& out_;
-  FormulaOptions formula_;
-  EngineSettings engine_;
-  RenderSettings render_;
-  std::unique_ptr<Computed> computed_;
+  scene::Session session_;
+  scene::Scene scene_;
+  scene::Run run_;
+  scene::View view_;
+  int threads_ = 0;  // the session's, as set (0: all cores)
 };
 
 }  // namespace isocloud::cli

@@ -1,31 +1,41 @@
-# isocloud_layer(<layer> SOURCES ... [DEPENDS ...]) defines the library of one
-# layer folder: target isocloud_<layer> (alias isocloud::<layer>), whose
-# headers are included as "isocloud/<layer>/<file>.h" both in the build tree
-# (through a symbolic link in the binary dir) and once installed.
+# isocloud_layer(<layer> SOURCES ... [DEPENDS ...] [PRIVATE_DEPENDS ...] [INTERNAL_HEADERS ...])
+# defines the library of one layer folder: target isocloud_<layer> (alias
+# isocloud::<layer>), whose public headers are included as
+# "isocloud/<layer>/<file>.h", in the build tree and once installed.
+#
+# The layer rule is enforced here: each layer gets an include root of its own
+# (build/include/<layer>) holding links to its public headers only, and a target
+# sees the roots of the layers it depends on and no others. So an include of a
+# layer above (or beside) fails to compile, and so does an include of another
+# layer's internal header. A layer's own sources include its internal headers
+# by their plain names ("plot_block.h", "llvm/target.h").
 include_guard(GLOBAL)
 include(${CMAKE_CURRENT_LIST_DIR}/warnings.cmake)
 
-set(ISOCLOUD_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
-
 function(isocloud_layer layer)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS")
-  file(MAKE_DIRECTORY ${ISOCLOUD_INCLUDE_ROOT}/isocloud)
-  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${ISOCLOUD_INCLUDE_ROOT}/isocloud/${layer} SYMBOLIC)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS;INTERNAL_HEADERS")
+  file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  if(ARG_INTERNAL_HEADERS)
+    list(REMOVE_ITEM headers ${ARG_INTERNAL_HEADERS})
+  endif()
+  set(root ${CMAKE_BINARY_DIR}/include/${layer})
+  file(REMOVE_RECURSE ${root})
+  file(MAKE_DIRECTORY ${root}/isocloud/${layer})
+  foreach(header IN LISTS headers)
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${header} ${root}/isocloud/${layer}/${header} SYMBOLIC)
+  endforeach()
 
   set(target isocloud_${layer})
   add_library(${target} ${ARG_SOURCES})
   add_library(isocloud::${layer} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer} POSITION_INDEPENDENT_CODE ON)
   target_compile_features(${target} PUBLIC cxx_std_20)
-  target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${ISOCLOUD_INCLUDE_ROOT}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
   isocloud_warnings(${target})
 
   if(ISOCLOUD_INSTALL)
-    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isocloud/${layer}
-      FILES_MATCHING PATTERN "*.h" PATTERN "llvm" EXCLUDE)
+    install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isocloud/${layer})
     install(TARGETS ${target} EXPORT isocloudTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

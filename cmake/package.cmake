@@ -4,7 +4,7 @@ include(CMakePackageConfigHelpers)
 
 add_library(isocloud_all INTERFACE)
 set_target_properties(isocloud_all PROPERTIES EXPORT_NAME isocloud)
-target_link_libraries(isocloud_all INTERFACE isocloud_ir isocloud_parser isocloud_codegen isocloud_runtime isocloud_render)
+target_link_libraries(isocloud_all INTERFACE isocloud_ir isocloud_parser isocloud_codegen isocloud_runtime isocloud_render isocloud_scene)
 add_library(isocloud::isocloud ALIAS isocloud_all)
 install(TARGETS isocloud_all EXPORT isocloudTargets)
 

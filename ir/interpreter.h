@@ -1,6 +1,6 @@
 // The reference evaluator: runs a Tape at a point in double precision.
-// Every compiled evaluator is tested against it, and it is the fallback
-// where no JIT is available.
+// Every compiled evaluator is tested against it; codegen's `interpreter`
+// back end (the choice where no JIT is available) is built on it.
 #pragma once
 
 #include <array>

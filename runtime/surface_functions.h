@@ -31,6 +31,7 @@ struct SurfaceFunctions {
 struct Box {
   std::array<double, 3> lo{-1, -1, -1};
   std::array<double, 3> hi{1, 1, 1};
+  bool operator==(const Box&) const = default;
 };
 
 }  // namespace isocloud::runtime

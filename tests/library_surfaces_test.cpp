@@ -17,7 +17,7 @@ using namespace isocloud;
 
 namespace {
 
-// The equations as written in shared/surfaces.md, with default parameters.
+// The equations as the paper's surface list writes them, with default parameters.
 const std::pair<const char*, const char*> reference_equations[] = {
     {"boy",
      "64*(1-z)^3*z^3 - 48*(1-z)^2*z^2*(3*x^2+3*y^2+2*z^2) + 12*(1-z)*z*(27*(x^2+y^2)^2 - 24*z^2*(x^2+y^2) + "

@@ -1,4 +1,4 @@
-#include "isocloud/render/point_fields.h"
+#include "isocloud/scene/point_fields.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "isocloud/codegen/compiled.h"
 
-namespace isocloud::render {
+namespace isocloud::scene {
 
 namespace {
 
@@ -35,12 +34,12 @@ void over_points(const runtime::PointList& points, int threads, Evaluate&& evalu
 }  // namespace
 
 std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points,
-                                      int threads) {
-  const auto compiled = codegen::compile(graph, expression, {.gradient = false, .interval = false, .mean_value = false});
+                                      codegen::Backend backend, int threads) {
+  const auto evaluator = codegen::make_evaluator(graph, expression, {.gradient = false, .interval = false, .mean_value = false}, backend);
   std::vector<float> field(points.size());
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> out(n);
-    compiled->kernels().batch(n, x, y, z, out.data());
+    evaluator->batch(n, x, y, z, out.data());
     for (std::size_t i = 0; i < n; ++i) field[first + i] = static_cast<float>(out[i]);
   });
   return field;
@@ -58,34 +57,34 @@ double symmetric_range(const std::vector<float>& field) {
   return *at > 0 ? *at : 1;
 }
 
-std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
-                             int threads) {
-  std::vector<Mark> marks(points.size(), Mark::Shown);
+std::vector<render::Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
+                                     codegen::Backend backend, int threads) {
+  std::vector<render::Mark> marks(points.size(), render::Mark::Shown);
   if (clipping.box) {
-    const std::array<double, 6>& b = *clipping.box;
+    const runtime::Box& b = *clipping.box;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      for (int a = 0; a < 3; ++a) {
+      for (std::size_t a = 0; a < 3; ++a) {
         const double v = points[i].position[a];
-        if (!(v >= b[static_cast<std::size_t>(2 * a)] && v <= b[static_cast<std::size_t>(2 * a + 1)])) marks[i] = Mark::Hidden;
+        if (!(v >= b.lo[a] && v <= b.hi[a])) marks[i] = render::Mark::Hidden;
       }
     }
   }
   if (!clipping.surface) return marks;
-  const auto compiled = codegen::compile(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false});
+  const auto evaluator = codegen::make_evaluator(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false}, backend);
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> value(n), gx(n), gy(n), gz(n);
-    compiled->kernels().gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
+    evaluator->gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
     for (std::size_t i = 0; i < n; ++i) {
-      Mark& m = marks[first + i];
-      if (m == Mark::Hidden) continue;
+      render::Mark& m = marks[first + i];
+      if (m == render::Mark::Hidden) continue;
       if (!(value[i] <= 0)) {
-        m = Mark::Hidden;
+        m = render::Mark::Hidden;
       } else if (-value[i] <= band * std::hypot(gx[i], gy[i], gz[i])) {
-        m = Mark::Cut;
+        m = render::Mark::Cut;
       }
     }
   });
   return marks;
 }
 
-}  // namespace isocloud::render
+}  // namespace isocloud::scene

@@ -1,0 +1,42 @@
+#include "command_support.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace isocloud::cli {
+
+namespace fs = std::filesystem;
+
+parser::SurfaceLibrary standard_library() {
+  std::vector<fs::path> folders;
+  if (const char* path = std::getenv("ISOCLOUD_SURFACE_PATH")) {
+    std::string list = path;
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t colon = std::min(list.find(':', start), list.size());
+      if (colon > start) folders.emplace_back(list.substr(start, colon - start));
+      start = colon + 1;
+    }
+  }
+  std::error_code error;
+  const fs::path program = fs::read_symlink("/proc/self/exe", error);
+  if (!error) folders.push_back(program.parent_path().parent_path() / "share" / "isocloud" / "surfaces");
+  folders.emplace_back(ISOCLOUD_SOURCE_SURFACES);
+  return parser::SurfaceLibrary(std::move(folders));
+}
+
+scene::Session make_session(int threads) { return scene::Session(standard_library(), threads); }
+
+std::string format_value(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.15g", value);
+  return buffer;
+}
+
+std::string format_seconds(double seconds) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f s", seconds);
+  return buffer;
+}
+
+}  // namespace isocloud::cli

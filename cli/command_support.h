@@ -1,0 +1,25 @@
+// What the commands share beyond the scene options: the surface library,
+// a session over it, and how numbers and durations are printed.
+#pragma once
+
+#include <string>
+
+#include "isocloud/parser/library.h"
+#include "isocloud/scene/session.h"
+
+namespace isocloud::cli {
+
+// The surface folders: $ISOCLOUD_SURFACE_PATH (colon-separated), the installed
+// share/isocloud/surfaces next to the program, then the source tree's examples.
+parser::SurfaceLibrary standard_library();
+
+// A session over the standard library with `threads` threads (0: all cores).
+scene::Session make_session(int threads = 0);
+
+// Numbers as printed by the commands: 15 significant digits.
+std::string format_value(double value);
+
+// Durations as the commands report them: milliseconds' precision.
+std::string format_seconds(double seconds);
+
+}  // namespace isocloud::cli

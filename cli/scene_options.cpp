@@ -1,0 +1,197 @@
+#include "scene_options.h"
+
+#include <charconv>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+#include "isocloud/parser/parser.h"
+#include "isocloud/parser/surface_file.h"
+#include "isocloud/render/renderer.h"
+
+namespace isocloud::cli {
+
+namespace {
+
+template <class Enum>
+using Names = std::map<std::string, Enum>;
+
+const Names<runtime::ExclusionTest> tests = {
+    {"interval", runtime::ExclusionTest::Interval}, {"affine", runtime::ExclusionTest::Affine}, {"mvf", runtime::ExclusionTest::MeanValue}};
+const Names<runtime::RenderPoint> render_points = {{"center", runtime::RenderPoint::Center}, {"centroid", runtime::RenderPoint::Centroid}};
+const Names<runtime::Closeness> closenesses = {{"value", runtime::Closeness::Value}, {"distance", runtime::Closeness::Distance}};
+const Names<codegen::Backend> backends = {
+    {"jit", codegen::Backend::Jit}, {"interpreter", codegen::Backend::Interpreter}, {"emitted-c", codegen::Backend::EmittedC}};
+const Names<render::Framing> framings = {{"points", render::Framing::Points}, {"box", render::Framing::Box}};
+
+template <class Enum>
+std::string name_of(const Names<Enum>& names, Enum value) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+template <class Enum>
+void add_choice(CLI::App& command, const std::string& flag, Enum& value, const Names<Enum>& names, const std::string& help) {
+  command.add_option(flag, value, help)->transform(CLI::CheckedTransformer(names))->default_str(name_of(names, value));
+}
+
+// A whole number, all of `text`; nothing where it is not one or is too large.
+std::optional<int> whole_number(std::string_view text) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+void parse_size(const std::string& text, scene::View& view) {
+  const std::size_t x = text.find('x');
+  const std::optional<int> w = whole_number(std::string_view(text).substr(0, x));
+  const std::optional<int> h = x == std::string::npos ? w : whole_number(std::string_view(text).substr(x + 1));
+  if (!w || !h) throw std::runtime_error("--size '" + text + "': expected W or WxH, such as 1200 or 800x600");
+  const auto fits = [](int side) { return side >= render::min_image_side && side <= render::max_image_side; };
+  if (!fits(*w) || !fits(*h))
+    throw std::runtime_error("--size '" + text + "': each side must be from " + std::to_string(render::min_image_side) +
+                             " to " + std::to_string(render::max_image_side) + " pixels");
+  view.width = *w;
+  view.height = *h;
+}
+
+std::array<double, 2> parse_direction(const std::string& text) {
+  const parser::SourcePtr source = parser::make_source("--view", text);
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) throw parser::FormulaError(source, {0, text.size()}, "expected AZ,EL in degrees");
+  return {parser::parse_constant(source, 0, comma, {}), parser::parse_constant(source, comma + 1, text.size(), {})};
+}
+
+runtime::Box parse_box(const std::string& option, const std::string& text) {
+  const parser::Box box = parser::parse_box(parser::make_source(option, text), {0, text.size()});
+  return runtime::Box{box.lo, box.hi};
+}
+
+render::Rgb parse_color(const std::string& text) {
+  try {
+    return render::parse_color(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
+// An option parsed into `target` as CLI11 reads it.
+template <class T, class Parse>
+CLI::Option* add_parsed(CLI::App& command, const std::string& flag, T& target, Parse parse, const std::string& help) {
+  return command.add_option_function<std::string>(flag, [&target, parse](const std::string& text) { target = parse(text); }, help);
+}
+
+std::string box_text(const runtime::Box& b) {
+  std::ostringstream out;
+  out << b.lo[0] << ',' << b.hi[0] << ',' << b.lo[1] << ',' << b.hi[1] << ',' << b.lo[2] << ',' << b.hi[2];
+  return out.str();
+}
+
+}  // namespace
+
+void add_surface_options(CLI::App& command, scene::SurfaceSource& surface) {
+  command.add_option("formula", surface.formula.text, "a formula such as \"x^2 + y^2 + z^2 - 1\", a surface name, or a .surf file")
+      ->required();
+  command.add_option("-D,--define", surface.defines, "give a parameter a value (a constant expression)")->type_name("NAME=VALUE");
+}
+
+void add_box_option(CLI::App& command, scene::Scene& scene) {
+  add_parsed(command, "--box", scene.box, [](const std::string& t) { return parse_box("--box", t); },
+             "the box: x0,x1 (a cube) or x0,x1,y0,y1,z0,z1; default the surface's")
+      ->type_name("BOX");
+}
+
+void add_drawing_options(CLI::App& command, scene::Scene& scene) {
+  const auto expression = [](std::string origin) {
+    return [origin](const std::string& text) { return scene::Expression{origin, text}; };
+  };
+  add_parsed(command, "--color-by", scene.color_by, expression("--color-by"), "colour by gauss, mean or any formula, on a diverging map")
+      ->type_name("FIELD");
+  add_parsed(command, "--clip", scene.clip, expression("--clip"), "keep only where this formula is <= 0 (e.g. \"x+y+z\")")
+      ->type_name("FORMULA");
+  add_parsed(command, "--clip-box", scene.clip_box, [](const std::string& t) { return parse_box("--clip-box", t); },
+             "keep only the points in this box")
+      ->type_name("BOX");
+}
+
+void add_backend_option(CLI::App& command, codegen::Backend& backend) {
+  add_choice(command, "--backend", backend, backends, "what compiles the evaluators: jit, interpreter or emitted-c");
+}
+
+void add_run_options(CLI::App& command, scene::Run& run, int& threads) {
+  command.add_option("--depth", run.depth, "plot depth: 2^depth cells along each side of the box")
+      ->check(CLI::Range(runtime::min_plot_depth, runtime::max_plot_depth));
+  add_choice(command, "--test", run.test, tests, "exclusion test: interval, affine or mvf");
+  command.add_flag_function("--no-prune", [&run](std::int64_t) { run.prune = false; }, "keep every node the exclusion test cannot exclude");
+  add_choice(command, "--render-point", run.render_point, render_points, "node center or polygon centroid");
+  add_choice(command, "--closeness", run.closeness, closenesses, "pruning's measure of closeness: |f| (value) or |f|/|grad f| (distance)");
+  command.add_option("--max-points", run.max_points, "stop with a partial cloud beyond this many points")
+      ->check(CLI::Range(std::size_t{1}, runtime::max_point_budget));
+  add_backend_option(command, run.backend);
+  command.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
+}
+
+void add_view_options(CLI::App& command, scene::View& view) {
+  command.add_option_function<std::string>("--size", [&view](const std::string& t) { parse_size(t, view); },
+                                           "image size in pixels: W or WxH (default 1200)")
+      ->type_name("W[xH]");
+  add_parsed(command, "--view", view.direction, parse_direction, "azimuth and elevation in degrees (default: the surface's)")
+      ->type_name("AZ,EL");
+  add_parsed(command, "--look-from", view.look_from, [](const std::string& t) { return parse_point(t, "--look-from"); },
+             "the eye's position, instead of --view")
+      ->type_name("X,Y,Z");
+  command.add_flag("--orthographic", view.orthographic, "orthographic instead of perspective projection");
+  command.add_option("--fov", view.fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
+  command.add_option("--distance", view.distance, "the eye's distance from the framed centre, instead of --fov")
+      ->check(CLI::PositiveNumber);
+  add_choice(command, "--frame", view.framing, framings, "what fills the picture: the drawn points, or the whole box");
+  command.add_option("--aa", view.antialias, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, render::max_antialias));
+  add_parsed(command, "--front", view.front, parse_color, "colour where the normal faces the viewer");
+  add_parsed(command, "--back", view.back, parse_color, "colour where it faces away");
+  add_parsed(command, "--singular", view.singular, parse_color, "colour of singular points (drawn unlit)");
+  add_parsed(command, "--background", view.background, parse_color, "background colour");
+  command.add_option("--splat", view.splat, "splat size over the projected node diagonal")->check(CLI::Range(0.25, 8.0));
+}
+
+std::array<double, 3> parse_point(const std::string& text, const std::string& option) {
+  const parser::SourcePtr source = parser::make_source(option, text);
+  std::array<double, 3> point{};
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = i < 2 ? text.find(',', start) : text.size();
+    if (comma == std::string::npos) throw parser::FormulaError(source, {start, text.size()}, "expected three coordinates X,Y,Z");
+    point[static_cast<std::size_t>(i)] = parser::parse_constant(source, start, comma, parser::Environment{});
+    start = comma + 1;
+  }
+  return point;
+}
+
+std::string describe(const scene::Scene& s, const scene::Run& r, const scene::View& v) {
+  std::ostringstream out;
+  const scene::SurfaceSource& surface = s.surfaces.front();
+  out << "surface " << surface.formula.text << "\n";
+  for (const std::string& d : surface.defines) out << "param " << d << "\n";
+  out << "depth " << r.depth << ", test " << name_of(tests, r.test) << (r.prune ? "" : ", no pruning") << ", backend "
+      << name_of(backends, r.backend) << ", box " << (s.box ? box_text(*s.box) : "(the surface's)") << "\n";
+  out << "size " << v.width << "x" << v.height << ", view ";
+  if (v.direction) {
+    out << (*v.direction)[0] << "," << (*v.direction)[1];
+  } else {
+    out << "(the surface's)";
+  }
+  if (v.look_from) out << ", look-from " << (*v.look_from)[0] << "," << (*v.look_from)[1] << "," << (*v.look_from)[2];
+  if (v.distance > 0) out << ", distance " << v.distance;
+  out << ", frame " << name_of(framings, v.framing) << ", aa " << v.antialias;
+  if (s.color_by) out << ", color-by " << s.color_by->text;
+  if (s.clip) out << ", clip " << s.clip->text;
+  if (s.clip_box) out << ", clip-box " << box_text(*s.clip_box);
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace isocloud::cli

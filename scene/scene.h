@@ -1,0 +1,44 @@
+// What to draw, as plain values that front ends build and the Session
+// memoises on: the surfaces, the curves between them, the colour field,
+// clipping and the box. Comparable with ==, hashable (hash.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "isocloud/runtime/surface_functions.h"
+
+namespace isocloud::scene {
+
+// A formula as the user typed it, with where it came from (an option's or a
+// field's name), which positioned error reports begin with.
+struct Expression {
+  std::string origin = "formula";
+  std::string text;
+  bool operator==(const Expression&) const = default;
+};
+
+// A surface: a formula, the name of a library surface or the path of a
+// .surf file, with parameter values "NAME=VALUE" (constant expressions).
+struct SurfaceSource {
+  Expression formula;
+  std::vector<std::string> defines;
+  bool operator==(const SurfaceSource&) const = default;
+};
+
+struct Scene {
+  std::vector<SurfaceSource> surfaces;     // the first is drawn; the others only meet it in curves
+  std::vector<std::pair<int, int>> curves;  // f_i = f_j = 0, drawn with the first surface
+  std::optional<runtime::Box> box;          // empty: the first surface's own box
+  std::optional<Expression> color_by;       // "gauss", "mean" or a formula; empty: front and back colours
+  std::optional<Expression> clip;           // keeps where this formula is <= 0
+  std::optional<runtime::Box> clip_box;     // keeps the points inside it
+  bool operator==(const Scene&) const = default;
+};
+
+// The scene of one surface.
+Scene scene_of(SurfaceSource surface);
+
+}  // namespace isocloud::scene

@@ -1,0 +1,256 @@
+#include "isocloud/scene/session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+#include <tbb/task_arena.h>
+
+#include "isocloud/ir/curvature.h"
+#include "isocloud/ir/derivative.h"
+#include "isocloud/parser/parser.h"
+#include "isocloud/render/renderer.h"
+#include "isocloud/scene/point_fields.h"
+
+namespace isocloud::scene {
+
+namespace {
+
+// The part of a scene that decides its point cloud.
+Scene geometry_of(const Scene& scene) {
+  Scene g = scene;
+  g.color_by.reset();
+  g.clip.reset();
+  g.clip_box.reset();
+  return g;
+}
+
+double largest_side(const runtime::Box& box) {
+  return std::max({box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]});
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+struct Session::State {
+  State(parser::SurfaceLibrary l, int t) : library(std::move(l)), threads(pool_size(t)), arena(threads) {}
+
+  static int pool_size(int t) { return t > 0 ? t : tbb::this_task_arena::max_concurrency(); }
+
+  struct KeptCloud {
+    Scene geometry;
+    Run run;
+    runtime::Box box;
+    runtime::PointCloud cloud;
+  };
+  std::optional<Drawn> drawn;
+  struct KeptImage {
+    Scene scene;
+    Run run;
+    View view;
+    render::Image image;
+    double field_range;
+  };
+  using FunctionsKey = std::tuple<ir::NodeId, runtime::ExclusionTest, codegen::Backend>;
+
+  parser::SurfaceLibrary library;
+  int threads;
+  tbb::task_arena arena;
+  ir::Graph graph;
+  std::function<void(Stage, double)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+  std::unordered_map<SurfaceSource, LoadedSurface> loaded;
+  std::map<FunctionsKey, runtime::SurfaceFunctions> compiled;
+  std::optional<KeptCloud> cloud;  // one: clouds are large
+  std::optional<KeptImage> image;
+};
+
+Session::Session(parser::SurfaceLibrary library, int threads)
+    : state_(std::make_unique<State>(std::move(library), threads)) {}
+
+Session::~Session() = default;
+
+void Session::set_progress(std::function<void(Stage, double)> progress) { state_->progress = std::move(progress); }
+void Session::set_cancel_flag(const std::atomic<bool>* flag) { state_->cancel = flag; }
+const parser::SurfaceLibrary& Session::library() const { return state_->library; }
+ir::Graph& Session::graph() { return state_->graph; }
+int Session::threads() const { return state_->threads; }
+
+void Session::set_threads(int threads) {
+  state_->threads = State::pool_size(threads);
+  state_->arena.terminate();
+  state_->arena.initialize(state_->threads);
+}
+
+std::optional<CloudResult> Session::kept_cloud() const {
+  if (!state_->cloud) return std::nullopt;
+  return CloudResult{state_->cloud->cloud, state_->cloud->box, true};
+}
+
+const LoadedSurface& Session::load(const SurfaceSource& source) {
+  if (const auto found = state_->loaded.find(source); found != state_->loaded.end()) return found->second;
+  std::vector<parser::Override> overrides;
+  for (const std::string& define : source.defines) overrides.push_back(parser::parse_override(define));
+  LoadedSurface loaded;
+  loaded.surface = parser::resolve_surface(source.formula.text, state_->library, overrides);
+  loaded.root = parser::build(loaded.surface, state_->graph, overrides);
+  return state_->loaded.emplace(source, std::move(loaded)).first->second;
+}
+
+const runtime::SurfaceFunctions& Session::functions(ir::NodeId f, runtime::ExclusionTest test, codegen::Backend backend) {
+  const State::FunctionsKey key{f, test, backend};
+  if (const auto found = state_->compiled.find(key); found != state_->compiled.end()) return found->second;
+  runtime::SurfaceFunctions compiled = runtime::compile_surface(state_->graph, f, test, backend);
+  return state_->compiled.emplace(key, std::move(compiled)).first->second;
+}
+
+runtime::Box Session::box_of(const Scene& scene) {
+  if (scene.box) return *scene.box;
+  if (scene.surfaces.empty()) throw std::invalid_argument("the scene has no surface");
+  const parser::Box& b = load(scene.surfaces.front()).surface.box;
+  return runtime::Box{b.lo, b.hi};
+}
+
+runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
+  runtime::EngineOptions options;
+  options.box = box_of(scene);
+  options.depth = run.depth;
+  options.prune = run.prune;
+  options.render_point = run.render_point;
+  options.closeness = run.closeness;
+  options.max_points = run.max_points;
+  options.threads = state_->threads;
+  options.cancel = state_->cancel;
+  if (state_->progress) options.progress = [this](double fraction) { state_->progress(Stage::Subdivide, fraction); };
+  const auto surface = [&](int i) -> const runtime::SurfaceFunctions& {
+    if (i < 0 || static_cast<std::size_t>(i) >= scene.surfaces.size())
+      throw std::invalid_argument("a curve names surface " + std::to_string(i) + ", which the scene does not have");
+    return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).root, run.test, run.backend);
+  };
+  const auto generate = [&](const runtime::ImplicitSet& set) {
+    runtime::PointCloud part = state_->arena.execute([&] { return runtime::generate(set, options); });
+    if (part.stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
+    return part;
+  };
+  runtime::PointCloud cloud = generate({{surface(0)}, runtime::ObjectKind::Surface, 0});
+  // Each curve is a run of its own over the two functions, its points after the surface's.
+  for (std::size_t k = 0; k < scene.curves.size(); ++k) {
+    const auto [i, j] = scene.curves[k];
+    const runtime::PointCloud curve = generate({{surface(i), surface(j)}, runtime::ObjectKind::Curve, static_cast<std::uint8_t>(k)});
+    cloud.points.insert(cloud.points.end(), curve.points.begin(), curve.points.end());
+    cloud.stats.seconds += curve.stats.seconds;
+    if (cloud.stats.stopped == runtime::StopReason::Finished) cloud.stats.stopped = curve.stats.stopped;
+  }
+  return cloud;
+}
+
+CloudResult Session::cloud(const Scene& scene, const Run& run) {
+  Scene geometry = geometry_of(scene);
+  std::optional<State::KeptCloud>& kept = state_->cloud;
+  if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
+  const runtime::Box box = box_of(scene);
+  runtime::PointCloud computed = fresh_cloud(scene, run);
+  state_->image.reset();
+  kept.reset();  // the old cloud goes before the next is kept
+  kept.emplace(State::KeptCloud{std::move(geometry), run, box, std::move(computed)});
+  return {kept->cloud, kept->box, false};
+}
+
+namespace {
+
+// gauss, mean (of the surface f), or a formula in x, y and z.
+ir::NodeId field_expression(ir::Graph& graph, ir::NodeId f, const Expression& field) {
+  ir::Differentiator d(graph);
+  if (field.text == "gauss") return ir::gaussian_curvature(d, f);
+  if (field.text == "mean") return ir::mean_curvature(d, f);
+  return parser::parse_formula(graph, parser::make_source(field.origin, field.text));
+}
+
+render::ViewOptions camera_of(const View& v, const parser::View& surface_view) {
+  render::ViewOptions c;
+  c.width = v.width;
+  c.height = v.height;
+  c.azimuth = v.direction ? (*v.direction)[0] : surface_view.azimuth;
+  c.elevation = v.direction ? (*v.direction)[1] : surface_view.elevation;
+  c.look_from = v.look_from;
+  c.orthographic = v.orthographic;
+  c.fov = v.fov;
+  c.distance = v.distance;
+  c.framing = v.framing;
+  return c;
+}
+
+render::Shading shading_of(const View& v) {
+  render::Shading s;
+  s.front = v.front;
+  s.back = v.back;
+  s.singular = v.singular;
+  s.background = v.background;
+  return s;
+}
+
+}  // namespace
+
+// What is drawn of the cloud, kept while the scene and run stay the same:
+// the clipping marks and the colour field at every point.
+const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const CloudResult& cloud) {
+  std::optional<Drawn>& kept = state_->drawn;
+  if (kept && cloud.reused && kept->scene == scene && kept->run == run) return *kept;
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  Drawn d{scene, run, {}, {}, 0};
+  Clipping clipping;
+  if (scene.clip) clipping.surface = field_expression(state_->graph, surface.root, *scene.clip);
+  clipping.box = scene.clip_box;
+  state_->arena.execute([&] {
+    if (clipping.surface || clipping.box) {
+      const double band = std::ldexp(largest_side(cloud.box), -run.depth);
+      d.marks = clip_marks(state_->graph, clipping, cloud.cloud.points, band, run.backend, state_->threads);
+    }
+    if (scene.color_by) {
+      const ir::NodeId field = field_expression(state_->graph, surface.root, *scene.color_by);
+      d.field = evaluate_at_points(state_->graph, field, cloud.cloud.points, run.backend, state_->threads);
+      d.field_range = symmetric_range(d.field);
+    }
+  });
+  kept.reset();
+  return kept.emplace(std::move(d));
+}
+
+ImageResult Session::image(const Scene& scene, const Run& run, const View& view) {
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  // The fields' formulas are parsed before the long part, so that a bad one fails at once.
+  if (scene.color_by) field_expression(state_->graph, surface.root, *scene.color_by);
+  if (scene.clip) field_expression(state_->graph, surface.root, *scene.clip);
+  const CloudResult cloud = this->cloud(scene, run);
+  std::optional<State::KeptImage>& kept = state_->image;
+  if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
+    return {kept->image, cloud.cloud, true, 0, kept->field_range};
+
+  const auto start = std::chrono::steady_clock::now();
+  const Drawn& d = drawn(scene, run, cloud);
+  render::Drawing drawing = render::drawing_of(cloud.cloud, cloud.box);
+  drawing.marks = d.marks;
+  drawing.field = d.field;
+  drawing.field_range = d.field_range;
+  render::RenderOptions options;
+  options.view = camera_of(view, surface.surface.view);
+  options.shading = shading_of(view);
+  options.antialias = view.antialias;
+  options.splat_scale = view.splat;
+  options.threads = state_->threads;
+  if (scene.color_by) options.legend = render::Legend{d.field_range, scene.color_by->text};
+  render::Image image = state_->arena.execute([&] { return render::render(drawing, options); });
+  kept.reset();
+  kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range});
+  return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range};
+}
+
+}  // namespace isocloud::scene

@@ -1,0 +1,95 @@
+// The one pipeline every front end runs (the CLI's commands, the REPL, the
+// benchmarks, the web viewer): load -> compile -> cloud -> image, each stage
+// memoised, so that a changed view re-renders the kept cloud and a changed
+// parameter recompiles only the functions it changes.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "isocloud/ir/graph.h"
+#include "isocloud/parser/library.h"
+#include "isocloud/render/image.h"
+#include "isocloud/render/renderer.h"
+#include "isocloud/runtime/engine.h"
+#include "isocloud/scene/hash.h"
+
+namespace isocloud::scene {
+
+// Thrown when a stage stops because the cancel flag was set; nothing of it is kept.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+enum class Stage { Subdivide, Render };
+
+struct LoadedSurface {
+  parser::Surface surface;
+  ir::NodeId root;
+};
+
+struct CloudResult {
+  const runtime::PointCloud& cloud;
+  runtime::Box box;  // the box it was computed in
+  bool reused;       // memoised: no engine ran
+};
+
+struct ImageResult {
+  const render::Image& image;
+  const runtime::PointCloud& cloud;
+  bool cloud_reused;
+  double seconds;      // rendering, this call (0 when the image itself was reused)
+  double field_range;  // where the scene colours by a field: the value drawn fully saturated
+};
+
+class Session {
+ public:
+  // `threads`: the session's thread pool (0: all cores).
+  explicit Session(parser::SurfaceLibrary library, int threads = 0);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // Called with the fraction done of long stages, from one thread at a time.
+  void set_progress(std::function<void(Stage, double)> progress);
+  // Polled by long stages; when it is set they stop and throw Cancelled.
+  void set_cancel_flag(const std::atomic<bool>* flag);
+
+  const parser::SurfaceLibrary& library() const;
+  ir::Graph& graph();
+  int threads() const;
+  // A new size for the thread pool (0: all cores); what is kept stays.
+  void set_threads(int threads);
+
+  // Each stage throws parser::FormulaError (positioned) or std::runtime_error
+  // for what cannot be done, and Cancelled; a failed stage changes nothing kept.
+  const LoadedSurface& load(const SurfaceSource& source);
+  // f's evaluators for the engine, compiled once per test and back end.
+  const runtime::SurfaceFunctions& functions(ir::NodeId f, runtime::ExclusionTest test, codegen::Backend backend);
+  // The scene's box: its own, or the first surface's.
+  runtime::Box box_of(const Scene& scene);
+  CloudResult cloud(const Scene& scene, const Run& run);
+  // The cloud computed again, neither taken from nor kept in the memo (for benchmarks).
+  runtime::PointCloud fresh_cloud(const Scene& scene, const Run& run);
+  ImageResult image(const Scene& scene, const Run& run, const View& view);
+  // The last cloud computed, if any.
+  std::optional<CloudResult> kept_cloud() const;
+
+ private:
+  struct Drawn {
+    Scene scene;
+    Run run;
+    std::vector<render::Mark> marks;
+    std::vector<float> field;
+    double field_range;
+  };
+  const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
+
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace isocloud::scene
