@@ -1,6 +1,7 @@
 // The octree subdivision, plotting nodes and pruning of the paper's Section
 // II, run in its two phases (Section III) on CPU threads: breadth-first to a
-// first depth, then depth-first within each node found, in parallel.
+// first depth, then depth-first within each node found, in parallel; or,
+// resuming, depth-first from the nodes a run kept.
 #include "isocloud/runtime/engine.h"
 
 #include <algorithm>
@@ -45,12 +46,14 @@ std::vector<Cell> first_phase(OctreeWorker& worker, int& depth, std::size_t want
   return level;
 }
 
-// The tasks' points, in task order (Morton order), copied in parallel.
+// The tasks' points, in task order (Morton order), copied in parallel; the
+// blocks they visited become the kept octree.
 void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena& arena) {
   std::vector<std::size_t> offset(results.size() + 1, 0);
   for (std::size_t t = 0; t < results.size(); ++t) {
     offset[t + 1] = offset[t] + results[t].points.size();
     merge(cloud.stats, results[t].stats);
+    cloud.octree.cells.insert(cloud.octree.cells.end(), results[t].blocks.begin(), results[t].blocks.end());
   }
   cloud.points.resize(offset.back());
   arena.execute([&] {
@@ -61,46 +64,34 @@ void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena
   });
 }
 
-}  // namespace
-
-PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& options) {
+void check(const ImplicitSet& set, const EngineOptions& options) {
+  check_set(set);
   if (options.depth < min_plot_depth || options.depth > max_plot_depth)
     throw std::invalid_argument("the plot depth must be from " + std::to_string(min_plot_depth) + " to " +
                                 std::to_string(max_plot_depth));
-  for (int a = 0; a < 3; ++a) {
-    if (!(options.box.lo[static_cast<std::size_t>(a)] < options.box.hi[static_cast<std::size_t>(a)]))
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!(options.box.lo[a] < options.box.hi[a]))
       throw std::invalid_argument("each lower bound of the box must be below its upper bound");
   }
-  const auto start = std::chrono::steady_clock::now();
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  SharedRun shared{surface, options};
-  PointCloud cloud;
+}
 
-  // The root is tested like any child: by its own enclosure.
-  OctreeWorker root_worker(shared);
-  std::vector<TaskResult> results;
-  int first_depth = 0;
-  std::vector<Cell> tasks;
-  {
-    isocloud_interval out;
-    const isocloud_interval x = isocloud_iv_make(options.box.lo[0], options.box.hi[0]);
-    const isocloud_interval y = isocloud_iv_make(options.box.lo[1], options.box.hi[1]);
-    const isocloud_interval z = isocloud_iv_make(options.box.lo[2], options.box.hi[2]);
-    surface.make_enclosure()(1, &x, &y, &z, &out);
-    cloud.stats.depths.resize(1);
-    cloud.stats.depths[0].interval_evaluations = 1;
-    if (may_hold_surface(out)) tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(threads), cloud.stats, options);
-  }
+int thread_count(const EngineOptions& options) {
+  return options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+}
 
-  results.resize(tasks.size());
+// Phase two: the depth-first subdivision of each task (nodes at `depth`) on
+// the threads, then the cloud in task order.
+void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, PointCloud& cloud) {
+  const EngineOptions& options = shared.options;
+  std::vector<TaskResult> results(tasks.size());
   tbb::enumerable_thread_specific<OctreeWorker> workers([&] { return OctreeWorker(shared); });
   std::atomic<std::size_t> done{0};
-  tbb::task_arena arena(threads);
+  tbb::task_arena arena(thread_count(options));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       OctreeWorker& worker = workers.local();
       for (std::size_t t = r.begin(); t != r.end(); ++t) {
-        worker.run_task(tasks[t], first_depth, results[t]);
+        worker.run_task(tasks[t], depth, results[t]);
         const std::size_t finished = done.fetch_add(1) + 1;
         if (options.progress) {
           std::lock_guard lock(shared.mutex);
@@ -109,12 +100,68 @@ PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& option
       }
     });
   });
-
+  cloud.octree.box = options.box;
+  cloud.octree.depth = options.depth - 2;
   gather(results, cloud, arena);
   if (cloud.stats.depths.size() < static_cast<std::size_t>(options.depth) + 1)
     cloud.stats.depths.resize(static_cast<std::size_t>(options.depth) + 1);
   cloud.stats.stopped = shared.stopped;
-  cloud.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
+  check(set, options);
+  const auto start = std::chrono::steady_clock::now();
+  SharedRun shared{set, options};
+  PointCloud cloud;
+  // The root is tested like any child: by its own enclosure.
+  OctreeWorker root_worker(shared);
+  int first_depth = 0;
+  std::vector<Cell> tasks;
+  {
+    SetExclusion exclusion(set);
+    const isocloud_interval x = isocloud_iv_make(options.box.lo[0], options.box.hi[0]);
+    const isocloud_interval y = isocloud_iv_make(options.box.lo[1], options.box.hi[1]);
+    const isocloud_interval z = isocloud_iv_make(options.box.lo[2], options.box.hi[2]);
+    bool holds = false;
+    exclusion.test(1, &x, &y, &z, &holds);
+    cloud.stats.depths.resize(1);
+    cloud.stats.depths[0].interval_evaluations = 1;
+    if (holds && root_worker.in_region({0, 0, 0}, 0))
+      tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(thread_count(options)), cloud.stats, options);
+  }
+  run_tasks(shared, tasks, first_depth, cloud);
+  cloud.stats.seconds = seconds_since(start);
+  return cloud;
+}
+
+PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& options) {
+  return generate(ImplicitSet{{std::cref(surface)}, ObjectKind::Surface, 0}, options);
+}
+
+PointCloud resume(const ImplicitSet& set, const KeptOctree& octree, const EngineOptions& deeper) {
+  check(set, deeper);
+  if (octree.box.lo != deeper.box.lo || octree.box.hi != deeper.box.hi)
+    throw std::invalid_argument("an octree is resumed on the box it was made on");
+  if (deeper.depth < octree.depth + 2)
+    throw std::invalid_argument("an octree is resumed at a plot depth at least two below its cells'");
+  const auto start = std::chrono::steady_clock::now();
+  SharedRun shared{set, deeper};
+  PointCloud cloud;
+  std::vector<Cell> tasks;
+  {
+    OctreeWorker worker(shared);
+    for (const Cell& cell : octree.cells) {
+      if (worker.in_region(cell, octree.depth)) tasks.push_back(cell);
+    }
+  }
+  run_tasks(shared, tasks, octree.depth, cloud);
+  cloud.stats.seconds = seconds_since(start);
   return cloud;
 }
 

@@ -1,14 +1,19 @@
 // The octree-and-prune engine of Balsys, Harbinson and Suffern (TVCG 2012,
-// Section II; docs/algorithm.md): from a surface to a point cloud on it.
+// Section II; docs/algorithm.md): from an implicit set (a surface, or a curve
+// where two surfaces meet) to a point cloud on it.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "isocloud/runtime/implicit_set.h"
 #include "isocloud/runtime/large_allocator.h"
+#include "isocloud/runtime/plotting_rules.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::runtime {
@@ -19,14 +24,18 @@ inline constexpr int max_plot_depth = 16;
 inline constexpr std::size_t default_point_budget = 50'000'000;
 inline constexpr std::size_t max_point_budget = 2'000'000'000;
 
+// A surface's render point in a node with a sign change (a curve's is always
+// the node centre projected onto the curve).
 enum class RenderPoint { Center, Centroid };
-// Closeness of a neighbour to the surface in the pruning test: |f| (the
-// paper), or the first-order distance |f| / |grad f|.
-enum class Closeness { Value, Distance };
 
 struct EngineOptions {
   Box box;
   int depth = 9;  // plot depth: the box is cut into 2^depth cells a side
+  // Only nodes meeting the region (closed boxes) are subdivided and plotted.
+  // The lattice stays the box's, and pruning looks at neighbours outside the
+  // region as in a run over the whole box, so the points are exactly that
+  // run's points in the plotting nodes meeting the region.
+  std::optional<Box> region;
   bool prune = true;
   RenderPoint render_point = RenderPoint::Centroid;
   Closeness closeness = Closeness::Value;
@@ -38,18 +47,16 @@ struct EngineOptions {
 
 // Per-point flags.
 enum PointFlag : std::uint8_t {
-  SignChange = 1,  // the plotting node's corners change sign
-  Quandary = 2,    // kept although its corners do not change sign (rays, cusps, isolated points)
-  Singular = 4,    // no meaningful normal: the gradient (nearly) vanishes, or the node is a quandary
+  SignChange = 1,  // every function changes sign at the plotting node's corners
+  Quandary = 2,    // kept although some function does not change sign there (rays, cusps, isolated points)
+  // No meaningful normal (tangent): a gradient (nearly) vanishes, a surface's
+  // node is a quandary, or a curve's two gradients are (nearly) parallel.
+  Singular = 4,
 };
-
-// What a point belongs to: a surface f = 0, a curve f = g = 0 between two
-// surfaces, or a contour line drawn on a surface.
-enum class ObjectKind : std::uint8_t { Surface = 0, Curve = 1, Contour = 2 };
 
 struct CloudPoint {
   float position[3];
-  float normal[3];  // unit gradient, or 0 at singular points
+  float normal[3];  // surface: unit gradient; curve: unit tangent (grad f x grad g); 0 at singular points
   std::uint8_t flags;
   std::uint8_t depth;  // the plot depth it was found at: its node's side is the box's over 2^depth
   ObjectKind kind;
@@ -72,15 +79,39 @@ struct EngineStats {
   std::vector<DepthStats> depths;  // index: depth
   std::uint64_t plotting_nodes = 0;  // nodes at the plot depth that survived the exclusion test
   std::uint64_t pruned = 0;
+  std::uint64_t off_curve = 0;  // curve plotting nodes dropped: their projection did not converge inside them
   double seconds = 0;
   StopReason stopped = StopReason::Finished;
+};
+
+using Cell = std::array<std::int64_t, 3>;  // integer coordinates of a node at a depth
+
+// The octree a run made, to refine it later: the nodes at `depth` (two above
+// the plot depth: the plotting blocks) that survived the exclusion test and
+// meet the region, in Morton order. Complete only when the run finished.
+struct KeptOctree {
+  Box box;        // the lattice's box
+  int depth = 0;  // of the cells
+  std::vector<Cell> cells;
 };
 
 struct PointCloud {
   PointList points;  // in octree (Morton) order: the same for any number of threads
   EngineStats stats;
+  KeptOctree octree;
 };
 
+// Throws std::invalid_argument for an invalid set or options.
+PointCloud generate(const ImplicitSet& set, const EngineOptions& options);
+// The set of one surface, with object 0.
 PointCloud generate(const SurfaceFunctions& surface, const EngineOptions& options);
+
+// Continues a run from its kept octree at a greater plot depth, on
+// deeper.region if given, without testing the levels above the kept cells
+// again: the points are exactly those of generate(set, deeper) (given a
+// region within the one of the run that kept the octree). The set and
+// the box must be those of the run that kept the octree; throws
+// std::invalid_argument if the box differs or deeper.depth < octree.depth + 2.
+PointCloud resume(const ImplicitSet& set, const KeptOctree& octree, const EngineOptions& deeper);
 
 }  // namespace isocloud::runtime

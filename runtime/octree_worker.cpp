@@ -26,17 +26,18 @@ Cell child_of(const Cell& parent, int c) {
 }  // namespace
 
 OctreeWorker::OctreeWorker(SharedRun& run)
-    : run_(run), options_(run.options), surface_(run.surface), enclose_(surface_.make_enclosure()),
-      plotter_(surface_, enclose_, options_),
-      cell_size_(std::ldexp(std::max({options_.box.hi[0] - options_.box.lo[0], options_.box.hi[1] - options_.box.lo[1],
-                                       options_.box.hi[2] - options_.box.lo[2]}),
-                             -options_.depth)) {}
+    : run_(run), options_(run.options), set_(run.set), exclusion_(set_), plotter_(set_, exclusion_, options_),
+      sides_{std::ldexp(options_.box.hi[0] - options_.box.lo[0], -options_.depth),
+             std::ldexp(options_.box.hi[1] - options_.box.lo[1], -options_.depth),
+             std::ldexp(options_.box.hi[2] - options_.box.lo[2], -options_.depth)},
+      cell_size_(std::max({sides_[0], sides_[1], sides_[2]})) {}
 
 void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) { subdivide(cell, depth, out); }
 
 void OctreeWorker::subdivide(const Cell& cell, int depth, TaskResult& out) {
   if (run_.stopping()) return;
   if (depth + 2 == options_.depth) {
+    out.blocks.push_back(cell);
     pending_.clear();
     plotter_.plot(cell, pending_, out.stats);
     emit_pending(out);
@@ -53,57 +54,120 @@ std::vector<Cell> OctreeWorker::surviving_children(const Cell& cell, int depth, 
     const Cell child = child_of(cell, c);
     for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = side(child[a], depth + 1, static_cast<int>(a));
   }
-  enclose_(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), enclosures_.data());
+  exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());
   std::vector<Cell> kept;
   for (int c = 0; c < 8; ++c) {
-    if (may_hold_surface(enclosures_[static_cast<std::size_t>(c)])) kept.push_back(child_of(cell, c));
+    const Cell child = child_of(cell, c);
+    if (holds_[static_cast<std::size_t>(c)] && in_region(child, depth + 1)) kept.push_back(child);
   }
   return kept;
 }
 
-// The pending points become cloud points, with normals from one gradient batch.
+bool OctreeWorker::in_region(const Cell& cell, int depth) const {
+  if (!options_.region) return true;
+  std::array<double, 3> lo{}, hi{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const isocloud_interval s = side(cell[a], depth, static_cast<int>(a));
+    lo[a] = s.lo;
+    hi[a] = s.hi;
+  }
+  return rules::meets(*options_.region, lo, hi);
+}
+
+// The pending points become cloud points: a surface's with normals from one
+// gradient batch, a curve's projected onto it first.
 void OctreeWorker::emit_pending(TaskResult& out) {
   std::size_t n = pending_.size();
   if (n == 0) return;
-  const std::size_t before = run_.points.fetch_add(n, std::memory_order_relaxed);
-  if (before + n > options_.max_points) {
-    run_.halt(StopReason::PointBudget);
-    n = before >= options_.max_points ? 0 : options_.max_points - before;
-  }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t a = 0; a < 3; ++a) points_[a][i] = pending_[i].position[a];
   }
-  surface_.gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data(),
-                          values_[1].data(), values_[2].data(), values_[3].data());
-  for (std::size_t i = 0; i < n; ++i) {
-    const double g[3] = {values_[1][i], values_[2][i], values_[3][i]};
-    const double length = std::hypot(g[0], g[1], g[2]);
-    CloudPoint point{};
-    point.flags = pending_[i].flags;
-    point.depth = static_cast<std::uint8_t>(options_.depth);
-    point.kind = ObjectKind::Surface;
-    // Singular where the gradient predicts much less change across the node
-    // than its corners show. One smooth sheet through the node keeps every
-    // corner within sqrt(3)/2 node widths of it, so |grad| h >= 1.15 max|f|
-    // to first order; below half that, f varies to second order, as at
-    // self-intersections, rays and singular points.
-    if (!(length * cell_size_ > 0.5 * pending_[i].corner_spread) || !std::isfinite(length)) point.flags |= Singular;
-    for (std::size_t a = 0; a < 3; ++a) {
-      point.position[a] = static_cast<float>(pending_[i].position[a]);
-      point.normal[a] = length > 0 && std::isfinite(length) ? static_cast<float>(g[a] / length) : 0.0F;
-    }
-    out.points.push_back(point);
+  const bool curve = set_.functions.size() == 2;
+  if (curve) {
+    n = reserve_points(project_onto_curve(out.stats));
+  } else {
+    n = reserve_points(n);
+    auto& v = values_[0];
+    set_.functions[0].get().gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), v[0].data(),
+                                           v[1].data(), v[2].data(), v[3].data());
   }
+  for (std::size_t i = 0; i < n; ++i) out.points.push_back(curve ? curve_point(i) : surface_point(i));
 }
 
-// A side of a cell at `depth`: the same doubles as the plotting blocks'
-// lattice (plot_block.cpp) for the same integer, so that the boxes of
-// neighbouring cells share their faces exactly.
+// Projects the pending points onto the curve and keeps, in order, those that
+// landed in their nodes; returns how many.
+std::size_t OctreeWorker::project_onto_curve(EngineStats& stats) {
+  const std::size_t n = pending_.size();
+  stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
+      projector_.project(set_.functions[0], set_.functions[1], n, sides_, points_, on_curve_);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!on_curve_[i]) continue;
+    pending_[kept] = pending_[i];
+    for (std::size_t a = 0; a < 3; ++a) pending_[kept].position[a] = points_[a][i];
+    for (std::size_t k = 0; k < 2; ++k) {
+      for (std::size_t v = 0; v < 4; ++v) values_[k][v][kept] = projector_.value(k)[v][i];
+    }
+    ++kept;
+  }
+  stats.off_curve += n - kept;
+  return kept;
+}
+
+// Takes up to n points from the budget; stops the run if it is spent.
+std::size_t OctreeWorker::reserve_points(std::size_t n) {
+  const std::size_t before = run_.points.fetch_add(n, std::memory_order_relaxed);
+  if (before + n <= options_.max_points) return n;
+  run_.halt(StopReason::PointBudget);
+  return before >= options_.max_points ? 0 : options_.max_points - before;
+}
+
+CloudPoint OctreeWorker::surface_point(std::size_t i) const {
+  const auto& v = values_[0];
+  const double g[3] = {v[1][i], v[2][i], v[3][i]};
+  const double length = std::hypot(g[0], g[1], g[2]);
+  CloudPoint point{};
+  point.flags = pending_[i].flags;
+  point.depth = static_cast<std::uint8_t>(options_.depth);
+  point.kind = set_.kind;
+  point.object = set_.object;
+  if (rules::singular(length, cell_size_, pending_[i].corner_spread[0])) point.flags |= Singular;
+  for (std::size_t a = 0; a < 3; ++a) {
+    point.position[a] = static_cast<float>(pending_[i].position[a]);
+    point.normal[a] = length > 0 && std::isfinite(length) ? static_cast<float>(g[a] / length) : 0.0F;
+  }
+  return point;
+}
+
+CloudPoint OctreeWorker::curve_point(std::size_t i) const {
+  std::array<std::array<double, 3>, 2> g{};
+  bool singular = false;
+  for (std::size_t k = 0; k < 2; ++k) {
+    g[k] = {values_[k][1][i], values_[k][2][i], values_[k][3][i]};
+    singular = singular || rules::singular(std::hypot(g[k][0], g[k][1], g[k][2]), cell_size_, pending_[i].corner_spread[k]);
+  }
+  singular = singular || rules::nearly_parallel(g[0], g[1]);
+  const std::array<double, 3> t = {g[0][1] * g[1][2] - g[0][2] * g[1][1], g[0][2] * g[1][0] - g[0][0] * g[1][2],
+                                   g[0][0] * g[1][1] - g[0][1] * g[1][0]};
+  const double length = std::hypot(t[0], t[1], t[2]);
+  CloudPoint point{};
+  point.flags = static_cast<std::uint8_t>(pending_[i].flags | (singular ? Singular : 0));
+  point.depth = static_cast<std::uint8_t>(options_.depth);
+  point.kind = set_.kind;
+  point.object = set_.object;
+  for (std::size_t a = 0; a < 3; ++a) {
+    point.position[a] = static_cast<float>(pending_[i].position[a]);
+    point.normal[a] = singular ? 0.0F : static_cast<float>(t[a] / length);
+  }
+  return point;
+}
+
+// A side of a cell at `depth`, on the one lattice (rules::lattice_coordinate),
+// so that the boxes of neighbouring cells share their faces exactly.
 isocloud_interval OctreeWorker::side(std::int64_t i, int depth, int axis) const {
   const double lo = options_.box.lo[static_cast<std::size_t>(axis)];
   const double hi = options_.box.hi[static_cast<std::size_t>(axis)];
-  const double scale = std::ldexp(1.0, -depth);  // exact, as is i * 2^-depth
-  return isocloud_iv_make(lo + (hi - lo) * (static_cast<double>(i) * scale), lo + (hi - lo) * (static_cast<double>(i + 1) * scale));
+  return isocloud_iv_make(rules::lattice_coordinate(lo, hi, i, depth), rules::lattice_coordinate(lo, hi, i + 1, depth));
 }
 
 }  // namespace isocloud::runtime

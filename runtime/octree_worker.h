@@ -9,16 +9,18 @@
 #include <mutex>
 #include <vector>
 
+#include "isocloud/runtime/curve_projection.h"
 #include "isocloud/runtime/engine.h"
 #include "isocloud/runtime/plot_block.h"
+#include "isocloud/runtime/set_exclusion.h"
 
 namespace isocloud::runtime {
 
-// What the threads of one run share: the surface, the options, the point
-// budget and why the run stopped.
+// What the threads of one run share: the set, the options, the point budget
+// and why the run stopped.
 struct SharedRun {
-  SharedRun(const SurfaceFunctions& s, const EngineOptions& o) : surface(s), options(o) {}
-  const SurfaceFunctions& surface;
+  SharedRun(const ImplicitSet& s, const EngineOptions& o) : set(s), options(o) {}
+  const ImplicitSet& set;
   const EngineOptions& options;
   std::atomic<std::size_t> points{0};
   std::atomic<bool> stop{false};
@@ -33,39 +35,53 @@ struct SharedRun {
 struct TaskResult {
   PointList points;
   EngineStats stats;
+  std::vector<Cell> blocks;  // the plotting blocks it visited, in Morton order
 };
 
 // Scratch memory and the exclusion test of one thread.
 class OctreeWorker {
  public:
   explicit OctreeWorker(SharedRun& run);
-  // plotter_ refers to enclose_: a copy would refer to the original's.
+  // plotter_ refers to exclusion_: a copy would refer to the original's.
   OctreeWorker(const OctreeWorker&) = delete;
   OctreeWorker& operator=(const OctreeWorker&) = delete;
 
-  // One depth-first task from a node at `depth` that may hold the surface.
+  // One depth-first task from a node at `depth` (at most two above the plot
+  // depth) that may hold the set and meets the region.
   void run_task(const Cell& cell, int depth, TaskResult& out);
 
   // The children of a node (at least three levels above the plot depth)
-  // that the exclusion test cannot exclude, in Morton order.
+  // that the exclusion test cannot exclude and that meet the region, in
+  // Morton order.
   std::vector<Cell> surviving_children(const Cell& cell, int depth, EngineStats& stats);
+
+  // Whether the node meets the run's region (true without one).
+  bool in_region(const Cell& cell, int depth) const;
 
  private:
   void subdivide(const Cell& cell, int depth, TaskResult& out);
   void emit_pending(TaskResult& out);
+  std::size_t project_onto_curve(EngineStats& stats);
+  std::size_t reserve_points(std::size_t n);
+  CloudPoint surface_point(std::size_t i) const;
+  CloudPoint curve_point(std::size_t i) const;
   isocloud_interval side(std::int64_t i, int depth, int axis) const;
 
   SharedRun& run_;
   const EngineOptions& options_;
-  const SurfaceFunctions& surface_;
-  BoxEnclosure enclose_;
+  const ImplicitSet& set_;
+  SetExclusion exclusion_;
   BlockPlotter plotter_;
-  double cell_size_;  // of a plotting node: its largest side
+  CurveProjector projector_;
+  std::array<double, 3> sides_{};  // of a plotting node
+  double cell_size_;               // of a plotting node: its largest side
   std::vector<PendingPoint> pending_;
   std::array<std::array<isocloud_interval, 8>, 3> boxes_{};
-  std::array<isocloud_interval, 8> enclosures_{};
-  std::array<std::array<double, 64>, 3> points_{};
-  std::array<std::array<double, 64>, 4> values_{};  // f and its gradient at points_
+  std::array<bool, 8> holds_{};
+  std::array<CurveProjector::Column, 3> points_{};
+  // Each function's value and gradient at points_ (one for a surface).
+  std::array<std::array<CurveProjector::Column, 4>, 2> values_{};
+  std::array<bool, CurveProjector::capacity> on_curve_{};
 };
 
 }  // namespace isocloud::runtime

@@ -1,0 +1,18 @@
+#include "isocloud/runtime/set_exclusion.h"
+
+namespace isocloud::runtime {
+
+SetExclusion::SetExclusion(const ImplicitSet& set) {
+  for (const SurfaceFunctions& f : set.functions) enclosures_.push_back(f.make_enclosure());
+}
+
+void SetExclusion::test(std::size_t n, const isocloud_interval* x, const isocloud_interval* y, const isocloud_interval* z,
+                        bool* holds) {
+  for (std::size_t i = 0; i < n; ++i) holds[i] = true;
+  for (BoxEnclosure& enclose : enclosures_) {
+    enclose(n, x, y, z, out_.data());
+    for (std::size_t i = 0; i < n; ++i) holds[i] = holds[i] && may_hold_surface(out_[i]);
+  }
+}
+
+}  // namespace isocloud::runtime
