@@ -27,6 +27,15 @@ bool gauss_newton_step(double f, const std::array<double, 3>& grad_f, double g, 
   return std::isfinite(la) && std::isfinite(lb);
 }
 
+// Whether point i is within `reach` sides of its start on every axis.
+bool CurveProjector::within(const std::array<Column, 3>& points, std::size_t i, const std::array<double, 3>& sides,
+                            double reach) const {
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!(std::fabs(points[a][i] - start_[a][i]) <= reach * sides[a])) return false;
+  }
+  return true;
+}
+
 std::uint64_t CurveProjector::project(const SurfaceFunctions& f, const SurfaceFunctions& g, std::size_t n,
                                       const std::array<double, 3>& sides, std::array<Column, 3>& points,
                                       std::array<bool, capacity>& on_curve) {
@@ -46,25 +55,24 @@ std::uint64_t CurveProjector::project(const SurfaceFunctions& f, const SurfaceFu
                               v[3].data());
     }
     evaluations += 2 * n;
+    const auto finish = [&](std::size_t i, bool converged) {
+      on_curve[i] = converged;
+      active_[i] = false;
+      --active;
+    };
+    const auto& vf = values_[0];
+    const auto& vg = values_[1];
     for (std::size_t i = 0; i < n; ++i) {
       if (!active_[i]) continue;
       std::array<double, 3> step{};
-      const auto& vf = values_[0];
-      const auto& vg = values_[1];
-      const bool stepped = s < max_steps && gauss_newton_step(vf[0][i], {vf[1][i], vf[2][i], vf[3][i]}, vg[0][i],
-                                                               {vg[1][i], vg[2][i], vg[3][i]}, step);
-      bool inside = stepped;
-      if (stepped && std::hypot(step[0], step[1], step[2]) <= tolerance) {
-        on_curve[i] = true;
+      if (s == max_steps ||
+          !gauss_newton_step(vf[0][i], {vf[1][i], vf[2][i], vf[3][i]}, vg[0][i], {vg[1][i], vg[2][i], vg[3][i]}, step)) {
+        finish(i, false);
+      } else if (std::hypot(step[0], step[1], step[2]) <= tolerance) {
+        finish(i, within(points, i, sides, accept));
       } else {
-        for (std::size_t a = 0; a < 3 && inside; ++a) {
-          points[a][i] += step[a];
-          inside = std::fabs(points[a][i] - start_[a][i]) <= 0.75 * sides[a];
-        }
-      }
-      if (on_curve[i] || !inside) {
-        active_[i] = false;
-        --active;
+        for (std::size_t a = 0; a < 3; ++a) points[a][i] += step[a];
+        if (!within(points, i, sides, wander)) finish(i, false);
       }
     }
   }

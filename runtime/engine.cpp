@@ -27,6 +27,7 @@ void merge(EngineStats& into, const EngineStats& part) {
   }
   into.plotting_nodes += part.plotting_nodes;
   into.pruned += part.pruned;
+  into.off_curve += part.off_curve;
 }
 
 // Phase one: breadth-first from the root until there are enough nodes to

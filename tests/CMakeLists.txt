@@ -25,7 +25,7 @@ isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser
   library_surfaces_test.cpp)
 isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp)
 target_link_libraries(codegen_tests PRIVATE isocloud::codegen)
-isocloud_test(runtime_tests runtime_engine_test.cpp)
+isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp)
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)
 isocloud_test(render_tests render_test.cpp)
 find_package(PkgConfig REQUIRED)

@@ -293,3 +293,75 @@ TEST_CASE("singular flags: none on smooth surfaces, all along a curve where two 
   }
   CHECK(marked.size() == 64);  // every node along the crossing
 }
+
+TEST_CASE("every point records its plot depth, kind and object") {
+  Surface s("x^2 + y^2 + z^2 - 0.64");
+  for (int depth : {4, 6}) {
+    const runtime::PointCloud cloud = run(s, depth, 1.0);
+    REQUIRE(!cloud.points.empty());
+    for (const auto& p : cloud.points) {
+      CHECK(p.depth == depth);
+      CHECK(p.kind == runtime::ObjectKind::Surface);
+      CHECK(p.object == 0);
+    }
+  }
+}
+
+namespace {
+
+bool same_points(const runtime::PointCloud& a, const runtime::PointCloud& b) {
+  return a.points.size() == b.points.size() &&
+         std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(runtime::CloudPoint)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("a region gives exactly the whole box's points in the nodes meeting it") {
+  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const runtime::SurfaceFunctions f = runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue);
+  runtime::EngineOptions options;
+  options.depth = 6;
+  options.render_point = runtime::RenderPoint::Center;  // so that a point names its node
+  const runtime::PointCloud whole = runtime::generate(f, options);
+  options.region = runtime::Box{{0.1, -0.7, -0.2}, {0.9, 0.3, 0.6}};
+  const runtime::PointCloud part = runtime::generate(f, options);
+  const double h = cell_width(6, 1.0);
+  runtime::PointCloud expected;
+  for (const auto& p : whole.points) {
+    bool meets = true;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double lo = std::floor((p.position[a] + 1.0) / h) * h - 1.0;
+      meets = meets && lo <= options.region->hi[a] && lo + h >= options.region->lo[a];
+    }
+    if (meets) expected.points.push_back(p);
+  }
+  CHECK(part.points.size() > 100);
+  CHECK(part.points.size() < whole.points.size());
+  CHECK(same_points(part, expected));
+}
+
+TEST_CASE("resuming a kept octree on a sub-box two levels deeper gives a fresh run's points there") {
+  Surface steiner("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  Surface ring("(x^2 + y^2 + z^2 + 0.25 - 0.04)^2 - 4*0.25*(x^2 + y^2)");
+  for (Surface* s : {&steiner, &ring}) {
+    const runtime::SurfaceFunctions f = runtime::compile_surface(s->graph, s->root, runtime::ExclusionTest::MeanValue);
+    const runtime::ImplicitSet set{{std::cref(f)}, runtime::ObjectKind::Surface, 0};
+    runtime::EngineOptions options;
+    options.depth = 6;
+    options.region = runtime::Box{{-0.8, -0.8, -0.8}, {0.6, 0.5, 0.7}};
+    const runtime::PointCloud coarse = runtime::generate(set, options);
+    CHECK(coarse.octree.depth == 4);
+    CHECK(!coarse.octree.cells.empty());
+    runtime::EngineOptions deeper = options;
+    deeper.depth = 8;
+    deeper.region = runtime::Box{{0.05, -0.6, -0.3}, {0.55, 0.1, 0.4}};
+    const runtime::PointCloud resumed = runtime::resume(set, coarse.octree, deeper);
+    const runtime::PointCloud fresh = runtime::generate(set, deeper);
+    CHECK(resumed.points.size() > 100);
+    CHECK(same_points(resumed, fresh));
+    CHECK(resumed.octree.cells == fresh.octree.cells);
+    CHECK(resumed.stats.plotting_nodes == fresh.stats.plotting_nodes);
+    deeper.box.hi[0] = 1.5;
+    CHECK_THROWS_AS(runtime::resume(set, coarse.octree, deeper), std::invalid_argument);
+  }
+}
