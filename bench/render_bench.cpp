@@ -30,7 +30,7 @@ void render_two_million() {
   o.depth = 10;
   o.threads = 2;
   const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(g, f, runtime::ExclusionTest::MeanValue), o);
-  const render::Scene scene = render::scene_of(cloud, o);
+  const render::Drawing drawing = render::drawing_of(cloud, o.box);
   std::printf("Rendering %.2f million points to 1200x1200, 2 threads (median of 5 runs; target below 1 s with --aa 4)\n",
               static_cast<double>(cloud.points.size()) / 1e6);
   std::printf("%6s %10s\n", "aa", "seconds");
@@ -38,7 +38,7 @@ void render_two_million() {
     render::RenderOptions options;
     options.antialias = aa;
     options.threads = 2;
-    std::printf("%6d %10.3f\n", aa, median_seconds(5, [&] { render::render(scene, options); }));
+    std::printf("%6d %10.3f\n", aa, median_seconds(5, [&] { render::render(drawing, options); }));
   }
 }
 
@@ -65,7 +65,7 @@ void end_to_end(const parser::SurfaceLibrary& library) {
       options.view.elevation = s.view.elevation;
       options.antialias = aa;
       options.threads = 2;
-      render::write_image(render::render(render::scene_of(cloud, o), options), png);
+      render::write_image(render::render(render::drawing_of(cloud, o.box), options), png);
       const double rendered = seconds_since(rendering), total = seconds_since(start);
       if (aa == 1) {
         std::printf("%-14s %8.3f %9.3f %8.3f %8.3f %9.3f", name.c_str(), static_cast<double>(cloud.points.size()) / 1e6,

@@ -10,7 +10,6 @@
 #include "engine_options.h"
 #include "isocloud/ir/curvature.h"
 #include "isocloud/parser/parser.h"
-#include "isocloud/render/legend.h"
 #include "isocloud/render/point_fields.h"
 
 namespace isocloud::cli {
@@ -122,17 +121,17 @@ RenderSummary render_to_file(LoadedFormula& surface, const runtime::PointCloud& 
   options.antialias = settings.aa;
   options.splat_scale = settings.splat;
   options.threads = threads;
-  render::Scene scene = render::scene_of(cloud, engine);
+  render::Drawing drawing = render::drawing_of(cloud, engine.box);
   const render::Clipping clip = clipping(surface, settings);
-  if (clip.surface || clip.box) scene.marks = render::clip_marks(surface.graph, clip, cloud.points, scene.node_size, threads);
+  const double plot_node = std::ldexp(drawing.box_side, -engine.depth);
+  if (clip.surface || clip.box) drawing.marks = render::clip_marks(surface.graph, clip, cloud.points, plot_node, threads);
   RenderSummary summary;
   if (!settings.color_by.empty()) {
-    scene.field = render::evaluate_at_points(surface.graph, color_field(surface, settings.color_by), cloud.points, threads);
-    scene.field_range = summary.field_range = render::symmetric_range(scene.field);
+    drawing.field = render::evaluate_at_points(surface.graph, color_field(surface, settings.color_by), cloud.points, threads);
+    drawing.field_range = summary.field_range = render::symmetric_range(drawing.field);
+    options.legend = render::Legend{drawing.field_range, settings.color_by};
   }
-  render::Image image = render::render(scene, options);
-  if (!settings.color_by.empty()) render::draw_legend(image, scene.field_range, settings.color_by);
-  render::write_image(image, output);
+  render::write_image(render::render(drawing, options), output);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

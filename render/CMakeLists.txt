@@ -5,6 +5,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(glm CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(render
-  SOURCES color.cpp camera.cpp image.cpp renderer.cpp point_fields.cpp legend.cpp
+  SOURCES color.cpp camera.cpp image.cpp drawing.cpp frame_buffer.cpp splatting.cpp shading.cpp renderer.cpp
+    legend.cpp point_fields.cpp
   DEPENDS isocloud::runtime isocloud::codegen isocloud::ir glm::glm
   PRIVATE_DEPENDS PkgConfig::OIIO TBB::tbb)

@@ -15,11 +15,17 @@ double radians(double degrees) { return degrees * std::numbers::pi / 180; }
 
 }  // namespace
 
-Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>& box_hi, const ViewOptions& view)
+Framing parse_framing(const std::string& text) {
+  if (text == "points") return Framing::Points;
+  if (text == "box") return Framing::Box;
+  throw std::invalid_argument("unknown framing '" + text + "': give points or box");
+}
+
+Camera::Camera(const runtime::Box& framed, const ViewOptions& view)
     : orthographic_(view.orthographic), centre_x_(0.5 * view.width), centre_y_(0.5 * view.height),
       width_(view.width), height_(view.height) {
   if (view.width < 1 || view.height < 1) throw std::invalid_argument("the image size must be at least 1x1");
-  const glm::dvec3 lo(box_lo[0], box_lo[1], box_lo[2]), hi(box_hi[0], box_hi[1], box_hi[2]);
+  const glm::dvec3 lo(framed.lo[0], framed.lo[1], framed.lo[2]), hi(framed.hi[0], framed.hi[1], framed.hi[2]);
   const glm::dvec3 target = 0.5 * (lo + hi);
   const double radius = 0.5 * glm::length(hi - lo);  // of the box's bounding sphere
   const double half_fov = radians(view.fov) / 2;
@@ -29,7 +35,7 @@ Camera::Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>&
   if (view.look_from) {
     const glm::dvec3 from((*view.look_from)[0], (*view.look_from)[1], (*view.look_from)[2]);
     distance = glm::length(from - target);
-    if (!(distance > 0)) throw std::invalid_argument("the eye must not be at the centre of the box");
+    if (!(distance > 0)) throw std::invalid_argument("the eye must not be at the point it looks at (the framed box's centre)");
     direction = (from - target) / distance;
   } else {
     const double az = radians(view.azimuth), el = radians(view.elevation);
@@ -76,6 +82,12 @@ Projected Camera::project(const glm::dvec3& p) const {
   const double depth = glm::dot(q, forward_);
   const double k = orthographic_ ? scale_ : focal_ / depth;
   return {centre_x_ + k * glm::dot(q, right_), centre_y_ - k * glm::dot(q, up_), depth};
+}
+
+Ray Camera::ray(double px, double py) const {
+  const double dx = px - centre_x_, dy = centre_y_ - py;
+  if (orthographic_) return {eye_ + (dx / scale_) * right_ + (dy / scale_) * up_, forward_};
+  return {eye_, glm::normalize(focal_ * forward_ + dx * right_ + dy * up_)};
 }
 
 glm::dvec3 Camera::towards_eye(const glm::dvec3& p) const {

@@ -5,18 +5,29 @@
 
 #include <array>
 #include <optional>
+#include <string>
 
 #include <glm/vec3.hpp>
 
+#include "isocloud/runtime/surface_functions.h"
+
 namespace isocloud::render {
+
+// What the camera frames: the shown points (the box of their nodes) or the
+// whole engine box.
+enum class Framing { Points, Box };
+
+// "points" or "box"; throws std::invalid_argument saying which are accepted.
+Framing parse_framing(const std::string& text);
 
 struct ViewOptions {
   double azimuth = 30;    // degrees about the z axis, from the x axis
   double elevation = 20;  // degrees above the xy plane
   bool orthographic = false;
   double fov = 30;                                // perspective: sets the eye's distance (degrees)
-  double distance = 0;                            // perspective: eye to box centre; 0: fit the box
+  double distance = 0;                            // perspective: eye to the framed box's centre; 0: fit the box
   std::optional<std::array<double, 3>> look_from;  // the eye, instead of azimuth, elevation and distance
+  Framing framing = Framing::Points;
   int width = 1200, height = 1200;
 };
 
@@ -25,11 +36,24 @@ struct Projected {
   double depth;  // along the view direction; > 0 in front of the eye
 };
 
+struct Ray {
+  glm::dvec3 origin;
+  glm::dvec3 direction;  // unit length
+};
+
 class Camera {
  public:
-  Camera(const std::array<double, 3>& box_lo, const std::array<double, 3>& box_hi, const ViewOptions& view);
+  // Looks at the centre of `framed` and scales the view so that its eight
+  // corners fill the image with a small margin. Throws std::invalid_argument
+  // for an empty image, a field of view outside (0, 180) degrees, or an eye
+  // at the box's centre.
+  Camera(const runtime::Box& framed, const ViewOptions& view);
 
   Projected project(const glm::dvec3& p) const;
+  // The ray through the image position (px, py), pixel centres at +0.5:
+  // every point origin + t direction (t > 0) projects back to (px, py). It
+  // starts at the eye (orthographic: in the eye's plane).
+  Ray ray(double px, double py) const;
   // Pixels per unit length at a depth, for sizing splats.
   double pixels_per_unit(double depth) const { return orthographic_ ? scale_ : focal_ / depth; }
   // The unit vector from p towards the eye.

@@ -20,7 +20,7 @@ std::string label(double v) {
 
 }  // namespace
 
-void draw_legend(Image& image, double range, const std::string& title) {
+void draw_legend(Image& image, const Legend& legend) {
   const int unit = std::max(1, std::min(image.width, image.height) / 60);
   const int x0 = image.width - 7 * unit, x1 = image.width - 5 * unit;
   const int y0 = image.height / 5, y1 = image.height - image.height / 5;
@@ -38,10 +38,10 @@ void draw_legend(Image& image, double range, const std::string& title) {
   const auto text = [&](int y, const std::string& s) {
     OIIO::ImageBufAlgo::render_text(buffer, x1 + unit / 2 - 5 * unit, y, s, size, "DejaVuSans", ink, OIIO::ImageBufAlgo::TextAlignX::Right);
   };
-  text(y0 - size, title);
-  text(y0 + size / 2, label(range));
+  text(y0 - size, legend.title);
+  text(y0 + size / 2, label(legend.range));
   text((y0 + y1) / 2 + size / 3, "0");
-  text(y1, label(-range));
+  text(y1, label(-legend.range));
 }
 
 }  // namespace isocloud::render

@@ -7,9 +7,14 @@
 
 namespace isocloud::render {
 
-// A vertical bar of the diverging map from -range (bottom) to +range (top),
-// labelled with the range and `title`. Labels need a font (DejaVu Sans);
-// without one only the bar is drawn.
-void draw_legend(Image& image, double range, const std::string& title);
+struct Legend {
+  double range;       // the map runs from -range (bottom) to +range (top)
+  std::string title;  // what is coloured, above the bar
+};
+
+// A vertical bar of the diverging map, labelled with the range and the
+// title. Labels need a font (DejaVu Sans); without one only the bar is
+// drawn. An image too small for a bar is left as it is.
+void draw_legend(Image& image, const Legend& legend);
 
 }  // namespace isocloud::render

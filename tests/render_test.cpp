@@ -1,11 +1,15 @@
 // The renderer on real images: silhouettes against analytic answers, the
-// z-buffer, rays, clipping and the written file.
+// frame buffer against a brute-force oracle, camera rays, framing, splat
+// sizes, clipping and the written file.
 #include <doctest/doctest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <random>
 
 #include <OpenImageIO/imageio.h>
 #include <glm/geometric.hpp>
@@ -13,6 +17,7 @@
 #include "isocloud/parser/parser.h"
 #include "isocloud/render/point_fields.h"
 #include "isocloud/render/renderer.h"
+#include "isocloud/render/splatting.h"
 #include "isocloud/runtime/surface_compiler.h"
 
 using namespace isocloud;
@@ -31,24 +36,54 @@ struct Cloud {
     options.depth = depth;
     cloud = runtime::generate(runtime::compile_surface(graph, root, runtime::ExclusionTest::MeanValue), options);
   }
-  render::Scene scene() const { return render::scene_of(cloud, options); }
+  render::Drawing drawing() const { return render::drawing_of(cloud, options.box); }
 };
+
+const runtime::Box unit_box{{-1, -1, -1}, {1, 1, 1}};
 
 bool covered(const render::Image& image, int x, int y) { return image.pixel(x, y)[3] > 0; }
 
+std::size_t coverage(const render::Image& image) {
+  std::size_t n = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) n += covered(image, x, y);
+  }
+  return n;
+}
+
 // Checks that exactly the pixels within `radius` of the image centre are
-// covered, to within two pixels.
-void check_disc(const render::Image& image, double radius) {
+// covered, to within `tolerance` pixels.
+void check_disc(const render::Image& image, double radius, double tolerance) {
   int inside_missing = 0, outside_covered = 0;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const double r = std::hypot(x + 0.5 - 0.5 * image.width, y + 0.5 - 0.5 * image.height);
-      if (r < radius - 2 && !covered(image, x, y)) ++inside_missing;
-      if (r > radius + 2 && covered(image, x, y)) ++outside_covered;
+      if (r < radius - tolerance && !covered(image, x, y)) ++inside_missing;
+      if (r > radius + tolerance && covered(image, x, y)) ++outside_covered;
     }
   }
   CHECK(inside_missing == 0);
   CHECK(outside_covered == 0);
+}
+
+glm::dvec3 corner(const runtime::Box& box, int c) {
+  return {(c & 1) != 0 ? box.hi[0] : box.lo[0], (c & 2) != 0 ? box.hi[1] : box.lo[1], (c & 4) != 0 ? box.hi[2] : box.lo[2]};
+}
+
+// How far the box's corners reach from the image centre, as a fraction of
+// half the image, on the wider of the two axes.
+double corner_reach(const render::Camera& camera, const runtime::Box& box) {
+  double reach = 0;
+  for (int c = 0; c < 8; ++c) {
+    const render::Projected p = camera.project(corner(box, c));
+    reach = std::max({reach, std::abs(p.x - 0.5 * camera.width()) / (0.5 * camera.width()),
+                      std::abs(p.y - 0.5 * camera.height()) / (0.5 * camera.height())});
+  }
+  return reach;
+}
+
+runtime::CloudPoint point_at(float x, float y, float z, std::uint8_t depth) {
+  return {{x, y, z}, {1, 0, 0}, runtime::SignChange, depth, runtime::ObjectKind::Surface, 0};
 }
 
 }  // namespace
@@ -56,22 +91,30 @@ void check_disc(const render::Image& image, double radius) {
 TEST_CASE("a sphere's silhouette has its analytic radius, with no background inside it") {
   const double r = 0.8;
   const Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 8);
-  for (bool orthographic : {true, false}) {
-    for (double azimuth : {0.0, 37.0, 120.0}) {
-      render::RenderOptions options;
-      options.view.width = options.view.height = 400;
-      options.view.orthographic = orthographic;
-      options.view.azimuth = azimuth;
-      options.view.elevation = azimuth / 3;
-      const render::Scene scene = sphere.scene();
-      const render::Image image = render::render(scene, options);
-      // The silhouette of a sphere at distance d: radius f r / sqrt(d^2 - r^2) in perspective.
-      const render::Camera camera(scene.box_lo, scene.box_hi, options.view);
-      const double d = glm::length(camera.eye()), f = camera.pixels_per_unit(1);
-      const double radius = orthographic ? r * f : f * r / std::sqrt(d * d - r * r);
-      CAPTURE(orthographic);
-      CAPTURE(azimuth);
-      check_disc(image, radius);
+  const render::Drawing drawing = sphere.drawing();
+  for (render::Framing framing : {render::Framing::Points, render::Framing::Box}) {
+    for (bool orthographic : {true, false}) {
+      for (double azimuth : {0.0, 37.0, 120.0}) {
+        render::RenderOptions options;
+        options.view.width = options.view.height = 400;
+        options.view.orthographic = orthographic;
+        options.view.azimuth = azimuth;
+        options.view.elevation = azimuth / 3;
+        options.view.framing = framing;
+        const render::Image image = render::render(drawing, options);
+        // The silhouette of a sphere at distance d: radius f r / sqrt(d^2 - r^2) in perspective.
+        const render::Camera camera = render::camera_of(drawing, options.view);
+        const double d = glm::length(camera.eye()), f = camera.pixels_per_unit(1);
+        const double radius = orthographic ? r * f : f * r / std::sqrt(d * d - r * r);
+        // Two pixels, or more where the splats (half a splat beyond the
+        // silhouette, the nearest the largest) and pixel centres need it.
+        const double splat = std::ldexp(2.0, -8) * std::sqrt(3.0) * camera.pixels_per_unit(orthographic ? 1 : d - r);
+        const double tolerance = std::max(2.0, 0.5 * splat + 0.75);
+        CAPTURE(framing == render::Framing::Points);
+        CAPTURE(orthographic);
+        CAPTURE(azimuth);
+        check_disc(image, radius, tolerance);
+      }
     }
   }
 }
@@ -80,23 +123,244 @@ TEST_CASE("the z-buffer keeps the nearest point, whatever the order") {
   runtime::PointList points(2);
   // Two points on the line of sight through the centre, seen from +x: the
   // nearer faces the viewer (front colour), the farther faces away.
-  points[0] = {{0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange, 9, runtime::ObjectKind::Surface, 0};
-  points[1] = {{-0.5F, 0, 0}, {1, 0, 0}, runtime::SignChange, 9, runtime::ObjectKind::Surface, 0};
+  points[0] = point_at(0.5F, 0, 0, 4);
+  points[1] = point_at(-0.5F, 0, 0, 4);
   for (int order = 0; order < 2; ++order) {
     if (order == 1) std::swap(points[0], points[1]);
-    render::Scene scene{points, 0.1, {-1, -1, -1}, {1, 1, 1}, {}, {}, 1};
+    const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
     render::RenderOptions options;
     options.view.width = options.view.height = 64;
     options.view.azimuth = options.view.elevation = 0;
     options.shading.front = {1, 0, 0};
     options.shading.back = {0, 0, 1};
-    const render::Image image = render::render(scene, options);
+    const render::Image image = render::render(drawing, options);
     const float* centre = image.pixel(32, 32);
     CHECK(centre[3] == 1);
     CHECK(centre[0] > 0.5F);
     CHECK(centre[2] == doctest::Approx(0).epsilon(0.01));
-    const render::Camera camera(scene.box_lo, scene.box_hi, options.view);
-    CHECK(image.depth[32 * 64 + 32] == doctest::Approx(glm::length(camera.eye()) - 0.5).epsilon(1e-5));
+    const render::Camera camera = render::camera_of(drawing, options.view);
+    CHECK(image.depth[32 * 64 + 32] == doctest::Approx(camera.eye().x - 0.5).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("the frame buffer holds, at each pixel, the nearest covering point, by a brute-force oracle") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coordinate(-1, 1);
+  runtime::PointList points(300);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::vec3 n = glm::normalize(glm::vec3(coordinate(rng), coordinate(rng), coordinate(rng)));
+    points[i] = {{coordinate(rng), coordinate(rng), coordinate(rng)}, {n.x, n.y, n.z},
+                 static_cast<std::uint8_t>(1 + rng() % 7), static_cast<std::uint8_t>(2 + rng() % 3),
+                 static_cast<runtime::ObjectKind>(rng() % 3), static_cast<std::uint8_t>(rng() % 5)};
+  }
+  const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
+  for (bool orthographic : {true, false}) {
+    render::ViewOptions view;
+    view.width = 96;
+    view.height = 72;
+    view.orthographic = orthographic;
+    const render::Camera camera = render::camera_of(drawing, view);
+    render::FrameBuffer frame;
+    render::splat(drawing, camera, 1, frame);
+    REQUIRE(frame.width == 96);
+    REQUIRE(frame.height == 72);
+    // Each point's square: its projection and half its side.
+    std::vector<std::pair<render::Projected, double>> squares;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const render::Projected p = camera.project({points[i].position[0], points[i].position[1], points[i].position[2]});
+      squares.emplace_back(p, 0.5 * drawing.node_side(i) * std::sqrt(3.0) * camera.pixels_per_unit(p.depth));
+    }
+    // So that each square holds a pixel centre on each axis.
+    REQUIRE(std::min_element(squares.begin(), squares.end(), [](auto& a, auto& b) { return a.second < b.second; })->second >= 0.5);
+    int wrong = 0, drawn = 0, checked = 0;
+    for (int y = 0; y < frame.height; ++y) {
+      for (int x = 0; x < frame.width; ++x) {
+        // The nearest point whose square holds the pixel's centre; a pixel
+        // centre within a hair of a square's edge is left out.
+        std::size_t nearest = render::FrameBuffer::no_source;
+        float nearest_depth = 0;
+        bool edge = false;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const auto& [p, half] = squares[i];
+          const double dx = std::abs(x + 0.5 - p.x), dy = std::abs(y + 0.5 - p.y);
+          edge = edge || (std::abs(dx - half) < 1e-6 && dy < half + 1e-6) || (std::abs(dy - half) < 1e-6 && dx < half + 1e-6);
+          const auto depth = static_cast<float>(p.depth);
+          if (dx < half && dy < half && (nearest == render::FrameBuffer::no_source || depth < nearest_depth)) {
+            nearest = i;
+            nearest_depth = depth;
+          }
+        }
+        if (edge) continue;
+        ++checked;
+        const std::size_t at = frame.index(x, y);
+        if (nearest == render::FrameBuffer::no_source) {
+          wrong += !(frame.empty_at(at) && std::isinf(frame.depth[at]));
+          continue;
+        }
+        ++drawn;
+        const runtime::CloudPoint& q = points[nearest];
+        wrong += !(frame.source[at] == nearest && frame.depth[at] == nearest_depth && frame.flags[at] == q.flags &&
+                   frame.kind[at] == q.kind && frame.object[at] == q.object);
+        for (std::size_t k = 0; k < 3; ++k) wrong += !(frame.position[at][k] == q.position[k] && frame.normal[at][k] == q.normal[k]);
+      }
+    }
+    CAPTURE(orthographic);
+    CHECK(wrong == 0);
+    CHECK(checked > 96 * 72 * 9 / 10);
+    CHECK(drawn > 1000);
+    CHECK(checked - drawn > 100);
+  }
+}
+
+TEST_CASE("a ray through a pixel position projects back to it, perspective and orthographic") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (bool orthographic : {true, false}) {
+    for (int v = 0; v < 3; ++v) {
+      render::ViewOptions view;
+      view.width = 320;
+      view.height = 200;
+      view.orthographic = orthographic;
+      view.azimuth = 70.0 * v - 40;
+      view.elevation = 35.0 * v - 30;
+      if (v == 2) view.look_from = std::array<double, 3>{3, -2, 1.5};
+      const render::Camera camera = render::Camera(unit_box, view).jittered(0.3, -0.2);
+      for (int k = 0; k < 20; ++k) {
+        const double px = 320 * unit(rng), py = 200 * unit(rng);
+        const render::Ray ray = camera.ray(px, py);
+        CHECK(glm::length(ray.direction) == doctest::Approx(1).epsilon(1e-12));
+        if (orthographic) CHECK(glm::length(ray.direction - camera.forward()) < 1e-12);
+        if (!orthographic) CHECK(glm::length(ray.origin - camera.eye()) < 1e-12);
+        double last_depth = 0;
+        for (double t : {0.5, 2.0, 7.0}) {
+          const render::Projected p = camera.project(ray.origin + t * ray.direction);
+          CAPTURE(orthographic);
+          CAPTURE(v);
+          CHECK(p.x == doctest::Approx(px).epsilon(1e-9));
+          CHECK(p.y == doctest::Approx(py).epsilon(1e-9));
+          CHECK(p.depth > last_depth);
+          last_depth = p.depth;
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("point framing: the shown points' box fills the image to the margin and nothing is cut off") {
+  // A sphere of radius 0.5 in a loose box, and Steiner's surface whose rays reach the box's faces.
+  const Cloud sphere("x^2 + y^2 + z^2 - 0.25", 1.5, 6);
+  const Cloud steiner("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z", 2.0, 6);
+  for (const Cloud* cloud : {&sphere, &steiner}) {
+    const render::Drawing drawing = cloud->drawing();
+    const runtime::Box framed = render::framed_box(drawing, render::Framing::Points);
+    // The box of the points' nodes: it holds each, and each face touches one.
+    for (std::size_t k = 0; k < 3; ++k) {
+      double lo = 1e9, hi = -1e9;
+      for (std::size_t i = 0; i < drawing.points.size(); ++i) {
+        lo = std::min(lo, drawing.points[i].position[k] - 0.5 * drawing.node_side(i));
+        hi = std::max(hi, drawing.points[i].position[k] + 0.5 * drawing.node_side(i));
+      }
+      CHECK(framed.lo[k] == doctest::Approx(lo).epsilon(1e-12));
+      CHECK(framed.hi[k] == doctest::Approx(hi).epsilon(1e-12));
+    }
+    for (bool orthographic : {true, false}) {
+      for (const auto& [azimuth, elevation] : {std::pair{30.0, 20.0}, std::pair{100.0, -40.0}, std::pair{0.0, 0.0}, std::pair{200.0, 75.0}}) {
+        render::RenderOptions options;
+        options.view.width = 240;
+        options.view.height = 160;
+        options.view.orthographic = orthographic;
+        options.view.azimuth = azimuth;
+        options.view.elevation = elevation;
+        const render::Camera camera = render::camera_of(drawing, options.view);
+        CAPTURE(cloud == &sphere);
+        CAPTURE(orthographic);
+        CAPTURE(azimuth);
+        CHECK(corner_reach(camera, framed) == doctest::Approx(0.94).epsilon(1e-9));
+        const render::Image image = render::render(drawing, options);
+        int border = 0;
+        for (int x = 0; x < image.width; ++x) border += covered(image, x, 0) + covered(image, x, image.height - 1);
+        for (int y = 0; y < image.height; ++y) border += covered(image, 0, y) + covered(image, image.width - 1, y);
+        CHECK(border == 0);
+        options.view.framing = render::Framing::Box;
+        if (cloud == &sphere) CHECK(coverage(image) > 4 * coverage(render::render(drawing, options)));
+      }
+    }
+  }
+}
+
+TEST_CASE("point framing includes lone points and hidden points are not framed, and nothing shown frames the box") {
+  runtime::PointList points = {point_at(0.1F, 0.2F, 0.3F, 6), point_at(0.7F, -0.8F, 0.9F, 6)};
+  points[1].flags = runtime::Quandary | runtime::Singular;
+  render::Drawing drawing{points, 4, {{-2, -2, -2}, {2, 2, 2}}, {}, {}, 1};
+  const double half = 0.5 * std::ldexp(4.0, -6);
+  runtime::Box framed = render::framed_box(drawing, render::Framing::Points);
+  CHECK(framed.lo[0] == doctest::Approx(0.1 - half));
+  CHECK(framed.hi[0] == doctest::Approx(0.7 + half));
+  CHECK(framed.lo[1] == doctest::Approx(-0.8 - half));
+  CHECK(framed.hi[2] == doctest::Approx(0.9 + half));
+  drawing.marks = {render::Mark::Shown, render::Mark::Hidden};
+  framed = render::framed_box(drawing, render::Framing::Points);
+  CHECK(framed.hi[0] == doctest::Approx(0.1 + half));
+  CHECK(framed.lo[0] == doctest::Approx(0.1 - half));
+  drawing.marks = {render::Mark::Hidden, render::Mark::Hidden};
+  framed = render::framed_box(drawing, render::Framing::Points);
+  CHECK(framed.lo == drawing.box.lo);
+  CHECK(framed.hi == drawing.box.hi);
+  const runtime::PointList none;
+  framed = render::framed_box({none, 4, drawing.box, {}, {}, 1}, render::Framing::Points);
+  CHECK(framed.hi == drawing.box.hi);
+}
+
+TEST_CASE("Framing::Box frames the engine box as before, wherever the points are") {
+  const runtime::PointList points = {point_at(0.9F, 0.9F, 0.9F, 5)};
+  const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
+  render::ViewOptions view;
+  view.width = view.height = 200;
+  view.framing = render::Framing::Box;
+  view.orthographic = true;
+  // Seen along -x the cube's half-width is 1; from 45 degrees, sqrt(2).
+  view.azimuth = view.elevation = 0;
+  CHECK(render::camera_of(drawing, view).pixels_per_unit(1) == doctest::Approx(0.94 * 100));
+  view.azimuth = 45;
+  CHECK(render::camera_of(drawing, view).pixels_per_unit(1) == doctest::Approx(0.94 * 100 / std::sqrt(2.0)));
+  // In perspective the eye stands where the cube's bounding sphere fills the field of view.
+  view.orthographic = false;
+  view.elevation = 20;
+  const render::Camera camera = render::camera_of(drawing, view);
+  CHECK(glm::length(camera.eye()) == doctest::Approx(std::sqrt(3.0) / std::sin(15 * std::numbers::pi / 180)));
+  CHECK(corner_reach(camera, unit_box) == doctest::Approx(0.94).epsilon(1e-9));
+  CHECK(glm::length(camera.forward() + glm::normalize(camera.eye())) < 1e-12);
+  CHECK(render::parse_framing("box") == render::Framing::Box);
+  CHECK(render::parse_framing("points") == render::Framing::Points);
+  CHECK_THROWS_WITH_AS(render::parse_framing("tight"), doctest::Contains("points or box"), std::invalid_argument);
+}
+
+TEST_CASE("a cloud mixing depths sizes each splat by its own node") {
+  // Seen along -x, orthographic: y to the right, z up, 94 pixels per unit.
+  const runtime::PointList points = {point_at(0, -0.5F, 0, 3), point_at(0, 0.5F, 0, 5)};
+  const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
+  render::ViewOptions view;
+  view.width = view.height = 200;
+  view.framing = render::Framing::Box;
+  view.orthographic = true;
+  view.azimuth = view.elevation = 0;
+  const render::Camera camera = render::camera_of(drawing, view);
+  render::FrameBuffer frame;
+  render::splat(drawing, camera, 1, frame);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    int lo_x = frame.width, hi_x = -1, lo_y = frame.height, hi_y = -1, count = 0;
+    for (int y = 0; y < frame.height; ++y) {
+      for (int x = 0; x < frame.width; ++x) {
+        if (frame.source[frame.index(x, y)] != i) continue;
+        ++count;
+        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+      }
+    }
+    const double side = std::ldexp(2.0, -points[i].depth) * std::sqrt(3.0) * camera.pixels_per_unit(1);
+    CAPTURE(i);
+    CHECK(std::abs(hi_x - lo_x + 1 - side) <= 1);
+    CHECK(std::abs(hi_y - lo_y + 1 - side) <= 1);
+    CHECK(count == (hi_x - lo_x + 1) * (hi_y - lo_y + 1));  // a full square
   }
 }
 
@@ -109,12 +373,13 @@ TEST_CASE("Steiner's three rays are thin lines of lit pixels along their project
   options.view.orthographic = true;
   options.view.azimuth = 30;
   options.view.elevation = 25;
-  const render::Scene scene = steiner.scene();
-  const render::Image image = render::render(scene, options);
-  const render::Camera camera(scene.box_lo, scene.box_hi, options.view);
-  // The body (|x|, |y|, |z| <= 1/2) projects within this many pixels of the centre.
+  const render::Drawing drawing = steiner.drawing();
+  const render::Image image = render::render(drawing, options);
+  const render::Camera camera = render::camera_of(drawing, options.view);
+  const render::Projected centre = camera.project(glm::dvec3(0));
+  // The body (|x|, |y|, |z| <= 1/2) projects within this many pixels of the origin.
   const double body = camera.pixels_per_unit(1) * 0.5 * std::sqrt(3.0) + 4;
-  const auto clear_of_body = [&](double x, double y) { return std::hypot(x - 300, y - 300) > body; };
+  const auto clear_of_body = [&](double x, double y) { return std::hypot(x - centre.x, y - centre.y) > body; };
   for (int axis = 0; axis < 3; ++axis) {
     for (double sign : {-1.0, 1.0}) {
       glm::dvec3 along(0);
@@ -166,13 +431,32 @@ TEST_CASE("a clip plane removes exactly the points on its positive side, and mar
   CHECK(cut > 0);
 }
 
+TEST_CASE("the legend is drawn over the averaged passes, fully opaque") {
+  const Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 5);
+  render::RenderOptions options;
+  options.view.width = options.view.height = 240;
+  options.antialias = 4;
+  options.legend = render::Legend{2.5, "gauss"};
+  const render::Image image = render::render(sphere.drawing(), options);
+  // The bar's column (unit = 240 / 60 pixels): top red, middle white, bottom blue.
+  const int x = 240 - 6 * 4;
+  const float* top = image.pixel(x, 240 / 5);
+  const float* middle = image.pixel(x, 120);
+  const float* bottom = image.pixel(x, 239 - 240 / 5);
+  CHECK(top[3] == 1);
+  CHECK(bottom[3] == 1);
+  CHECK(top[0] > 2 * top[2]);
+  CHECK(bottom[2] > 2 * bottom[0]);
+  CHECK(middle[1] > 0.9F);
+}
+
 TEST_CASE("an image written as PNG and EXR reads back with its size and channels") {
   const Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 6);
   render::RenderOptions options;
   options.view.width = 120;
   options.view.height = 80;
   options.antialias = 4;
-  const render::Image image = render::render(sphere.scene(), options);
+  const render::Image image = render::render(sphere.drawing(), options);
   for (float v : image.rgba) REQUIRE(std::isfinite(v));
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isocloud-render-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);

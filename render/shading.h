@@ -1,0 +1,41 @@
+// Turning a frame buffer into colours: two-sided Phong with lights fixed to
+// the camera, singular points unlit, cut points grey, and the field's
+// diverging colours.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "isocloud/render/camera.h"
+#include "isocloud/render/color.h"
+#include "isocloud/render/drawing.h"
+#include "isocloud/render/frame_buffer.h"
+#include "isocloud/render/image.h"
+
+namespace isocloud::render {
+
+// A light in camera space: x to the right, y up, z towards the viewer.
+struct Light {
+  std::array<double, 3> direction;
+  double intensity = 1;
+};
+
+struct Shading {
+  Rgb front = parse_color("gold");
+  Rgb back = parse_color("steelblue");  // where the normal faces away from the viewer
+  Rgb singular = parse_color("crimson");  // points whose normal is undefined, drawn unlit
+  Rgb cut = parse_color("grey");          // points on a clipping surface
+  Rgb background = parse_color("white");
+  double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
+  std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
+};
+
+// Adds the colour of each drawn pixel of `frame`, as `camera` sees it, to
+// `image`'s colour, and 1 to its coverage (alpha); empty pixels are left as
+// they are. A pixel's mark and field value are those of its source point
+// in `drawing`. `image` has the frame's size. Runs on the calling task
+// arena's threads.
+void add_shaded(const FrameBuffer& frame, const Drawing& drawing, const Shading& shading, const Camera& camera,
+                Image& image);
+
+}  // namespace isocloud::render
