@@ -21,10 +21,11 @@ Framing parse_framing(const std::string& text) {
   throw std::invalid_argument("unknown framing '" + text + "': give points or box");
 }
 
-Camera::Camera(const runtime::Box& framed, const ViewOptions& view)
-    : orthographic_(view.orthographic), centre_x_(0.5 * view.width), centre_y_(0.5 * view.height),
+Camera::Camera(const runtime::Box& framed, const ViewOptions& view, int right_margin)
+    : orthographic_(view.orthographic), centre_x_(0.5 * (view.width - right_margin)), centre_y_(0.5 * view.height),
       width_(view.width), height_(view.height) {
   if (view.width < 1 || view.height < 1) throw std::invalid_argument("the image size must be at least 1x1");
+  if (right_margin < 0 || right_margin >= view.width) throw std::invalid_argument("the margin must leave some of the image");
   const glm::dvec3 lo(framed.lo[0], framed.lo[1], framed.lo[2]), hi(framed.hi[0], framed.hi[1], framed.hi[2]);
   const glm::dvec3 target = 0.5 * (lo + hi);
   const double radius = 0.5 * glm::length(hi - lo);  // of the box's bounding sphere
@@ -53,7 +54,8 @@ Camera::Camera(const runtime::Box& framed, const ViewOptions& view)
   fit(lo, hi, half_fov);
 }
 
-// The scale at which the box's eight corners fill the image, with a margin:
+// The scale at which the box's eight corners fill the image left of the
+// right margin, with a margin of their own:
 // the view sets the direction and the perspective, the box the framing.
 void Camera::fit(const glm::dvec3& lo, const glm::dvec3& hi, double half_fov) {
   double x_extent = 0, y_extent = 0;
@@ -68,12 +70,12 @@ void Camera::fit(const glm::dvec3& lo, const glm::dvec3& hi, double half_fov) {
     y_extent = std::max(y_extent, std::abs(k * glm::dot(q, up_)));
   }
   const double margin = 0.94;
-  const double fitted = margin * std::min(0.5 * width_ / x_extent, 0.5 * height_ / y_extent);
+  const double fitted = margin * std::min(centre_x_ / x_extent, centre_y_ / y_extent);
   // An eye inside the box (a look-from point there) sees the field of view instead.
   if (orthographic_) {
     scale_ = fitted;
   } else {
-    focal_ = behind ? 0.5 * std::min(width_, height_) / std::tan(half_fov) : fitted;
+    focal_ = behind ? std::min(centre_x_, centre_y_) / std::tan(half_fov) : fitted;
   }
 }
 

@@ -44,10 +44,11 @@ struct Ray {
 class Camera {
  public:
   // Looks at the centre of `framed` and scales the view so that its eight
-  // corners fill the image with a small margin. Throws std::invalid_argument
-  // for an empty image, a field of view outside (0, 180) degrees, or an eye
-  // at the box's centre.
-  Camera(const runtime::Box& framed, const ViewOptions& view);
+  // corners fill the image, less `right_margin` pixels on the right (kept
+  // for a legend), with a small margin. Throws std::invalid_argument for an
+  // empty image, a right margin outside [0, width), a field of view outside
+  // (0, 180) degrees, or an eye at the box's centre.
+  Camera(const runtime::Box& framed, const ViewOptions& view, int right_margin = 0);
 
   Projected project(const glm::dvec3& p) const;
   // The ray through the image position (px, py), pixel centres at +0.5:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -18,30 +20,52 @@ std::string label(double v) {
   return text;
 }
 
+// Where the bar and its labels go in a width x height image.
+struct Layout {
+  int unit, x0, x1, y0, y1, font_size, text_right;
+  struct Text {
+    int y;
+    std::string s;
+  };
+  std::vector<Text> texts;
+
+  Layout(int width, int height, const Legend& legend)
+      : unit(std::max(1, std::min(width, height) / 60)), x0(width - 7 * unit), x1(width - 5 * unit), y0(height / 5),
+        y1(height - height / 5), font_size(std::max(8, 2 * unit)), text_right(x1 + unit / 2 - 5 * unit),
+        texts{{y0 - font_size, legend.title}, {y0 + font_size / 2, label(legend.range)}, {(y0 + y1) / 2 + font_size / 3, "0"},
+              {y1, label(-legend.range)}} {}
+  bool fits() const { return x0 >= 0 && y1 > y0; }
+};
+
+constexpr const char* font = "DejaVuSans";
+
 }  // namespace
 
+int legend_margin(int width, int height, const Legend& legend) {
+  const Layout layout(width, height, legend);
+  if (!layout.fits()) return 0;
+  int left = layout.x0;
+  for (const Layout::Text& t : layout.texts) {
+    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(t.s, layout.font_size, font);
+    if (size.defined()) left = std::min(left, layout.text_right - size.width());
+  }
+  return std::clamp(width - left + layout.unit, 0, width / 2);
+}
+
 void draw_legend(Image& image, const Legend& legend) {
-  const int unit = std::max(1, std::min(image.width, image.height) / 60);
-  const int x0 = image.width - 7 * unit, x1 = image.width - 5 * unit;
-  const int y0 = image.height / 5, y1 = image.height - image.height / 5;
-  if (x0 < 0 || y1 <= y0) return;  // too small an image for a legend
-  for (int y = y0; y < y1; ++y) {
-    const Rgb c = diverging(1 - 2 * static_cast<double>(y - y0) / (y1 - y0 - 1));
-    for (int x = x0; x < x1; ++x) {
+  const Layout layout(image.width, image.height, legend);
+  if (!layout.fits()) return;
+  for (int y = layout.y0; y < layout.y1; ++y) {
+    const Rgb c = diverging(1 - 2 * static_cast<double>(y - layout.y0) / (layout.y1 - layout.y0 - 1));
+    for (int x = layout.x0; x < layout.x1; ++x) {
       float* px = image.pixel(x, y);
       px[0] = c.r, px[1] = c.g, px[2] = c.b, px[3] = 1;
     }
   }
   OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
-  const int size = std::max(8, 2 * unit);
-  const auto text = [&](int y, const std::string& s) {
-    OIIO::ImageBufAlgo::render_text(buffer, x1 + unit / 2 - 5 * unit, y, s, size, "DejaVuSans", ink, OIIO::ImageBufAlgo::TextAlignX::Right);
-  };
-  text(y0 - size, legend.title);
-  text(y0 + size / 2, label(legend.range));
-  text((y0 + y1) / 2 + size / 3, "0");
-  text(y1, label(-legend.range));
+  for (const Layout::Text& t : layout.texts)
+    OIIO::ImageBufAlgo::render_text(buffer, layout.text_right, t.y, t.s, layout.font_size, font, ink, OIIO::ImageBufAlgo::TextAlignX::Right);
 }
 
 }  // namespace isocloud::render

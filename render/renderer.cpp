@@ -33,8 +33,10 @@ std::vector<std::array<double, 2>> jitter_offsets(int passes) {
 
 }  // namespace
 
-Camera camera_of(const Drawing& drawing, const ViewOptions& view) {
-  return Camera(framed_box(drawing, view.framing), view);
+Camera camera_of(const Drawing& drawing, const RenderOptions& options) {
+  const ViewOptions& view = options.view;
+  const int margin = options.legend ? legend_margin(view.width, view.height, *options.legend) : 0;
+  return Camera(framed_box(drawing, view.framing), view, margin);
 }
 
 Image render(const Drawing& drawing, const RenderOptions& options) {
@@ -44,7 +46,7 @@ Image render(const Drawing& drawing, const RenderOptions& options) {
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   return arena.execute([&] {
-    const Camera camera = camera_of(drawing, options.view);
+    const Camera camera = camera_of(drawing, options);
     Image image(camera.width(), camera.height());
     image.background = options.shading.background;
     FrameBuffer frame;

@@ -27,8 +27,9 @@ struct RenderOptions {
 };
 
 // The camera `render` uses for `drawing`: fitted to framed_box(drawing,
-// view.framing). Throws what Camera's constructor throws.
-Camera camera_of(const Drawing& drawing, const ViewOptions& view);
+// view.framing), left of the legend's margin where there is a legend.
+// Throws what Camera's constructor throws.
+Camera camera_of(const Drawing& drawing, const RenderOptions& options);
 
 // Throws std::invalid_argument for antialiasing outside [1, max_antialias],
 // more than 2^32 - 1 points, or a view the camera refuses.

@@ -70,14 +70,13 @@ glm::dvec3 corner(const runtime::Box& box, int c) {
   return {(c & 1) != 0 ? box.hi[0] : box.lo[0], (c & 2) != 0 ? box.hi[1] : box.lo[1], (c & 4) != 0 ? box.hi[2] : box.lo[2]};
 }
 
-// How far the box's corners reach from the image centre, as a fraction of
-// half the image, on the wider of the two axes.
-double corner_reach(const render::Camera& camera, const runtime::Box& box) {
+// How far the box's corners reach from the centre of the image's left
+// `width` pixels, as a fraction of half of them, on the wider of the two axes.
+double corner_reach(const render::Camera& camera, const runtime::Box& box, double width) {
   double reach = 0;
   for (int c = 0; c < 8; ++c) {
     const render::Projected p = camera.project(corner(box, c));
-    reach = std::max({reach, std::abs(p.x - 0.5 * camera.width()) / (0.5 * camera.width()),
-                      std::abs(p.y - 0.5 * camera.height()) / (0.5 * camera.height())});
+    reach = std::max({reach, std::abs(p.x - 0.5 * width) / (0.5 * width), std::abs(p.y - 0.5 * camera.height()) / (0.5 * camera.height())});
   }
   return reach;
 }
@@ -103,7 +102,7 @@ TEST_CASE("a sphere's silhouette has its analytic radius, with no background ins
         options.view.framing = framing;
         const render::Image image = render::render(drawing, options);
         // The silhouette of a sphere at distance d: radius f r / sqrt(d^2 - r^2) in perspective.
-        const render::Camera camera = render::camera_of(drawing, options.view);
+        const render::Camera camera = render::camera_of(drawing, options);
         const double d = glm::length(camera.eye()), f = camera.pixels_per_unit(1);
         const double radius = orthographic ? r * f : f * r / std::sqrt(d * d - r * r);
         // Two pixels, or more where the splats (half a splat beyond the
@@ -138,7 +137,7 @@ TEST_CASE("the z-buffer keeps the nearest point, whatever the order") {
     CHECK(centre[3] == 1);
     CHECK(centre[0] > 0.5F);
     CHECK(centre[2] == doctest::Approx(0).epsilon(0.01));
-    const render::Camera camera = render::camera_of(drawing, options.view);
+    const render::Camera camera = render::camera_of(drawing, options);
     CHECK(image.depth[32 * 64 + 32] == doctest::Approx(camera.eye().x - 0.5).epsilon(1e-5));
   }
 }
@@ -155,11 +154,12 @@ TEST_CASE("the frame buffer holds, at each pixel, the nearest covering point, by
   }
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
   for (bool orthographic : {true, false}) {
-    render::ViewOptions view;
+    render::RenderOptions options;
+    render::ViewOptions& view = options.view;
     view.width = 96;
     view.height = 72;
     view.orthographic = orthographic;
-    const render::Camera camera = render::camera_of(drawing, view);
+    const render::Camera camera = render::camera_of(drawing, options);
     render::FrameBuffer frame;
     render::splat(drawing, camera, 1, frame);
     REQUIRE(frame.width == 96);
@@ -271,11 +271,11 @@ TEST_CASE("point framing: the shown points' box fills the image to the margin an
         options.view.orthographic = orthographic;
         options.view.azimuth = azimuth;
         options.view.elevation = elevation;
-        const render::Camera camera = render::camera_of(drawing, options.view);
+        const render::Camera camera = render::camera_of(drawing, options);
         CAPTURE(cloud == &sphere);
         CAPTURE(orthographic);
         CAPTURE(azimuth);
-        CHECK(corner_reach(camera, framed) == doctest::Approx(0.94).epsilon(1e-9));
+        CHECK(corner_reach(camera, framed, camera.width()) == doctest::Approx(0.94).epsilon(1e-9));
         const render::Image image = render::render(drawing, options);
         int border = 0;
         for (int x = 0; x < image.width; ++x) border += covered(image, x, 0) + covered(image, x, image.height - 1);
@@ -314,21 +314,22 @@ TEST_CASE("point framing includes lone points and hidden points are not framed, 
 TEST_CASE("Framing::Box frames the engine box as before, wherever the points are") {
   const runtime::PointList points = {point_at(0.9F, 0.9F, 0.9F, 5)};
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
-  render::ViewOptions view;
+  render::RenderOptions options;
+  render::ViewOptions& view = options.view;
   view.width = view.height = 200;
   view.framing = render::Framing::Box;
   view.orthographic = true;
   // Seen along -x the cube's half-width is 1; from 45 degrees, sqrt(2).
   view.azimuth = view.elevation = 0;
-  CHECK(render::camera_of(drawing, view).pixels_per_unit(1) == doctest::Approx(0.94 * 100));
+  CHECK(render::camera_of(drawing, options).pixels_per_unit(1) == doctest::Approx(0.94 * 100));
   view.azimuth = 45;
-  CHECK(render::camera_of(drawing, view).pixels_per_unit(1) == doctest::Approx(0.94 * 100 / std::sqrt(2.0)));
+  CHECK(render::camera_of(drawing, options).pixels_per_unit(1) == doctest::Approx(0.94 * 100 / std::sqrt(2.0)));
   // In perspective the eye stands where the cube's bounding sphere fills the field of view.
   view.orthographic = false;
   view.elevation = 20;
-  const render::Camera camera = render::camera_of(drawing, view);
+  const render::Camera camera = render::camera_of(drawing, options);
   CHECK(glm::length(camera.eye()) == doctest::Approx(std::sqrt(3.0) / std::sin(15 * std::numbers::pi / 180)));
-  CHECK(corner_reach(camera, unit_box) == doctest::Approx(0.94).epsilon(1e-9));
+  CHECK(corner_reach(camera, unit_box, camera.width()) == doctest::Approx(0.94).epsilon(1e-9));
   CHECK(glm::length(camera.forward() + glm::normalize(camera.eye())) < 1e-12);
   CHECK(render::parse_framing("box") == render::Framing::Box);
   CHECK(render::parse_framing("points") == render::Framing::Points);
@@ -339,12 +340,13 @@ TEST_CASE("a cloud mixing depths sizes each splat by its own node") {
   // Seen along -x, orthographic: y to the right, z up, 94 pixels per unit.
   const runtime::PointList points = {point_at(0, -0.5F, 0, 3), point_at(0, 0.5F, 0, 5)};
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
-  render::ViewOptions view;
+  render::RenderOptions options;
+  render::ViewOptions& view = options.view;
   view.width = view.height = 200;
   view.framing = render::Framing::Box;
   view.orthographic = true;
   view.azimuth = view.elevation = 0;
-  const render::Camera camera = render::camera_of(drawing, view);
+  const render::Camera camera = render::camera_of(drawing, options);
   render::FrameBuffer frame;
   render::splat(drawing, camera, 1, frame);
   for (std::uint32_t i = 0; i < 2; ++i) {
@@ -375,7 +377,7 @@ TEST_CASE("Steiner's three rays are thin lines of lit pixels along their project
   options.view.elevation = 25;
   const render::Drawing drawing = steiner.drawing();
   const render::Image image = render::render(drawing, options);
-  const render::Camera camera = render::camera_of(drawing, options.view);
+  const render::Camera camera = render::camera_of(drawing, options);
   const render::Projected centre = camera.project(glm::dvec3(0));
   // The body (|x|, |y|, |z| <= 1/2) projects within this many pixels of the origin.
   const double body = camera.pixels_per_unit(1) * 0.5 * std::sqrt(3.0) + 4;
@@ -431,7 +433,7 @@ TEST_CASE("a clip plane removes exactly the points on its positive side, and mar
   CHECK(cut > 0);
 }
 
-TEST_CASE("the legend is drawn over the averaged passes, fully opaque") {
+TEST_CASE("the legend is drawn over the averaged passes, fully opaque, beside the picture") {
   const Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 5);
   render::RenderOptions options;
   options.view.width = options.view.height = 240;
@@ -448,6 +450,17 @@ TEST_CASE("the legend is drawn over the averaged passes, fully opaque") {
   CHECK(top[0] > 2 * top[2]);
   CHECK(bottom[2] > 2 * bottom[0]);
   CHECK(middle[1] > 0.9F);
+  // The picture is framed left of the legend.
+  const int margin = render::legend_margin(240, 240, *options.legend);
+  CHECK(margin >= 7 * 4);
+  const render::Drawing drawing = sphere.drawing();
+  const render::Camera camera = render::camera_of(drawing, options);
+  double right = 0;
+  for (const runtime::CloudPoint& p : drawing.points) right = std::max(right, camera.project({p.position[0], p.position[1], p.position[2]}).x);
+  CHECK(right < 240 - margin);
+  // The framed box's corners fill what is left of the image.
+  const runtime::Box framed = render::framed_box(drawing, options.view.framing);
+  CHECK(corner_reach(camera, framed, 240 - margin) == doctest::Approx(0.94).epsilon(1e-9));
 }
 
 TEST_CASE("an image written as PNG and EXR reads back with its size and channels") {
