@@ -9,9 +9,17 @@
 #include <limits>
 #include <vector>
 
+#include "isocloud/runtime/large_allocator.h"
+
 #include "isocloud/runtime/engine.h"
 
 namespace isocloud::render {
+
+// One quantity per pixel. Large pages and no zero-filling: a 1200 x 1200
+// frame is some 50 MB, and faulting it in page by page would cost more
+// than splatting.
+template <class T>
+using Plane = std::vector<T, runtime::LargeAllocator<T>>;
 
 // A struct of arrays, one plane per quantity, row by row, top row first: a
 // consumer reads only the planes it needs (the depth plane becomes the
@@ -21,12 +29,12 @@ struct FrameBuffer {
   static constexpr std::uint32_t no_source = std::numeric_limits<std::uint32_t>::max();
 
   int width = 0, height = 0;
-  std::vector<float> depth;  // along the view direction; infinity where nothing is drawn
-  std::vector<std::array<float, 3>> position, normal;  // world space; normal 0 where undefined
-  std::vector<std::uint8_t> flags;  // runtime::PointFlag bits
-  std::vector<runtime::ObjectKind> kind;
-  std::vector<std::uint8_t> object;
-  std::vector<std::uint32_t> source;  // the index of the cloud point drawn there, or no_source
+  Plane<float> depth;  // along the view direction; infinity where nothing is drawn
+  Plane<std::array<float, 3>> position, normal;  // world space; normal 0 where undefined
+  Plane<std::uint8_t> flags;  // runtime::PointFlag bits
+  Plane<runtime::ObjectKind> kind;
+  Plane<std::uint8_t> object;
+  Plane<std::uint32_t> source;  // the index of the cloud point drawn there, or no_source
 
   // Sizes every plane for a width x height image (contents unspecified).
   void resize(int w, int h);

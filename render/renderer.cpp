@@ -55,7 +55,7 @@ Image render(const Drawing& drawing, const RenderOptions& options) {
       const Camera pass = camera.jittered(offsets[k][0], offsets[k][1]);
       splat(drawing, pass, options.splat_scale, frame);
       add_shaded(frame, drawing, options.shading, pass, image);
-      if (k == 0) image.depth = frame.depth;
+      if (k == 0) image.depth.assign(frame.depth.begin(), frame.depth.end());
     }
     const float scale = 1.0F / static_cast<float>(options.antialias);
     for (float& v : image.rgba) v *= scale;

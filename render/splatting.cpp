@@ -83,7 +83,7 @@ class ZBuffer {
   std::atomic<Entry>& slot(int x, int y) { return slots_[static_cast<std::size_t>(y) * static_cast<std::size_t>(camera_.width()) + static_cast<std::size_t>(x)]; }
 
   const Camera& camera_;
-  std::vector<std::atomic<Entry>> slots_;
+  Plane<std::atomic<Entry>> slots_;
 };
 
 }  // namespace
