@@ -12,7 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "isocloud/runtime/octree_worker.h"
+#include "octree_worker.h"
 
 namespace isocloud::runtime {
 

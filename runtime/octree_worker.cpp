@@ -1,4 +1,4 @@
-#include "isocloud/runtime/octree_worker.h"
+#include "octree_worker.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,8 +11,8 @@
 
 #include "isocloud/runtime/curve_projection.h"
 #include "isocloud/runtime/engine.h"
-#include "isocloud/runtime/plot_block.h"
-#include "isocloud/runtime/set_exclusion.h"
+#include "plot_block.h"
+#include "set_exclusion.h"
 
 namespace isocloud::runtime {
 

@@ -1,4 +1,4 @@
-#include "isocloud/runtime/plot_block.h"
+#include "plot_block.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 
 #include "isocloud/runtime/engine.h"
 #include "isocloud/runtime/plotting_rules.h"
-#include "isocloud/runtime/set_exclusion.h"
+#include "set_exclusion.h"
 
 namespace isocloud::runtime {
 

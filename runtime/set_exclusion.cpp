@@ -1,4 +1,4 @@
-#include "isocloud/runtime/set_exclusion.h"
+#include "set_exclusion.h"
 
 namespace isocloud::runtime {
 
