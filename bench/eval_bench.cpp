@@ -119,10 +119,10 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library, con
   const auto run_intervals = [&](codegen::IntervalBatchFn fn) {
     return throughput([&] { fn(points, s.bx.data(), s.by.data(), s.bz.data(), s.bout.data()); });
   };
-  const double jit_points = run_batch(kernels.batch), aot_points = run_batch(sound.batch);
-  const double jit_boxes = run_intervals(kernels.interval_batch);
+  const double jit_points = run_batch(kernels.batch()), aot_points = run_batch(sound.batch);
+  const double jit_boxes = run_intervals(kernels.interval_batch());
   const double aot_boxes = run_intervals(sound.interval_batch), unsound_boxes = run_intervals(unsound.interval_batch);
-  const double mvf_boxes = run_intervals(kernels.mean_value_batch);
+  const double mvf_boxes = run_intervals(kernels.mean_value_batch());
   const double wide_boxes = run_intervals(wide->kernels().interval_batch);
   const double wide_mvf = run_intervals(wide->kernels().mean_value_batch);
   std::printf("%-18s %7.1f %8.1f %7.1f %9.1f %8.1f %7.2f %8.2f %8.2f %9.2f %8.2f | %7.1f %8.2f %8.2f\n", name.c_str(),

@@ -89,7 +89,7 @@ double brute_force(ir::Graph& g, ir::NodeId f, const parser::Box& box) {
             z[at] = box.lo[2] + (box.hi[2] - box.lo[2]) * k / (n - 1);
           }
         }
-        compiled->kernels().batch(x.size(), x.data(), y.data(), z.data(), out.data());
+        compiled->kernels().batch()(x.size(), x.data(), y.data(), z.data(), out.data());
       });
     });
   });

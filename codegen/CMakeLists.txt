@@ -1,12 +1,13 @@
 # The LLVM layer. evaluator_ops.h serves three ways: compiled natively here,
 # compiled to bitcode by clang-19 and embedded (the JIT links and inlines it),
-# and embedded as text (emitted C includes it).
+# and embedded as text (emitted C includes it). Never contracted into fused
+# multiply-adds (clang's default), so that all three round alike.
 find_program(ISOCLOUD_CLANG clang-19 REQUIRED)
 
 set(ops ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.h)
 set(bitcode ${CMAKE_CURRENT_BINARY_DIR}/evaluator_ops.bc)
 add_custom_command(OUTPUT ${bitcode}
-  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -fno-vectorize -fno-slp-vectorize -std=c99 -c -emit-llvm
+  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -ffp-contract=off -fno-vectorize -fno-slp-vectorize -std=c99 -c -emit-llvm
     ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c -o ${bitcode}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c ${ops}
   COMMENT "Compiling evaluator_ops.h to LLVM bitcode")
@@ -21,7 +22,8 @@ isocloud_embed(${bitcode} isocloud_evaluator_ops_bitcode)
 isocloud_embed(${ops} isocloud_evaluator_ops_text)
 
 isocloud_layer(codegen
-  SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp
+  SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp system.cpp
+    evaluator.cpp native_evaluator.cpp interpreter_backend.cpp interval_interpreter.cpp emitted_c_backend.cpp
     llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp llvm/object_writer.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
@@ -30,3 +32,7 @@ isocloud_layer(codegen
 separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_include_directories(isocloud_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(isocloud_codegen PRIVATE ${llvm_definitions})
+target_link_libraries(isocloud_codegen PRIVATE ${CMAKE_DL_LIBS})
+# The interpreter must round as the JIT does: no fused multiply-adds.
+set_source_files_properties(interpreter_backend.cpp interval_interpreter.cpp scalar_program.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -74,29 +74,33 @@ std::string interval_function_body(const std::string& name, const ir::Tape& tape
   return s + "}\n\n";
 }
 
-std::string kernels(std::string_view name, bool use_mean_value) {
-  const std::string p(name);
-  const auto head = [&](Kernel k) { return kernel_prototype(p, k) + " {\n"; };
-  std::string s;
-  s += head(Kernel::Point) + "  double v[1];\n  " + p + "_value_(x, y, z, v);\n  return v[0];\n}\n\n";
-  s += head(Kernel::Batch) + "  for (size_t i = 0; i < n; ++i) " + p + "_value_(x[i], y[i], z[i], out + i);\n}\n\n";
-  s += head(Kernel::Gradient) + "  double v[4];\n  " + p +
-       "_gradient_(x, y, z, v);\n  grad[0] = v[1];\n  grad[1] = v[2];\n  grad[2] = v[3];\n  return v[0];\n}\n\n";
-  s += head(Kernel::GradientBatch) + "  for (size_t i = 0; i < n; ++i) {\n    double v[4];\n    " + p +
-       "_gradient_(x[i], y[i], z[i], v);\n    value[i] = v[0];\n    gx[i] = v[1];\n    gy[i] = v[2];\n"
-       "    gz[i] = v[3];\n  }\n}\n\n";
-  s += head(Kernel::Interval) + "  isocloud_interval v[1];\n  " + p + "_interval_value_(x, y, z, v);\n  return v[0];\n}\n\n";
-  s += head(Kernel::IntervalBatch) + "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_interval(x[i], y[i], z[i]);\n}\n\n";
-  if (!use_mean_value) s += head(Kernel::MeanValue) + "  return " + p + "_interval(x, y, z);\n}\n\n";
-  else s += head(Kernel::MeanValue) + "  isocloud_interval g[4], c[1];\n  " + p + "_interval_gradient_(x, y, z, g);\n  " + p +
-       "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)), "
-       "isocloud_iv_const(isocloud_iv_mid(z)), c);\n"
-       "  isocloud_interval form = isocloud_iv_mean_value_term(c[0], g[1], x);\n"
-       "  form = isocloud_iv_mean_value_term(form, g[2], y);\n"
-       "  form = isocloud_iv_mean_value_term(form, g[3], z);\n"
-       "  return isocloud_iv_mean_value_finish(form, g[0]);\n}\n\n";
-  s += head(Kernel::MeanValueBatch) + "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_mvf(x[i], y[i], z[i]);\n}\n";
-  return s;
+// The definition of one kernel, through the static functions above.
+std::string kernel_body(Kernel kernel, const std::string& p, bool use_mean_value) {
+  switch (kernel) {
+    case Kernel::Point: return "  double v[1];\n  " + p + "_value_(x, y, z, v);\n  return v[0];\n";
+    case Kernel::Batch: return "  for (size_t i = 0; i < n; ++i) " + p + "_value_(x[i], y[i], z[i], out + i);\n";
+    case Kernel::Gradient:
+      return "  double v[4];\n  " + p + "_gradient_(x, y, z, v);\n  grad[0] = v[1];\n  grad[1] = v[2];\n"
+             "  grad[2] = v[3];\n  return v[0];\n";
+    case Kernel::GradientBatch:
+      return "  for (size_t i = 0; i < n; ++i) {\n    double v[4];\n    " + p +
+             "_gradient_(x[i], y[i], z[i], v);\n    value[i] = v[0];\n    gx[i] = v[1];\n    gy[i] = v[2];\n"
+             "    gz[i] = v[3];\n  }\n";
+    case Kernel::Interval: return "  isocloud_interval v[1];\n  " + p + "_interval_value_(x, y, z, v);\n  return v[0];\n";
+    case Kernel::IntervalBatch:
+      return "  for (size_t i = 0; i < n; ++i) " + p + "_interval_value_(x[i], y[i], z[i], out + i);\n";
+    case Kernel::MeanValue:
+      if (!use_mean_value) return kernel_body(Kernel::Interval, p, use_mean_value);
+      return "  isocloud_interval g[4], c[1];\n  " + p + "_interval_gradient_(x, y, z, g);\n  " + p +
+             "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)), "
+             "isocloud_iv_const(isocloud_iv_mid(z)), c);\n"
+             "  isocloud_interval form = isocloud_iv_mean_value_term(c[0], g[1], x);\n"
+             "  form = isocloud_iv_mean_value_term(form, g[2], y);\n"
+             "  form = isocloud_iv_mean_value_term(form, g[3], z);\n"
+             "  return isocloud_iv_mean_value_finish(form, g[0]);\n";
+    case Kernel::MeanValueBatch: return "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_mvf(x[i], y[i], z[i]);\n";
+  }
+  return {};
 }
 
 }  // namespace
@@ -105,7 +109,8 @@ std::string_view evaluator_ops_source() {
   return {reinterpret_cast<const char*>(isocloud_evaluator_ops_text), isocloud_evaluator_ops_text_size};
 }
 
-std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula) {
+std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula,
+                     const KernelSet& kernels) {
   const std::string p(name);
   std::string s = "/* Evaluators of " + std::string(formula) + "\n   written by isocloud compile; the functions are "
                   "declared in " + p + ".h (see docs/c-interface.md). */\n#include <stddef.h>\n\n";
@@ -114,7 +119,9 @@ std::string c_source(const KernelSources& sources, std::string_view name, std::s
   s += scalar_function(p + "_gradient_", sources.gradient_program);
   s += interval_function_body(p + "_interval_value_", sources.value);
   s += interval_function_body(p + "_interval_gradient_", sources.with_gradient);
-  return s + kernels(name, sources.use_mean_value);
+  for (Kernel k : kernels.kernels())
+    s += kernel_prototype(p, k) + " {\n" + kernel_body(k, p, sources.use_mean_value) + "}\n\n";
+  return s;
 }
 
 std::string c_header(std::string_view name, std::string_view formula) {
@@ -127,7 +134,7 @@ std::string c_header(std::string_view name, std::string_view formula) {
   s += "#ifndef ISOCLOUD_INTERVAL_DEFINED\n#define ISOCLOUD_INTERVAL_DEFINED\n"
        "typedef struct {\n  double lo, hi;\n} isocloud_interval;\n#endif\n\n";
   s += "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
-  for (Kernel k : all_kernels) s += kernel_prototype(name, k) + ";\n";
+  for (const KernelInfo& k : kernel_table) s += kernel_prototype(name, k.kernel) + ";\n";
   s += "\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
   return s;
 }

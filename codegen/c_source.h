@@ -9,11 +9,14 @@
 
 namespace isocloud::codegen {
 
-// C source defining every kernel of `name`; it includes evaluator_ops.h's text,
-// so it needs only <math.h> and <stddef.h>.
-std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula);
+// C source defining the kernels of `name` in `kernels` (from sources made for
+// at least those kernels); it includes evaluator_ops.h's text, so it needs
+// only <math.h> and <stddef.h>. Compiled without floating-point contraction
+// or fast-math, it computes what the JIT computes (docs/backends.md).
+std::string c_source(const KernelSources& sources, std::string_view name, std::string_view formula,
+                     const KernelSet& kernels = {});
 
-// The header declaring the kernels of `name` (C and C++).
+// The header declaring every kernel of `name` (C and C++).
 std::string c_header(std::string_view name, std::string_view formula);
 
 // The text of evaluator_ops.h, as built into the library.

@@ -1,18 +1,12 @@
 #include "isocloud/codegen/emit.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 #include "isocloud/codegen/c_source.h"
 #include "isocloud/codegen/llvm/object_writer.h"
-
-extern char** environ;
+#include "isocloud/codegen/system.h"
 
 namespace isocloud::codegen {
 
@@ -23,25 +17,6 @@ namespace {
 // A temporary name beside `path`, renamed over it once complete.
 fs::path temporary_beside(const fs::path& path) {
   return path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(std::strerror(errno));
-}
-
-void run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
-    throw std::runtime_error("cannot run '" + argv[0] + "' (a C compiler is needed to link a shared library)");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("'" + argv[0] + "' failed to link");
 }
 
 void write(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format,
@@ -55,7 +30,7 @@ void write(const KernelSources& sources, std::string_view name, std::string_view
       const fs::path object = path.string() + ".o";  // beside the temporary, removed in any case
       try {
         llvm_backend::write_module(sources, name, false, object);
-        run_program({"cc", "-shared", "-o", path.string(), object.string(), "-lm"});
+        run_program({"cc", "-shared", "-o", path.string(), object.string(), "-lm"}, "link a shared library");
       } catch (...) {
         fs::remove(object);
         throw;

@@ -1,6 +1,5 @@
 #include "isocloud/codegen/kernels.h"
 
-#include <array>
 #include <stdexcept>
 
 #include "isocloud/ir/derivative.h"
@@ -8,41 +7,42 @@
 namespace isocloud::codegen {
 
 std::string kernel_symbol(std::string_view prefix, Kernel kernel) {
-  static const std::array<const char*, 8> suffix = {"",          "_batch",          "_grad", "_grad_batch",
-                                                    "_interval", "_interval_batch", "_mvf",  "_mvf_batch"};
-  return std::string(prefix) + suffix[static_cast<std::size_t>(kernel)];
+  return std::string(prefix).append(kernel_info(kernel).suffix);
 }
 
 bool KernelSet::contains(Kernel kernel) const {
-  switch (kernel) {
-    case Kernel::Point:
-    case Kernel::Batch: return true;
-    case Kernel::Gradient:
-    case Kernel::GradientBatch: return gradient;
-    case Kernel::Interval:
-    case Kernel::IntervalBatch: return interval;
-    case Kernel::MeanValue:
-    case Kernel::MeanValueBatch: return mean_value;
+  bool KernelSet::*flag = kernel_info(kernel).selected_by;
+  return flag == nullptr || this->*flag;
+}
+
+std::vector<Kernel> KernelSet::kernels() const {
+  std::vector<Kernel> built;
+  for (const KernelInfo& k : kernel_table) {
+    if (contains(k.kernel)) built.push_back(k.kernel);
   }
-  return false;
+  return built;
+}
+
+std::string kernel_set_key(const KernelSet& set) {
+  std::string key;
+  for (const KernelInfo& k : kernel_table) key += set.contains(k.kernel) ? '1' : '0';
+  return key + (set.vectorized_intervals ? 'v' : 's');
 }
 
 std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
   const std::string name = kernel_symbol(prefix, kernel);
   const std::string points = "size_t n, const double *x, const double *y, const double *z";
-  const std::string boxes = "size_t n, const isocloud_interval *x, const isocloud_interval *y, "
-                            "const isocloud_interval *z, isocloud_interval *out";
   const std::string box = "isocloud_interval x, isocloud_interval y, isocloud_interval z";
-  switch (kernel) {
-    case Kernel::Point: return "double " + name + "(double x, double y, double z)";
-    case Kernel::Batch: return "void " + name + "(" + points + ", double *out)";
-    case Kernel::Gradient: return "double " + name + "(double x, double y, double z, double grad[3])";
-    case Kernel::GradientBatch:
+  switch (kernel_info(kernel).signature) {
+    case Signature::Point: return "double " + name + "(double x, double y, double z)";
+    case Signature::PointBatch: return "void " + name + "(" + points + ", double *out)";
+    case Signature::Gradient: return "double " + name + "(double x, double y, double z, double grad[3])";
+    case Signature::GradientBatch:
       return "void " + name + "(" + points + ", double *value, double *gx, double *gy, double *gz)";
-    case Kernel::Interval:
-    case Kernel::MeanValue: return "isocloud_interval " + name + "(" + box + ")";
-    case Kernel::IntervalBatch:
-    case Kernel::MeanValueBatch: return "void " + name + "(" + boxes + ")";
+    case Signature::Box: return "isocloud_interval " + name + "(" + box + ")";
+    case Signature::BoxBatch:
+      return "void " + name + "(size_t n, const isocloud_interval *x, const isocloud_interval *y, "
+                              "const isocloud_interval *z, isocloud_interval *out)";
   }
   return name;
 }
@@ -107,7 +107,7 @@ bool has_single_use_variables(const ir::Tape& tape) {
 
 KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
   std::vector<ir::NodeId> roots = {f};
-  if (kernels.gradient || kernels.mean_value) {
+  if (kernels.contains(Kernel::Gradient) || kernels.contains(Kernel::MeanValue)) {
     const ir::Gradient g = ir::gradient(graph, f);
     roots.insert(roots.end(), g.begin(), g.end());
   }

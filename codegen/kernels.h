@@ -15,19 +15,25 @@
 // docs/c-interface.md documents them for users of emitted code.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <iterator>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "isocloud/codegen/scalar_program.h"
 #include "isocloud/ir/graph.h"
 
 namespace isocloud::codegen {
 
-enum class Kernel { Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch };
+// The kernels, in the order of kernel_table.
+enum class Kernel : std::uint8_t {
+  Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch
+};
 
-inline constexpr Kernel all_kernels[] = {Kernel::Point,    Kernel::Batch,         Kernel::Gradient,
-                                         Kernel::GradientBatch, Kernel::Interval, Kernel::IntervalBatch,
-                                         Kernel::MeanValue, Kernel::MeanValueBatch};
+// The C signature of a kernel (the shapes listed above).
+enum class Signature : std::uint8_t { Point, PointBatch, Gradient, GradientBatch, Box, BoxBatch };
 
 // Which kernels to build; the point and batch kernels always are. Leaving out
 // what a caller does not need (the mean-value form, above all, which
@@ -38,11 +44,51 @@ struct KernelSet {
   bool mean_value = true;  // P_mvf, P_mvf_batch
   // Batch interval and mean-value kernels vectorised across boxes: several
   // times the throughput, for two to five times the compile time. Worth it
-  // for the octree engine's long runs, not for a quick evaluation.
+  // for the octree engine's long runs, not for a quick evaluation. It
+  // changes how the JIT builds the code, not what it computes.
   bool vectorized_intervals = false;
 
   bool contains(Kernel kernel) const;
+  // The kernels it contains, in table order.
+  std::vector<Kernel> kernels() const;
 };
+
+struct KernelInfo {
+  Kernel kernel;
+  std::string_view suffix;       // appended to the expression's name: "", "_batch", "_grad", ...
+  Signature signature;
+  bool KernelSet::*selected_by;  // the flag that builds it; null: always built
+};
+
+// The one list of kernels: every name, prototype, address table and cache
+// key is derived from it.
+inline constexpr KernelInfo kernel_table[] = {
+    {Kernel::Point, "", Signature::Point, nullptr},
+    {Kernel::Batch, "_batch", Signature::PointBatch, nullptr},
+    {Kernel::Gradient, "_grad", Signature::Gradient, &KernelSet::gradient},
+    {Kernel::GradientBatch, "_grad_batch", Signature::GradientBatch, &KernelSet::gradient},
+    {Kernel::Interval, "_interval", Signature::Box, &KernelSet::interval},
+    {Kernel::IntervalBatch, "_interval_batch", Signature::BoxBatch, &KernelSet::interval},
+    {Kernel::MeanValue, "_mvf", Signature::Box, &KernelSet::mean_value},
+    {Kernel::MeanValueBatch, "_mvf_batch", Signature::BoxBatch, &KernelSet::mean_value},
+};
+inline constexpr std::size_t kernel_count = std::size(kernel_table);
+
+constexpr std::size_t kernel_index(Kernel kernel) { return static_cast<std::size_t>(kernel); }
+
+// The table is indexed by Kernel.
+constexpr bool table_in_enum_order() {
+  for (std::size_t i = 0; i < kernel_count; ++i) {
+    if (kernel_index(kernel_table[i].kernel) != i) return false;
+  }
+  return true;
+}
+static_assert(table_in_enum_order());
+
+constexpr const KernelInfo& kernel_info(Kernel kernel) { return kernel_table[kernel_index(kernel)]; }
+
+// A string that tells apart any two sets from which compile() builds different code.
+std::string kernel_set_key(const KernelSet& set);
 
 // "P", "P_batch", "P_grad", ...
 std::string kernel_symbol(std::string_view prefix, Kernel kernel);

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "isocloud/ir/scalar.h"
+
 namespace isocloud::codegen {
 
 namespace {
@@ -71,5 +73,17 @@ class Lowering {
 }  // namespace
 
 ScalarProgram lower_to_scalar(const ir::Tape& tape) { return Lowering().run(tape); }
+
+void interpret_scalar(const ScalarProgram& program, double x, double y, double z, std::span<double> slots,
+                      std::span<double> out) {
+  const double point[3] = {x, y, z};
+  for (std::size_t i = 0; i < program.instructions.size(); ++i) {
+    const Instruction& in = program.instructions[i];
+    if (in.op == Op::Const) slots[i] = in.value;
+    else if (in.op == Op::Var) slots[i] = point[in.n];
+    else slots[i] = ir::apply(in.op, slots[in.a], slots[in.b], in.n);
+  }
+  for (std::size_t k = 0; k < program.outputs.size(); ++k) out[k] = slots[program.outputs[k]];
+}
 
 }  // namespace isocloud::codegen

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "isocloud/ir/tape.h"
@@ -19,5 +20,13 @@ struct ScalarProgram {
 };
 
 ScalarProgram lower_to_scalar(const ir::Tape& tape);
+
+// Runs the program at (x, y, z), one instruction at a time with ir/scalar.h's
+// meaning: what the compiled kernels compute, in their order. Writes one value
+// per output into `out`; `slots` is scratch of at least
+// program.instructions.size(), so threads with scratch of their own may call
+// it at once.
+void interpret_scalar(const ScalarProgram& program, double x, double y, double z, std::span<double> slots,
+                      std::span<double> out);
 
 }  // namespace isocloud::codegen

@@ -40,7 +40,7 @@ std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, c
   std::vector<float> field(points.size());
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> out(n);
-    compiled->kernels().batch(n, x, y, z, out.data());
+    compiled->kernels().batch()(n, x, y, z, out.data());
     for (std::size_t i = 0; i < n; ++i) field[first + i] = static_cast<float>(out[i]);
   });
   return field;
@@ -74,7 +74,7 @@ std::vector<Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const r
   const auto compiled = codegen::compile(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false});
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> value(n), gx(n), gy(n), gz(n);
-    compiled->kernels().gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
+    compiled->kernels().gradient_batch()(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
     for (std::size_t i = 0; i < n; ++i) {
       Mark& m = marks[first + i];
       if (m == Mark::Hidden) continue;

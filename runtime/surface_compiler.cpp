@@ -19,14 +19,13 @@ namespace {
 // The natural enclosure first, since it is several times cheaper; the
 // mean-value form for the boxes it cannot exclude, gathered into one batch.
 struct MeanValueAfterNatural {
-  codegen::IntervalBatchFn natural;
-  codegen::IntervalBatchFn form;
+  std::shared_ptr<const codegen::Evaluator> evaluator;
   std::vector<isocloud_interval> x, y, z, out;
   std::vector<std::size_t> index;
 
   void operator()(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by, const isocloud_interval* bz,
                   isocloud_interval* result) {
-    natural(n, bx, by, bz, result);
+    evaluator->interval_batch(n, bx, by, bz, result);
     x.clear();
     y.clear();
     z.clear();
@@ -39,28 +38,33 @@ struct MeanValueAfterNatural {
       index.push_back(i);
     }
     out.resize(index.size());
-    form(index.size(), x.data(), y.data(), z.data(), out.data());
+    evaluator->mean_value_batch(index.size(), x.data(), y.data(), z.data(), out.data());
     for (std::size_t k = 0; k < index.size(); ++k) result[index[k]] = out[k];
   }
 };
 
 }  // namespace
 
-SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test) {
+SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test, codegen::Backend backend) {
   const codegen::KernelSet set{.gradient = true, .interval = test != ExclusionTest::Affine,
                                .mean_value = test == ExclusionTest::MeanValue, .vectorized_intervals = true};
-  auto compiled = codegen::compile(graph, f, set);
-  const codegen::Kernels& k = compiled->kernels();
-  SurfaceFunctions s{k.batch, k.gradient_batch, {}, compiled};
-  if (test == ExclusionTest::MeanValue && k.mean_value_is_natural) test = ExclusionTest::Interval;
+  std::shared_ptr<const codegen::Evaluator> e = codegen::make_evaluator(graph, f, set, backend);
+  SurfaceFunctions s{[e](std::size_t n, const double* x, const double* y, const double* z, double* out) {
+                       e->batch(n, x, y, z, out);
+                     },
+                     [e](std::size_t n, const double* x, const double* y, const double* z, double* value, double* gx,
+                         double* gy, double* gz) { e->gradient_batch(n, x, y, z, value, gx, gy, gz); },
+                     {}, e};
+  if (test == ExclusionTest::MeanValue && e->mean_value_is_natural()) test = ExclusionTest::Interval;
   switch (test) {
     case ExclusionTest::Interval:
-      s.make_enclosure = [fn = k.interval_batch] { return BoxEnclosure(fn); };
+      s.make_enclosure = [e] {
+        return BoxEnclosure([e](std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                const isocloud_interval* z, isocloud_interval* out) { e->interval_batch(n, x, y, z, out); });
+      };
       break;
     case ExclusionTest::MeanValue:
-      s.make_enclosure = [natural = k.interval_batch, form = k.mean_value_batch] {
-        return BoxEnclosure(MeanValueAfterNatural{natural, form, {}, {}, {}, {}, {}});
-      };
+      s.make_enclosure = [e] { return BoxEnclosure(MeanValueAfterNatural{e, {}, {}, {}, {}, {}}); };
       break;
     case ExclusionTest::Affine: {
       auto tape = std::make_shared<const ir::Tape>(graph, std::vector<ir::NodeId>{f});

@@ -1,13 +1,13 @@
-// What the engine needs of a surface: evaluators behind plain function
-// pointers, so that the runtime never sees how they were made (JIT, emitted
-// code or a test double).
+// What the engine needs of a surface: batch evaluators and an exclusion test
+// behind plain callables, so that the runtime never sees how they were made
+// (any back end of codegen/evaluator.h, or a test double).
 #pragma once
 
 #include <array>
 #include <functional>
 #include <memory>
 
-#include "isocloud/codegen/compiled.h"
+#include "isocloud/codegen/evaluator.h"
 
 namespace isocloud::runtime {
 
@@ -20,12 +20,20 @@ using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* 
 // (NaN bounds, f defined nowhere in the box, exclude it).
 inline bool may_hold_surface(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
 
+// out[i] = f(x[i], y[i], z[i]).
+using PointBatch = std::function<void(std::size_t n, const double* x, const double* y, const double* z, double* out)>;
+// value[i] = f and (gx, gy, gz)[i] = grad f at (x[i], y[i], z[i]).
+using GradientBatch = std::function<void(std::size_t n, const double* x, const double* y, const double* z,
+                                         double* value, double* gx, double* gy, double* gz)>;
+
+// batch and gradient_batch may be called from any number of threads at once.
 struct SurfaceFunctions {
-  codegen::BatchFn batch;
-  codegen::GradientBatchFn gradient_batch;
+  PointBatch batch;
+  GradientBatch gradient_batch;
   // Makes the exclusion test for one thread.
   std::function<BoxEnclosure()> make_enclosure;
-  std::shared_ptr<const void> keep_alive;  // whatever owns the code behind the pointers
+  // What the functions above call (null for a test double); it keeps its code alive.
+  std::shared_ptr<const codegen::Evaluator> evaluator;
 };
 
 struct Box {

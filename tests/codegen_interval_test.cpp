@@ -13,51 +13,17 @@
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
 #include "isocloud/ir/scalar.h"
+#include "support/boxes.h"
 #include "support/random_expressions.h"
 
 using namespace isocloud;
 
 namespace {
 
-bool encloses(isocloud_interval r, double v) {
-  if (std::isnan(v)) return true;  // undefined at the point: nothing to enclose
-  if (isocloud_iv_is_empty(r)) return false;
-  if (v == INFINITY) return r.hi == INFINITY;
-  if (v == -INFINITY) return r.lo == -INFINITY;
-  return r.lo <= v && v <= r.hi;
-}
-
-struct Box {
-  isocloud_interval side[3];
-};
-
-Box random_box(std::mt19937& rng) {
-  std::uniform_real_distribution<double> centre(-2, 2), log_width(std::log(1e-6), std::log(4.0));
-  Box b{};
-  for (auto& s : b.side) {
-    const double c = centre(rng), w = std::exp(log_width(rng));
-    s = isocloud_iv_make(c - w / 2, c + w / 2);
-  }
-  return b;
-}
-
-// Corners, centre and random points of the box.
-std::vector<std::array<double, 3>> points_in(const Box& b, std::mt19937& rng, int random_points) {
-  std::vector<std::array<double, 3>> points;
-  for (int corner = 0; corner < 8; ++corner) {
-    std::array<double, 3> p{};
-    for (int a = 0; a < 3; ++a) p[a] = (corner >> a) & 1 ? b.side[a].hi : b.side[a].lo;
-    points.push_back(p);
-  }
-  points.push_back({isocloud_iv_mid(b.side[0]), isocloud_iv_mid(b.side[1]), isocloud_iv_mid(b.side[2])});
-  std::uniform_real_distribution<double> t(0, 1);
-  for (int i = 0; i < random_points; ++i) {
-    std::array<double, 3> p{};
-    for (int a = 0; a < 3; ++a) p[a] = std::fmin(b.side[a].lo + t(rng) * (b.side[a].hi - b.side[a].lo), b.side[a].hi);
-    points.push_back(p);
-  }
-  return points;
-}
+using testing::Box;
+using testing::encloses;
+using testing::points_in;
+using testing::random_box;
 
 // Runs the soundness property for one kind of enclosure; returns the number of checks.
 long long check_soundness(std::uint32_t seed, int expressions, const char* kind,
@@ -114,8 +80,8 @@ TEST_CASE("the batch interval kernels, vectorised or not, give the single-box re
       y.push_back(b.side[1]);
       z.push_back(b.side[2]);
     }
-    compiled->kernels().interval_batch(64, x.data(), y.data(), z.data(), natural.data());
-    compiled->kernels().mean_value_batch(64, x.data(), y.data(), z.data(), mean.data());
+    compiled->kernels().interval_batch()(64, x.data(), y.data(), z.data(), natural.data());
+    compiled->kernels().mean_value_batch()(64, x.data(), y.data(), z.data(), mean.data());
     for (std::size_t i = 0; i < 64; ++i) {
       const isocloud_interval one = compiled->interval(x[i], y[i], z[i]);
       const isocloud_interval m = compiled->mean_value(x[i], y[i], z[i]);

@@ -34,19 +34,19 @@ void check_scalar_kernels(ir::Graph& g, ir::NodeId f, const std::vector<std::arr
   const std::size_t n = points.size();
   std::vector<double> x(n), y(n), z(n), batch(n), value(n), gx(n), gy(n), gz(n);
   for (std::size_t i = 0; i < n; ++i) std::tie(x[i], y[i], z[i]) = std::tuple(points[i][0], points[i][1], points[i][2]);
-  k.batch(n, x.data(), y.data(), z.data(), batch.data());
-  k.gradient_batch(n, x.data(), y.data(), z.data(), value.data(), gx.data(), gy.data(), gz.data());
+  k.batch()(n, x.data(), y.data(), z.data(), batch.data());
+  k.gradient_batch()(n, x.data(), y.data(), z.data(), value.data(), gx.data(), gy.data(), gz.data());
   for (std::size_t i = 0; i < n; ++i) {
     double expected[4];
     reference.evaluate(x[i], y[i], z[i], expected);
     double g3[3];
-    const double v = k.gradient(x[i], y[i], z[i], g3);
-    const bool ok = agree(k.point(x[i], y[i], z[i]), expected[0]) && agree(batch[i], expected[0]) &&
+    const double v = k.gradient()(x[i], y[i], z[i], g3);
+    const bool ok = agree(k.point()(x[i], y[i], z[i]), expected[0]) && agree(batch[i], expected[0]) &&
                     agree(v, expected[0]) && agree(value[i], expected[0]) && agree(g3[0], expected[1]) &&
                     agree(g3[1], expected[2]) && agree(g3[2], expected[3]) && agree(gx[i], expected[1]) &&
                     agree(gy[i], expected[2]) && agree(gz[i], expected[3]);
     if (!ok) {
-      FAIL_CHECK(ir::to_formula(g, f, " ") << " at " << x[i] << "," << y[i] << "," << z[i] << ": " << k.point(x[i], y[i], z[i])
+      FAIL_CHECK(ir::to_formula(g, f, " ") << " at " << x[i] << "," << y[i] << "," << z[i] << ": " << k.point()(x[i], y[i], z[i])
                                              << " vs " << expected[0]);
       return;
     }

@@ -67,14 +67,14 @@ class KernelBuilder {
   void build(const KernelSources& s, const KernelSet& set) {
     point(s.value_program);
     batch(s.value_program);
-    if (set.gradient) {
+    if (set.contains(Kernel::Gradient)) {
       gradient(s.gradient_program);
       gradient_batch(s.gradient_program);
     }
-    if (set.interval)
+    if (set.contains(Kernel::Interval))
       interval_kernels(Kernel::Interval, Kernel::IntervalBatch, set.vectorized_intervals,
                        [&](const std::vector<IntervalValue>& box) { return interval_tape(s.value, box)[0]; });
-    if (set.mean_value)
+    if (set.contains(Kernel::MeanValue))
       interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, set.vectorized_intervals,
                        [&](const std::vector<IntervalValue>& box) { return mean_value(s, box); });
   }

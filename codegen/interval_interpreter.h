@@ -1,0 +1,26 @@
+// Interval evaluation of a tape by interpretation: the same evaluator_ops.h
+// function per instruction, in the same order, as the JIT and emitted C, so
+// it gives their enclosures (docs/backends.md).
+#pragma once
+
+#include <span>
+
+#include "isocloud/codegen/evaluator_ops.h"
+#include "isocloud/codegen/kernels.h"
+#include "isocloud/ir/tape.h"
+
+namespace isocloud::codegen {
+
+// The enclosure of every root of `tape` over the box, into `out` (one per
+// root). `slots` is scratch of at least tape.instructions().size(); with
+// scratch of its own, any number of threads may call it at once.
+void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_interval y, isocloud_interval z,
+                         std::span<isocloud_interval> slots, std::span<isocloud_interval> out);
+
+// The mean-value form of sources.value over the box, as the mean-value
+// kernels compute it (the natural enclosure where !sources.use_mean_value).
+// `slots` as above, for sources.with_gradient.
+isocloud_interval interpret_mean_value(const KernelSources& sources, isocloud_interval x, isocloud_interval y,
+                                       isocloud_interval z, std::span<isocloud_interval> slots);
+
+}  // namespace isocloud::codegen
