@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "isocloud/ir/interpreter.h"
@@ -54,25 +55,44 @@ bool near_zero_corner(const ir::Graph& g, ir::NodeId f, const runtime::Box& box,
   return smallest <= 1e-9 * std::max(1.0, largest);
 }
 
+// The interpreter takes 15 to 25 s on each of these at depth 7 (against 1 to
+// 7 s for the JIT, compile time included) and about 20 s on all the others
+// together, so they are tests of their own.
+const std::vector<std::string> slow_surfaces = {"chmutov8-expanded", "chmutov9", "chmutov14-expanded"};
+
+void check_engine_agreement(const std::string& name) {
+  ir::Graph g;
+  const testing::LoadedSurface s = testing::load_surface(g, name);
+  runtime::EngineOptions options;
+  options.box = {s.surface.box.lo, s.surface.box.hi};
+  options.depth = 7;
+  const auto run = [&](codegen::Backend b) {
+    return positions(runtime::generate(runtime::compile_surface(g, s.root, runtime::ExclusionTest::MeanValue, b), options));
+  };
+  const std::vector<Position> jit = run(codegen::Backend::Jit), interpreted = run(codegen::Backend::Interpreter);
+  std::vector<Position> differing = missing_from(jit, interpreted);
+  const std::vector<Position> extra = missing_from(interpreted, jit);
+  differing.insert(differing.end(), extra.begin(), extra.end());
+  MESSAGE(name << ": " << jit.size() << " points, " << differing.size() << " differ");
+  CHECK(!jit.empty());
+  CHECK_MESSAGE(static_cast<double>(differing.size()) < 1e-3 * static_cast<double>(jit.size()), name);
+  for (const Position& p : differing) CHECK_MESSAGE(near_zero_corner(g, s.root, options.box, 7, p), name);
+}
+
 }  // namespace
 
-TEST_CASE("the engine finds the same points with the interpreter as with the JIT on every library surface") {
+TEST_CASE("the engine finds the same points with the interpreter as with the JIT on library surfaces") {
   for (const std::string& name : testing::source_library().names()) {
-    ir::Graph g;
-    const testing::LoadedSurface s = testing::load_surface(g, name);
-    runtime::EngineOptions options;
-    options.box = {s.surface.box.lo, s.surface.box.hi};
-    options.depth = 7;
-    const auto run = [&](codegen::Backend b) {
-      return positions(runtime::generate(runtime::compile_surface(g, s.root, runtime::ExclusionTest::MeanValue, b), options));
-    };
-    const std::vector<Position> jit = run(codegen::Backend::Jit), interpreted = run(codegen::Backend::Interpreter);
-    std::vector<Position> differing = missing_from(jit, interpreted);
-    const std::vector<Position> extra = missing_from(interpreted, jit);
-    differing.insert(differing.end(), extra.begin(), extra.end());
-    MESSAGE(name << ": " << jit.size() << " points, " << differing.size() << " differ");
-    CHECK_MESSAGE(static_cast<double>(differing.size()) < 1e-3 * static_cast<double>(jit.size()), name);
-    for (const Position& p : differing) CHECK_MESSAGE(near_zero_corner(g, s.root, options.box, 7, p), name);
-    CHECK(!jit.empty());
+    if (std::find(slow_surfaces.begin(), slow_surfaces.end(), name) == slow_surfaces.end()) check_engine_agreement(name);
   }
+}
+
+TEST_CASE("the same points with the interpreter as with the JIT on chmutov8-expanded") {
+  check_engine_agreement("chmutov8-expanded");
+}
+
+TEST_CASE("the same points with the interpreter as with the JIT on chmutov9") { check_engine_agreement("chmutov9"); }
+
+TEST_CASE("the same points with the interpreter as with the JIT on chmutov14-expanded") {
+  check_engine_agreement("chmutov14-expanded");
 }
