@@ -123,8 +123,8 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library, con
   const double jit_boxes = run_intervals(kernels.interval_batch());
   const double aot_boxes = run_intervals(sound.interval_batch), unsound_boxes = run_intervals(unsound.interval_batch);
   const double mvf_boxes = run_intervals(kernels.mean_value_batch());
-  const double wide_boxes = run_intervals(wide->kernels().interval_batch);
-  const double wide_mvf = run_intervals(wide->kernels().mean_value_batch);
+  const double wide_boxes = run_intervals(wide->kernels().interval_batch());
+  const double wide_mvf = run_intervals(wide->kernels().mean_value_batch());
   std::printf("%-18s %7.1f %8.1f %7.1f %9.1f %8.1f %7.2f %8.2f %8.2f %9.2f %8.2f | %7.1f %8.2f %8.2f\n", name.c_str(),
               compile_ms, all_ms, compile_ms + curvature_ms, jit_points / 1e6, aot_points / 1e6, aot_points / jit_points, jit_boxes / 1e6,
               aot_boxes / 1e6, unsound_boxes / 1e6, mvf_boxes / 1e6, vectorized_ms, wide_boxes / 1e6,

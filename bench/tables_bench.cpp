@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 
 #include "commands.h"
+#include "isocloud/codegen/compiled.h"
 #include "isocloud/parser/surface_file.h"
 #include "isocloud/runtime/engine.h"
 #include "isocloud/runtime/surface_compiler.h"
