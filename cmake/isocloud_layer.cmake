@@ -14,7 +14,11 @@ include(${CMAKE_CURRENT_LIST_DIR}/warnings.cmake)
 
 function(isocloud_layer layer)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS;INTERNAL_HEADERS")
-  file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  # The folder itself is a configure dependency: adding or removing a header
+  # changes its time stamp, and the links are made again (a CONFIGURE_DEPENDS
+  # glob would make every build re-check, and the launchers' staleness test fail).
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR})
   if(ARG_INTERNAL_HEADERS)
     list(REMOVE_ITEM headers ${ARG_INTERNAL_HEADERS})
   endif()

@@ -28,7 +28,8 @@ isocloud_layer(codegen
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir
-  PRIVATE_DEPENDS LLVM)
+  PRIVATE_DEPENDS LLVM
+  INTERNAL_HEADERS backends.h c_source.h interval_interpreter.h system.h)
 separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_include_directories(isocloud_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(isocloud_codegen PRIVATE ${llvm_definitions})

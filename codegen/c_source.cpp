@@ -1,4 +1,4 @@
-#include "isocloud/codegen/c_source.h"
+#include "c_source.h"
 
 #include <cstdio>
 

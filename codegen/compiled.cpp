@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "isocloud/codegen/kernels.h"
-#include "isocloud/codegen/llvm/jit_engine.h"
-#include "isocloud/codegen/llvm/kernel_builder.h"
+#include "llvm/jit_engine.h"
+#include "llvm/kernel_builder.h"
 #include "isocloud/ir/printer.h"
 
 namespace isocloud::codegen {

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 
-#include "isocloud/codegen/c_source.h"
-#include "isocloud/codegen/llvm/object_writer.h"
-#include "isocloud/codegen/system.h"
+#include "c_source.h"
+#include "llvm/object_writer.h"
+#include "system.h"
 
 namespace isocloud::codegen {
 

@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "isocloud/codegen/backends.h"
-#include "isocloud/codegen/c_source.h"
-#include "isocloud/codegen/system.h"
+#include "backends.h"
+#include "c_source.h"
+#include "system.h"
 
 namespace isocloud::codegen {
 

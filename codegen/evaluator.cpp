@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "isocloud/codegen/backends.h"
+#include "backends.h"
 #include "isocloud/codegen/compiled.h"
 
 namespace isocloud::codegen {

@@ -3,8 +3,8 @@
 // computes what they compute, only slower.
 #include <vector>
 
-#include "isocloud/codegen/backends.h"
-#include "isocloud/codegen/interval_interpreter.h"
+#include "backends.h"
+#include "interval_interpreter.h"
 #include "isocloud/codegen/scalar_program.h"
 
 namespace isocloud::codegen {

@@ -1,4 +1,4 @@
-#include "isocloud/codegen/interval_interpreter.h"
+#include "interval_interpreter.h"
 
 #include <stdexcept>
 

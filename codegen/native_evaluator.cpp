@@ -1,4 +1,4 @@
-#include "isocloud/codegen/backends.h"
+#include "backends.h"
 
 namespace isocloud::codegen {
 

@@ -1,4 +1,4 @@
-#include "isocloud/codegen/system.h"
+#include "system.h"
 
 #include <spawn.h>
 #include <sys/wait.h>

@@ -8,6 +8,7 @@ namespace isocloud::render {
 
 struct Rgb {
   float r = 0, g = 0, b = 0;
+  bool operator==(const Rgb&) const = default;
 };
 
 // A name ("gold", "steelblue", ...), "#rrggbb", or "r,g,b" with components

@@ -15,10 +15,10 @@
 #include <glm/geometric.hpp>
 
 #include "isocloud/parser/parser.h"
-#include "isocloud/render/point_fields.h"
 #include "isocloud/render/renderer.h"
 #include "isocloud/render/splatting.h"
 #include "isocloud/runtime/surface_compiler.h"
+#include "isocloud/scene/point_fields.h"
 
 using namespace isocloud;
 
@@ -415,10 +415,10 @@ TEST_CASE("Steiner's three rays are thin lines of lit pixels along their project
 
 TEST_CASE("a clip plane removes exactly the points on its positive side, and marks the cut") {
   Cloud sphere("x^2 + y^2 + z^2 - 0.64", 1.0, 7);
-  render::Clipping clipping;
+  scene::Clipping clipping;
   clipping.surface = parser::parse_formula(sphere.graph, parser::make_source("clip", "x + y + z"));
   const double band = 2.0 / 128;
-  const std::vector<render::Mark> marks = render::clip_marks(sphere.graph, clipping, sphere.cloud.points, band);
+  const std::vector<render::Mark> marks = scene::clip_marks(sphere.graph, clipping, sphere.cloud.points, band, codegen::Backend::Jit);
   REQUIRE(marks.size() == sphere.cloud.points.size());
   int cut = 0;
   for (std::size_t i = 0; i < marks.size(); ++i) {

@@ -1,4 +1,4 @@
-#include "isocloud/codegen/llvm/jit_engine.h"
+#include "jit_engine.h"
 
 #include <mutex>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 #include <llvm/ExecutionEngine/Orc/ExecutionUtils.h>
 #include <llvm/ExecutionEngine/Orc/LLJIT.h>
 
-#include "isocloud/codegen/llvm/target.h"
+#include "target.h"
 
 namespace isocloud::codegen::llvm_backend {
 

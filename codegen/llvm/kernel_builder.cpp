@@ -1,4 +1,4 @@
-#include "isocloud/codegen/llvm/kernel_builder.h"
+#include "kernel_builder.h"
 
 #include <algorithm>
 #include <functional>

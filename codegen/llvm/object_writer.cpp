@@ -1,4 +1,4 @@
-#include "isocloud/codegen/llvm/object_writer.h"
+#include "object_writer.h"
 
 #include <stdexcept>
 
@@ -6,8 +6,8 @@
 #include <llvm/Support/FileSystem.h>
 #include <llvm/Support/raw_ostream.h>
 
-#include "isocloud/codegen/llvm/kernel_builder.h"
-#include "isocloud/codegen/llvm/target.h"
+#include "kernel_builder.h"
+#include "target.h"
 
 namespace isocloud::codegen::llvm_backend {
 

@@ -1,4 +1,4 @@
-#include "isocloud/codegen/llvm/target.h"
+#include "target.h"
 
 #include <mutex>
 #include <stdexcept>
