@@ -25,8 +25,8 @@ class Interruption {
   void (*previous_)(int);
 };
 
-// A progress callback drawing "label [#####     ] 50%" on stderr when it is
-// a terminal, the label naming the session's stage, and doing nothing
+// A progress callback drawing "subdividing [#####     ] 50%" on stderr when it is
+// a terminal, and doing nothing
 // otherwise. finish_progress clears the line.
 std::function<void(scene::Stage, double)> stage_progress_bar();
 void finish_progress();

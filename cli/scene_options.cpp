@@ -24,7 +24,6 @@ const Names<runtime::RenderPoint> render_points = {{"center", runtime::RenderPoi
 const Names<runtime::Closeness> closenesses = {{"value", runtime::Closeness::Value}, {"distance", runtime::Closeness::Distance}};
 const Names<codegen::Backend> backends = {
     {"jit", codegen::Backend::Jit}, {"interpreter", codegen::Backend::Interpreter}, {"emitted-c", codegen::Backend::EmittedC}};
-const Names<render::Framing> framings = {{"points", render::Framing::Points}, {"box", render::Framing::Box}};
 
 template <class Enum>
 std::string name_of(const Names<Enum>& names, Enum value) {
@@ -149,7 +148,8 @@ void add_view_options(CLI::App& command, scene::View& view) {
   command.add_option("--fov", view.fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
   command.add_option("--distance", view.distance, "the eye's distance from the framed centre, instead of --fov")
       ->check(CLI::PositiveNumber);
-  add_choice(command, "--frame", view.framing, framings, "what fills the picture: the drawn points, or the whole box");
+  add_parsed(command, "--frame", view.framing, render::parse_framing, "what fills the picture: the drawn points, or the whole box")
+      ->type_name("points|box");
   command.add_option("--aa", view.antialias, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, render::max_antialias));
   add_parsed(command, "--front", view.front, parse_color, "colour where the normal faces the viewer");
   add_parsed(command, "--back", view.back, parse_color, "colour where it faces away");
@@ -186,7 +186,7 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
   }
   if (v.look_from) out << ", look-from " << (*v.look_from)[0] << "," << (*v.look_from)[1] << "," << (*v.look_from)[2];
   if (v.distance > 0) out << ", distance " << v.distance;
-  out << ", frame " << name_of(framings, v.framing) << ", aa " << v.antialias;
+  out << ", frame " << (v.framing == render::Framing::Points ? "points" : "box") << ", aa " << v.antialias;
   if (s.color_by) out << ", color-by " << s.color_by->text;
   if (s.clip) out << ", clip " << s.clip->text;
   if (s.clip_box) out << ", clip-box " << box_text(*s.clip_box);

@@ -4,6 +4,8 @@
 #include <initializer_list>
 #include <utility>
 
+#include "interval_interpreter.h"
+
 namespace isocloud::codegen {
 
 namespace {
@@ -118,32 +120,6 @@ AffineForm power(const AffineForm& a, int n) {
   return result;
 }
 
-isocloud_interval through_interval(const ir::Instruction& in, isocloud_interval a, isocloud_interval b) {
-  switch (in.op) {
-    case Op::Div: return isocloud_iv_div(a, b);
-    case Op::Cheb: return isocloud_iv_chebyshev(in.n, a);
-    case Op::Pow: return isocloud_iv_pow(a, b);
-    case Op::Sqrt: return isocloud_iv_sqrt(a);
-    case Op::Abs: return isocloud_iv_abs(a);
-    case Op::Sign: return isocloud_iv_sign(a);
-    case Op::Exp: return isocloud_iv_exp(a);
-    case Op::Log: return isocloud_iv_log(a);
-    case Op::Sin: return isocloud_iv_sin(a);
-    case Op::Cos: return isocloud_iv_cos(a);
-    case Op::Tan: return isocloud_iv_tan(a);
-    case Op::Asin: return isocloud_iv_asin(a);
-    case Op::Acos: return isocloud_iv_acos(a);
-    case Op::Atan: return isocloud_iv_atan(a);
-    case Op::Atan2: return isocloud_iv_atan2(a, b);
-    case Op::Sinh: return isocloud_iv_sinh(a);
-    case Op::Cosh: return isocloud_iv_cosh(a);
-    case Op::Tanh: return isocloud_iv_tanh(a);
-    case Op::Min: return isocloud_iv_min(a, b);
-    case Op::Max: return isocloud_iv_max(a, b);
-    default: return isocloud_iv_entire();
-  }
-}
-
 }  // namespace
 
 AffineEvaluator::AffineEvaluator(ir::Tape tape) : tape_(std::move(tape)), slots_(tape_.instructions().size()) {}
@@ -164,7 +140,7 @@ isocloud_interval AffineEvaluator::operator()(isocloud_interval x, isocloud_inte
       case Op::Neg: result = negate(a); break;
       case Op::Mul: result = multiply(a, b); break;
       case Op::PowInt: result = power(a, in.n); break;
-      default: result = from_interval(through_interval(in, bound(a), bound(b))); break;
+      default: result = from_interval(interval_operation(in, bound(a), bound(b))); break;
     }
     // an operand undefined everywhere makes the result so
     if ((ir::arity(in.op) >= 1 && a.empty) || (ir::arity(in.op) == 2 && b.empty)) result = empty_form();

@@ -4,12 +4,9 @@
 
 namespace isocloud::codegen {
 
-namespace {
-
 using ir::Op;
 
-// The evaluator_ops function that interval_function(op) names.
-isocloud_interval apply(const ir::Instruction& in, isocloud_interval a, isocloud_interval b) {
+isocloud_interval interval_operation(const ir::Instruction& in, isocloud_interval a, isocloud_interval b) {
   switch (in.op) {
     case Op::Const: return isocloud_iv_const(in.value);
     case Op::Add: return isocloud_iv_add(a, b);
@@ -42,8 +39,6 @@ isocloud_interval apply(const ir::Instruction& in, isocloud_interval a, isocloud
   throw std::logic_error("no interval operation for a variable");
 }
 
-}  // namespace
-
 void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_interval y, isocloud_interval z,
                          std::span<isocloud_interval> slots, std::span<isocloud_interval> out) {
   const isocloud_interval box[3] = {x, y, z};
@@ -52,7 +47,7 @@ void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_int
     const ir::Instruction& in = program[i];
     const int arity = ir::arity(in.op);
     if (in.op == Op::Var) slots[i] = box[in.n];
-    else slots[i] = apply(in, arity >= 1 ? slots[in.a] : isocloud_interval{}, arity >= 2 ? slots[in.b] : isocloud_interval{});
+    else slots[i] = interval_operation(in, arity >= 1 ? slots[in.a] : isocloud_interval{}, arity >= 2 ? slots[in.b] : isocloud_interval{});
   }
   const auto outputs = tape.outputs();
   for (std::size_t k = 0; k < outputs.size(); ++k) out[k] = slots[outputs[k]];

@@ -11,6 +11,10 @@
 
 namespace isocloud::codegen {
 
+// What the evaluator_ops function that interval_function(in.op) names gives
+// for operands a (and b): one instruction, enclosed. Not for variables.
+isocloud_interval interval_operation(const ir::Instruction& in, isocloud_interval a, isocloud_interval b);
+
 // The enclosure of every root of `tape` over the box, into `out` (one per
 // root). `slots` is scratch of at least tape.instructions().size(); with
 // scratch of its own, any number of threads may call it at once.

@@ -24,7 +24,8 @@ struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("cancelled") {}
 };
 
-enum class Stage { Subdivide, Render };
+// The long stages that report progress (the octree today; ray casting next).
+enum class Stage { Subdivide };
 
 struct LoadedSurface {
   parser::Surface surface;

@@ -69,3 +69,29 @@ TEST_CASE("a point budget gives a partial cloud and says so") {
   CHECK(r.status == 0);
   CHECK(r.err.find("the cloud is partial") != std::string::npos);
 }
+
+TEST_CASE("points writes the same cloud with every back end, and refuses an unknown one") {
+  TempFolder dir("points");
+  const std::string jit = dir / "jit.ply";
+  REQUIRE(run_isocloud("points steiner --depth 6 --backend jit -o " + jit).status == 0);
+  for (const char* backend : {"interpreter", "emitted-c"}) {
+    CAPTURE(std::string(backend));
+    const std::string other = dir / (std::string(backend) + ".ply");
+    REQUIRE(run_isocloud("points steiner --depth 6 --backend " + std::string(backend) + " -o " + other).status == 0);
+    CHECK(read_file(other) == read_file(jit));
+  }
+  const auto r = run_isocloud("points steiner --backend gpu -o " + dir / "x.ply");
+  CHECK(r.status != 0);
+  CHECK(r.err.find("--backend") != std::string::npos);
+}
+
+TEST_CASE("eval gives the same value and gradient with every back end") {
+  const std::string at = " --at 0.3,0.2,0.1 --grad";
+  const auto jit = run_isocloud("eval boy" + at);
+  REQUIRE(jit.status == 0);
+  for (const char* backend : {"interpreter", "emitted-c"}) {
+    const auto other = run_isocloud("eval boy" + at + " --backend " + backend);
+    CHECK(other.status == 0);
+    CHECK(other.out == jit.out);
+  }
+}
