@@ -33,6 +33,7 @@ class Shader {
     const Shading& s = shading_;
     glm::dvec3 n = vec(frame_.normal[at]);
     if ((frame_.flags[at] & runtime::Singular) != 0 || glm::dot(n, n) == 0) return s.singular;
+    if (frame_.kind[at] == runtime::ObjectKind::Curve) return s.curve;  // a curve has no normal to light it by
     const glm::dvec3 v = camera_.towards_eye(vec(frame_.position[at]));
     const bool facing = glm::dot(n, v) >= 0;
     if (!facing) n = -n;

@@ -25,6 +25,7 @@ struct Shading {
   Rgb back = parse_color("steelblue");  // where the normal faces away from the viewer
   Rgb singular = parse_color("crimson");  // points whose normal is undefined, drawn unlit
   Rgb cut = parse_color("grey");          // points on a clipping surface
+  Rgb curve = parse_color("black");       // points of curves between surfaces, drawn unlit
   Rgb background = parse_color("white");
   double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};

@@ -59,7 +59,10 @@ class ZBuffer {
     int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
     span(p.x, 0.5 * side, camera_.width(), x0, x1);
     span(p.y, 0.5 * side, camera_.height(), y0, y1);
-    const Entry e = entry(static_cast<float>(p.depth), i);
+    // A curve lies on the surfaces it joins, whose splats reach a node's
+    // diagonal in front of it: drawn that much nearer, it stays visible.
+    const double bias = drawing.points[i].kind == runtime::ObjectKind::Curve ? drawing.node_side(i) * std::sqrt(3.0) : 0;
+    const Entry e = entry(static_cast<float>(std::max(p.depth - bias, 0.5 * p.depth)), i);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) keep_nearest(slot(x, y), e);
     }

@@ -193,6 +193,7 @@ render::Shading shading_of(const View& v) {
   s.front = v.front;
   s.back = v.back;
   s.singular = v.singular;
+  s.curve = v.curve;
   s.background = v.background;
   return s;
 }

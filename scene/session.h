@@ -67,6 +67,8 @@ class Session {
 
   // Each stage throws parser::FormulaError (positioned) or std::runtime_error
   // for what cannot be done, and Cancelled; a failed stage changes nothing kept.
+  // The references returned stay valid until a later call computes a new
+  // cloud (or image); one session is used from one thread at a time.
   const LoadedSurface& load(const SurfaceSource& source);
   // f's evaluators for the engine, compiled once per test and back end.
   const runtime::SurfaceFunctions& functions(ir::NodeId f, runtime::ExclusionTest test, codegen::Backend backend);

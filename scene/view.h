@@ -23,6 +23,7 @@ struct View {
   render::Rgb front = render::parse_color("gold");
   render::Rgb back = render::parse_color("steelblue");
   render::Rgb singular = render::parse_color("crimson");
+  render::Rgb curve = render::parse_color("black");
   render::Rgb background = render::parse_color("white");
   bool operator==(const View&) const = default;
 };

@@ -184,7 +184,9 @@ TEST_CASE("the frame buffer holds, at each pixel, the nearest covering point, by
           const auto& [p, half] = squares[i];
           const double dx = std::abs(x + 0.5 - p.x), dy = std::abs(y + 0.5 - p.y);
           edge = edge || (std::abs(dx - half) < 1e-6 && dy < half + 1e-6) || (std::abs(dy - half) < 1e-6 && dx < half + 1e-6);
-          const auto depth = static_cast<float>(p.depth);
+          // Curves are drawn a node diagonal nearer (splatting.h).
+          const double bias = points[i].kind == runtime::ObjectKind::Curve ? drawing.node_side(i) * std::sqrt(3.0) : 0;
+          const auto depth = static_cast<float>(std::max(p.depth - bias, 0.5 * p.depth));
           if (dx < half && dy < half && (nearest == render::FrameBuffer::no_source || depth < nearest_depth)) {
             nearest = i;
             nearest_depth = depth;
@@ -505,4 +507,25 @@ TEST_CASE("an image written as PNG and EXR reads back with its size and channels
   for (const auto& entry : std::filesystem::directory_iterator(dir)) left += entry.path().filename().string().starts_with(".");
   CHECK(left == 0);  // no temporary left behind
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a curve point draws over the surface it lies on, unlit in the curve colour") {
+  // A surface point just in front of a curve point on the same line of sight
+  // (seen along -x, orthographic): without the curve's bias it would hide it.
+  runtime::PointList points = {point_at(0.01F, 0, 0, 5), point_at(0, 0, 0, 5)};
+  points[1].kind = runtime::ObjectKind::Curve;
+  const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
+  render::RenderOptions options;
+  options.view.width = options.view.height = 64;
+  options.view.framing = render::Framing::Box;
+  options.view.orthographic = true;
+  options.view.azimuth = options.view.elevation = 0;
+  options.shading.curve = render::parse_color("#0000ff");
+  const render::Image image = render::render(drawing, options);
+  const float* centre = image.pixel(32, 32);
+  CHECK(centre[0] == doctest::Approx(0));
+  CHECK(centre[2] == doctest::Approx(1));
+  points[1].kind = runtime::ObjectKind::Surface;
+  const float* hidden = render::render(drawing, options).pixel(32, 32);
+  CHECK(hidden[0] > 0.5F);  // the gold surface point wins without the curve
 }
