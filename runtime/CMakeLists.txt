@@ -1,6 +1,6 @@
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(runtime
-  SOURCES engine.cpp octree_worker.cpp plot_block.cpp plotting_rules.cpp implicit_set.cpp set_exclusion.cpp
+  SOURCES engine.cpp octree_worker.cpp plot_block.cpp implicit_set.cpp set_exclusion.cpp
     curve_projection.cpp large_allocator.cpp surface_compiler.cpp ply_writer.cpp
   DEPENDS isocloud::codegen isocloud::ir
   PRIVATE_DEPENDS TBB::tbb

@@ -170,15 +170,12 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
       f.gradient_batch(cells, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data(), values_[1].data(),
                        values_[2].data(), values_[3].data());
     }
+    // The set's closeness folded in function by function (rules::set_closeness).
     for (std::size_t n = 0; n < cells; ++n) {
       const double length = options_.closeness == Closeness::Value ? 0 : std::hypot(values_[1][n], values_[2][n], values_[3][n]);
-      function_closeness_[k][n] = rules::closeness(options_.closeness, values_[0][n], length);
+      const double c = rules::closeness(options_.closeness, values_[0][n], length);
+      closeness_[n] = k == 0 ? c : rules::set_closeness(std::array<double, 2>{closeness_[n], c});
     }
-  }
-  for (std::size_t n = 0; n < cells; ++n) {
-    std::array<double, max_set_functions> per_function{};
-    for (std::size_t k = 0; k < count; ++k) per_function[k] = function_closeness_[k][n];
-    closeness_[n] = rules::set_closeness(std::span<const double>(per_function.data(), count));
   }
 }
 
@@ -201,14 +198,6 @@ void BlockPlotter::set_box(std::size_t slot, int u, int v, int w, int width) {
   const int from[3] = {u, v, w};
   for (std::size_t a = 0; a < 3; ++a)
     boxes_[a][slot] = isocloud_iv_make(axis_[a][static_cast<std::size_t>(from[a] + 1)], axis_[a][static_cast<std::size_t>(from[a] + 1 + width)]);
-}
-
-std::array<double, 3> BlockPlotter::lo(int u, int v, int w) const {
-  return {axis_[0][static_cast<std::size_t>(u + 1)], axis_[1][static_cast<std::size_t>(v + 1)], axis_[2][static_cast<std::size_t>(w + 1)]};
-}
-
-std::array<double, 3> BlockPlotter::hi(int u, int v, int w) const {
-  return {axis_[0][static_cast<std::size_t>(u + 2)], axis_[1][static_cast<std::size_t>(v + 2)], axis_[2][static_cast<std::size_t>(w + 2)]};
 }
 
 }  // namespace isocloud::runtime

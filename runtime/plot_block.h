@@ -48,8 +48,13 @@ class BlockPlotter {
   void measure_closeness(EngineStats& stats);
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
   void set_box(std::size_t slot, int u, int v, int w, int width);
-  std::array<double, 3> lo(int u, int v, int w) const;
-  std::array<double, 3> hi(int u, int v, int w) const;
+  // The corners of local node (u, v, w) nearest to and farthest from the origin.
+  std::array<double, 3> lo(int u, int v, int w) const {
+    return {axis_[0][static_cast<std::size_t>(u + 1)], axis_[1][static_cast<std::size_t>(v + 1)], axis_[2][static_cast<std::size_t>(w + 1)]};
+  }
+  std::array<double, 3> hi(int u, int v, int w) const {
+    return {axis_[0][static_cast<std::size_t>(u + 2)], axis_[1][static_cast<std::size_t>(v + 2)], axis_[2][static_cast<std::size_t>(w + 2)]};
+  }
 
   const ImplicitSet& set_;
   SetExclusion& exclusion_;
@@ -67,7 +72,6 @@ class BlockPlotter {
   std::array<bool, SetExclusion::batch> holds_{};
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
-  std::array<std::array<double, cells>, max_set_functions> function_closeness_{};
 };
 
 }  // namespace isocloud::runtime

@@ -4,7 +4,9 @@
 // the lattice every node's coordinates come from.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -24,33 +26,33 @@ namespace isocloud::runtime::rules {
 using Corners = std::array<double, 8>;
 
 // Point sampling: some corner value <= 0 and some >= 0 (NaN counts as neither).
-bool changes_sign(const Corners& corner);
+inline bool changes_sign(const Corners& corner);
 
 // The largest |f| over the corners (0 when all are NaN).
-double corner_spread(const Corners& corner);
+inline double corner_spread(const Corners& corner);
 
 // Coordinate of lattice index i at `depth` on an axis from lo to hi. The one
 // formula for every node and corner: the same double for the same integer at
 // a depth, whichever node asks, so neighbours share faces and corners exactly.
-double lattice_coordinate(double lo, double hi, std::int64_t i, int depth);
+inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth);
 
 // The render point of a node from lo to hi: its centre, or (Table I's "PC")
 // the centroid of the edge roots, each placed by linear interpolation of the
 // corner values; the centre where no edge has a finite root.
-std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
-std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner);
 
 // Whether a point's gradient of length `gradient_length` predicts much less
 // change across a node of size h than its corners show (`spread`), or is not
 // finite: then f varies to second order there (crossing sheets, rays,
 // singular points) and the normal is not to be trusted.
-bool singular(double gradient_length, double h, double spread);
+inline bool singular(double gradient_length, double h, double spread);
 
 // Whether two gradients are (nearly) parallel, the sine of their angle below
 // `parallel_sine`, or one vanishes: the curve f = g = 0 has no tangent there.
 inline constexpr double parallel_sine = 0.1;
-bool nearly_parallel(const std::array<double, 3>& a, const std::array<double, 3>& b);
+inline bool nearly_parallel(const std::array<double, 3>& a, const std::array<double, 3>& b);
 
 // Pruning (Section II-A): a node without a sign change is a false positive
 // when at least this many of its 26 neighbours are closer to the set and may
@@ -58,12 +60,93 @@ bool nearly_parallel(const std::array<double, 3>& a, const std::array<double, 3>
 inline constexpr int false_positive_neighbours = 3;
 inline bool false_positive(int closer_holding) { return closer_holding >= false_positive_neighbours; }
 
-double closeness(Closeness kind, double value, double gradient_length);
+inline double closeness(Closeness kind, double value, double gradient_length);
 // Closeness to a set of several functions' zeros: the largest of theirs, NaN
 // if any is NaN (a NaN is never closer).
-double set_closeness(std::span<const double> per_function);
+inline double set_closeness(std::span<const double> per_function);
 
 // Whether the closed boxes [lo, hi] and `region` meet.
-bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+inline bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+
+// The definitions, inline: they run for every plotting node.
+inline bool changes_sign(const Corners& corner) {
+  bool negative = false, positive = false;
+  for (double v : corner) {
+    negative = negative || v <= 0;
+    positive = positive || v >= 0;
+  }
+  return negative && positive;
+}
+
+inline double corner_spread(const Corners& corner) {
+  double s = 0;
+  for (double v : corner) s = std::max(s, std::fabs(v));
+  return s;
+}
+
+inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth) {
+  return lo + (hi - lo) * (static_cast<double>(i) * std::ldexp(1.0, -depth));  // i * 2^-depth is exact
+}
+
+inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+}
+
+inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                                         const Corners& corner) {
+  std::array<double, 3> sum{0, 0, 0};
+  int roots = 0;
+  for (int a = 0; a < 8; ++a) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int b = a | (1 << axis);
+      if (b == a) continue;  // each edge once, from its lower corner
+      const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
+      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb) continue;
+      const double t = fa / (fa - fb);
+      if (!std::isfinite(t)) continue;  // an infinite corner value (a pole on the corner)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+        sum[k] += static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+      }
+      ++roots;
+    }
+  }
+  if (roots == 0) return node_centre(lo, hi);
+  for (double& s : sum) s /= roots;
+  return sum;
+}
+
+// One smooth sheet through the node keeps every corner within sqrt(3)/2 node
+// widths of it, so |grad| h >= 1.15 max|f| to first order; below half that,
+// f varies to second order.
+inline bool singular(double gradient_length, double h, double spread) {
+  return !(gradient_length * h > 0.5 * spread) || !std::isfinite(gradient_length);
+}
+
+inline bool nearly_parallel(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double cross = std::hypot(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+  const double scale = std::hypot(a[0], a[1], a[2]) * std::hypot(b[0], b[1], b[2]);
+  return !(cross > parallel_sine * scale) || !std::isfinite(scale);
+}
+
+inline double closeness(Closeness kind, double value, double gradient_length) {
+  return kind == Closeness::Value ? std::fabs(value) : std::fabs(value) / gradient_length;
+}
+
+inline double set_closeness(std::span<const double> per_function) {
+  double c = 0;
+  for (double v : per_function) {
+    if (std::isnan(v)) return v;
+    c = std::max(c, v);
+  }
+  return c;
+}
+
+inline bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!(lo[a] <= region.hi[a] && hi[a] >= region.lo[a])) return false;
+  }
+  return true;
+}
 
 }  // namespace isocloud::runtime::rules
