@@ -33,9 +33,14 @@ std::string name_of(const Names<Enum>& names, Enum value) {
   return "?";
 }
 
+// An option naming one of `names`; its help shows the names and the default.
 template <class Enum>
 void add_choice(CLI::App& command, const std::string& flag, Enum& value, const Names<Enum>& names, const std::string& help) {
-  command.add_option(flag, value, help)->transform(CLI::CheckedTransformer(names))->default_str(name_of(names, value));
+  std::string choices;
+  for (const auto& entry : names) choices += (choices.empty() ? "" : "|") + entry.first;
+  command.add_option(flag, value, help + " (default " + name_of(names, value) + ")")
+      ->transform(CLI::CheckedTransformer(names).description(""))
+      ->type_name(choices);
 }
 
 // A whole number, all of `text`; nothing where it is not one or is too large.
@@ -119,15 +124,15 @@ void add_drawing_options(CLI::App& command, scene::Scene& scene) {
 }
 
 void add_backend_option(CLI::App& command, codegen::Backend& backend) {
-  add_choice(command, "--backend", backend, backends, "what compiles the evaluators: jit, interpreter or emitted-c");
+  add_choice(command, "--backend", backend, backends, "what compiles the evaluators");
 }
 
 void add_run_options(CLI::App& command, scene::Run& run, int& threads) {
   command.add_option("--depth", run.depth, "plot depth: 2^depth cells along each side of the box")
       ->check(CLI::Range(runtime::min_plot_depth, runtime::max_plot_depth));
-  add_choice(command, "--test", run.test, tests, "exclusion test: interval, affine or mvf");
+  add_choice(command, "--test", run.test, tests, "exclusion test");
   command.add_flag_function("--no-prune", [&run](std::int64_t) { run.prune = false; }, "keep every node the exclusion test cannot exclude");
-  add_choice(command, "--render-point", run.render_point, render_points, "node center or polygon centroid");
+  add_choice(command, "--render-point", run.render_point, render_points, "render point: node center or polygon centroid");
   add_choice(command, "--closeness", run.closeness, closenesses, "pruning's measure of closeness: |f| (value) or |f|/|grad f| (distance)");
   command.add_option("--max-points", run.max_points, "stop with a partial cloud beyond this many points")
       ->check(CLI::Range(std::size_t{1}, runtime::max_point_budget));

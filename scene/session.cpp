@@ -41,7 +41,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 struct Session::State {
-  State(parser::SurfaceLibrary l, int t) : library(std::move(l)), threads(pool_size(t)), arena(threads) {}
+  State(parser::SurfaceLibrary l, int t) : library(std::move(l)), threads(pool_size(t)) {}
 
   static int pool_size(int t) { return t > 0 ? t : tbb::this_task_arena::max_concurrency(); }
 
@@ -63,7 +63,6 @@ struct Session::State {
 
   parser::SurfaceLibrary library;
   int threads;
-  tbb::task_arena arena;
   ir::Graph graph;
   std::function<void(Stage, double)> progress;
   const std::atomic<bool>* cancel = nullptr;
@@ -86,8 +85,6 @@ int Session::threads() const { return state_->threads; }
 
 void Session::set_threads(int threads) {
   state_->threads = State::pool_size(threads);
-  state_->arena.terminate();
-  state_->arena.initialize(state_->threads);
 }
 
 std::optional<CloudResult> Session::kept_cloud() const {
@@ -136,7 +133,7 @@ runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
     return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).root, run.test, run.backend);
   };
   const auto generate = [&](const runtime::ImplicitSet& set) {
-    runtime::PointCloud part = state_->arena.execute([&] { return runtime::generate(set, options); });
+    runtime::PointCloud part = runtime::generate(set, options);
     if (part.stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
     return part;
   };
@@ -210,17 +207,15 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
   Clipping clipping;
   if (scene.clip) clipping.surface = field_expression(state_->graph, surface.root, *scene.clip);
   clipping.box = scene.clip_box;
-  state_->arena.execute([&] {
-    if (clipping.surface || clipping.box) {
-      const double band = std::ldexp(largest_side(cloud.box), -run.depth);
-      d.marks = clip_marks(state_->graph, clipping, cloud.cloud.points, band, run.backend, state_->threads);
-    }
-    if (scene.color_by) {
-      const ir::NodeId field = field_expression(state_->graph, surface.root, *scene.color_by);
-      d.field = evaluate_at_points(state_->graph, field, cloud.cloud.points, run.backend, state_->threads);
-      d.field_range = symmetric_range(d.field);
-    }
-  });
+  if (clipping.surface || clipping.box) {
+    const double band = std::ldexp(largest_side(cloud.box), -run.depth);
+    d.marks = clip_marks(state_->graph, clipping, cloud.cloud.points, band, run.backend, state_->threads);
+  }
+  if (scene.color_by) {
+    const ir::NodeId field = field_expression(state_->graph, surface.root, *scene.color_by);
+    d.field = evaluate_at_points(state_->graph, field, cloud.cloud.points, run.backend, state_->threads);
+    d.field_range = symmetric_range(d.field);
+  }
   kept.reset();
   return kept.emplace(std::move(d));
 }
@@ -248,7 +243,7 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   options.splat_scale = view.splat;
   options.threads = state_->threads;
   if (scene.color_by) options.legend = render::Legend{d.field_range, scene.color_by->text};
-  render::Image image = state_->arena.execute([&] { return render::render(drawing, options); });
+  render::Image image = render::render(drawing, options);
   kept.reset();
   kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range});
   return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range};

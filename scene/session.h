@@ -48,7 +48,8 @@ struct ImageResult {
 
 class Session {
  public:
-  // `threads`: the session's thread pool (0: all cores).
+  // `threads`: how many threads every stage runs on (0: all cores); the
+  // stages share oneTBB's one pool of worker threads.
   explicit Session(parser::SurfaceLibrary library, int threads = 0);
   ~Session();
   Session(const Session&) = delete;
@@ -62,7 +63,7 @@ class Session {
   const parser::SurfaceLibrary& library() const;
   ir::Graph& graph();
   int threads() const;
-  // A new size for the thread pool (0: all cores); what is kept stays.
+  // A new thread count (0: all cores); what is kept stays.
   void set_threads(int threads);
 
   // Each stage throws parser::FormulaError (positioned) or std::runtime_error
