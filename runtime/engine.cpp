@@ -30,12 +30,20 @@ void merge(EngineStats& into, const EngineStats& part) {
   into.off_curve += part.off_curve;
 }
 
+// The level a run keeps: four above the plot depth, where a node stands for
+// 4096 plotting nodes, so that keeping them costs next to nothing (the
+// plotting blocks, 64 times as many, cost a quarter of a large run's time in
+// page faults).
+int kept_depth(const EngineOptions& options) { return std::max(options.depth - 4, 0); }
+
 // Phase one: breadth-first from the root until there are enough nodes to
 // share among the threads, or the level of the plotting blocks (two above the plot depth) is reached.
-std::vector<Cell> first_phase(OctreeWorker& worker, int& depth, std::size_t wanted, EngineStats& stats, const EngineOptions& o) {
+std::vector<Cell> first_phase(OctreeWorker& worker, int& depth, std::size_t wanted, EngineStats& stats, const EngineOptions& o,
+                              int kept_level, std::vector<Cell>& kept) {
   std::vector<Cell> level = {{0, 0, 0}};
   depth = 0;
   while (depth + 2 < o.depth && !level.empty() && level.size() < wanted) {
+    if (depth == kept_level) kept = level;  // the tasks start below the kept level
     std::vector<Cell> next;
     for (const Cell& cell : level) {
       const std::vector<Cell> children = worker.surviving_children(cell, depth, stats);
@@ -48,13 +56,13 @@ std::vector<Cell> first_phase(OctreeWorker& worker, int& depth, std::size_t want
 }
 
 // The tasks' points, in task order (Morton order), copied in parallel; the
-// blocks they visited become the kept octree.
+// nodes they kept become the kept octree.
 void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena& arena) {
   std::vector<std::size_t> offset(results.size() + 1, 0);
   for (std::size_t t = 0; t < results.size(); ++t) {
     offset[t + 1] = offset[t] + results[t].points.size();
     merge(cloud.stats, results[t].stats);
-    cloud.octree.cells.insert(cloud.octree.cells.end(), results[t].blocks.begin(), results[t].blocks.end());
+    cloud.octree.cells.insert(cloud.octree.cells.end(), results[t].kept.begin(), results[t].kept.end());
   }
   cloud.points.resize(offset.back());
   arena.execute([&] {
@@ -102,7 +110,7 @@ void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, Poi
     });
   });
   cloud.octree.box = options.box;
-  cloud.octree.depth = options.depth - 2;
+  cloud.octree.depth = shared.kept_depth;
   gather(results, cloud, arena);
   if (cloud.stats.depths.size() < static_cast<std::size_t>(options.depth) + 1)
     cloud.stats.depths.resize(static_cast<std::size_t>(options.depth) + 1);
@@ -119,6 +127,7 @@ PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
   check(set, options);
   const auto start = std::chrono::steady_clock::now();
   SharedRun shared{set, options};
+  shared.kept_depth = kept_depth(options);
   PointCloud cloud;
   // The root is tested like any child: by its own enclosure.
   OctreeWorker root_worker(shared);
@@ -134,7 +143,8 @@ PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
     cloud.stats.depths.resize(1);
     cloud.stats.depths[0].interval_evaluations = 1;
     if (holds && root_worker.in_region({0, 0, 0}, 0))
-      tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(thread_count(options)), cloud.stats, options);
+      tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(thread_count(options)), cloud.stats, options,
+                          shared.kept_depth, cloud.octree.cells);
   }
   run_tasks(shared, tasks, first_depth, cloud);
   cloud.stats.seconds = seconds_since(start);
@@ -161,6 +171,7 @@ PointCloud resume(const ImplicitSet& set, const KeptOctree& octree, const Engine
       if (worker.in_region(cell, octree.depth)) tasks.push_back(cell);
     }
   }
+  shared.kept_depth = kept_depth(deeper);
   run_tasks(shared, tasks, octree.depth, cloud);
   cloud.stats.seconds = seconds_since(start);
   return cloud;

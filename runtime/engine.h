@@ -86,9 +86,9 @@ struct EngineStats {
 
 using Cell = std::array<std::int64_t, 3>;  // integer coordinates of a node at a depth
 
-// The octree a run made, to refine it later: the nodes at `depth` (two above
-// the plot depth: the plotting blocks) that survived the exclusion test and
-// meet the region, in Morton order. Complete only when the run finished.
+// The octree a run made, to refine it later: the nodes at `depth` (four above
+// the plot depth, or the root) that survived the exclusion test and meet the
+// region, in Morton order. Complete only when the run finished.
 struct KeptOctree {
   Box box;        // the lattice's box
   int depth = 0;  // of the cells

@@ -36,8 +36,8 @@ void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) { subd
 
 void OctreeWorker::subdivide(const Cell& cell, int depth, TaskResult& out) {
   if (run_.stopping()) return;
+  if (depth == run_.kept_depth) out.kept.push_back(cell);
   if (depth + 2 == options_.depth) {
-    out.blocks.push_back(cell);
     pending_.clear();
     plotter_.plot(cell, pending_, out.stats);
     emit_pending(out);

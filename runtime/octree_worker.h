@@ -22,6 +22,7 @@ struct SharedRun {
   SharedRun(const ImplicitSet& s, const EngineOptions& o) : set(s), options(o) {}
   const ImplicitSet& set;
   const EngineOptions& options;
+  int kept_depth = 0;  // the level of the nodes the run keeps (KeptOctree)
   std::atomic<std::size_t> points{0};
   std::atomic<bool> stop{false};
   StopReason stopped = StopReason::Finished;
@@ -35,7 +36,7 @@ struct SharedRun {
 struct TaskResult {
   PointList points;
   EngineStats stats;
-  std::vector<Cell> blocks;  // the plotting blocks it visited, in Morton order
+  std::vector<Cell> kept;  // the nodes at the kept depth it subdivided, in Morton order
 };
 
 // Scratch memory and the exclusion test of one thread.
@@ -68,8 +69,11 @@ class OctreeWorker {
   isocloud_interval side(std::int64_t i, int depth, int axis) const;
 
   SharedRun& run_;
-  const EngineOptions& options_;
-  const ImplicitSet& set_;
+  // Copies, not references: the hot loops read them at every node, and the
+  // caller's originals (on its stack) can share a cache line with what
+  // another thread writes.
+  const EngineOptions options_;
+  const ImplicitSet set_;
   SetExclusion exclusion_;
   BlockPlotter plotter_;
   CurveProjector projector_;

@@ -350,7 +350,7 @@ TEST_CASE("resuming a kept octree on a sub-box two levels deeper gives a fresh r
     options.depth = 6;
     options.region = runtime::Box{{-0.8, -0.8, -0.8}, {0.6, 0.5, 0.7}};
     const runtime::PointCloud coarse = runtime::generate(set, options);
-    CHECK(coarse.octree.depth == 4);
+    CHECK(coarse.octree.depth == 2);
     CHECK(!coarse.octree.cells.empty());
     runtime::EngineOptions deeper = options;
     deeper.depth = 8;
