@@ -155,6 +155,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) {
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene);
   runtime::PointCloud computed = fresh_cloud(scene, run);
+  state_->drawn.reset();
   state_->image.reset();
   kept.reset();  // the old cloud goes before the next is kept
   kept.emplace(State::KeptCloud{std::move(geometry), run, box, std::move(computed)});

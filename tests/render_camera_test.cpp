@@ -117,13 +117,9 @@ TEST_CASE("point framing includes lone points and hidden points are not framed, 
 TEST_CASE("Framing::Box frames the engine box as before, wherever the points are") {
   const runtime::PointList points = {point_at(0.9F, 0.9F, 0.9F, 5)};
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
-  render::RenderOptions options;
+  render::RenderOptions options = side_view(200);
   render::ViewOptions& view = options.view;
-  view.width = view.height = 200;
-  view.framing = render::Framing::Box;
-  view.orthographic = true;
   // Seen along -x the cube's half-width is 1; from 45 degrees, sqrt(2).
-  view.azimuth = view.elevation = 0;
   CHECK(render::camera_of(drawing, options).pixels_per_unit(1) == doctest::Approx(0.94 * 100));
   view.azimuth = 45;
   CHECK(render::camera_of(drawing, options).pixels_per_unit(1) == doctest::Approx(0.94 * 100 / std::sqrt(2.0)));

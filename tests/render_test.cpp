@@ -155,12 +155,7 @@ TEST_CASE("a cloud mixing depths sizes each splat by its own node") {
   // Seen along -x, orthographic: y to the right, z up, 94 pixels per unit.
   const runtime::PointList points = {point_at(0, -0.5F, 0, 3), point_at(0, 0.5F, 0, 5)};
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
-  render::RenderOptions options;
-  render::ViewOptions& view = options.view;
-  view.width = view.height = 200;
-  view.framing = render::Framing::Box;
-  view.orthographic = true;
-  view.azimuth = view.elevation = 0;
+  const render::RenderOptions options = side_view(200);
   const render::Camera camera = render::camera_of(drawing, options);
   render::FrameBuffer frame;
   render::splat(drawing, camera, 1, frame);
@@ -328,11 +323,7 @@ TEST_CASE("a curve point draws over the surface it lies on, unlit in the curve c
   runtime::PointList points = {point_at(0.01F, 0, 0, 5), point_at(0, 0, 0, 5)};
   points[1].kind = runtime::ObjectKind::Curve;
   const render::Drawing drawing{points, 2, unit_box, {}, {}, 1};
-  render::RenderOptions options;
-  options.view.width = options.view.height = 64;
-  options.view.framing = render::Framing::Box;
-  options.view.orthographic = true;
-  options.view.azimuth = options.view.elevation = 0;
+  render::RenderOptions options = side_view(64);
   options.shading.curve = render::parse_color("#0000ff");
   const render::Image image = render::render(drawing, options);
   const float* centre = image.pixel(32, 32);

@@ -33,6 +33,17 @@ struct Cloud {
 
 inline const runtime::Box unit_box{{-1, -1, -1}, {1, 1, 1}};
 
+// A side x side picture of the engine box seen along -x, orthographic: y to
+// the right, z up, 0.94 * side / 2 pixels per unit in a unit box.
+inline render::RenderOptions side_view(int side) {
+  render::RenderOptions options;
+  options.view.width = options.view.height = side;
+  options.view.framing = render::Framing::Box;
+  options.view.orthographic = true;
+  options.view.azimuth = options.view.elevation = 0;
+  return options;
+}
+
 inline bool covered(const render::Image& image, int x, int y) { return image.pixel(x, y)[3] > 0; }
 
 inline std::size_t coverage(const render::Image& image) {
