@@ -1,6 +1,6 @@
 add_executable(isocloud main.cpp arguments.cpp command_support.cpp scene_options.cpp eval_command.cpp diff_command.cpp
   print_command.cpp list_command.cpp compile_command.cpp points_command.cpp render_command.cpp
-  repl_command.cpp repl_session.cpp line_reader.cpp derivatives.cpp interruption.cpp)
+  repl_command.cpp repl_session.cpp line_reader.cpp derivatives.cpp interruption.cpp intersection_check.cpp)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)

@@ -1,5 +1,6 @@
 // isocloud points SURFACE --depth D -o cloud.ply: the engine's point cloud.
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <memory>
 
@@ -8,12 +9,16 @@
 #include "command_support.h"
 #include "commands.h"
 #include "interruptible.h"
+#include "intersection_check.h"
 #include "isocloud/runtime/ply_writer.h"
 #include "scene_options.h"
 
 namespace isocloud::cli {
 
 namespace {
+
+// Which of the cloud's points are written.
+enum class Only { All, Surface, Curve, Singular };
 
 struct PointsOptions {
   scene::Scene scene = scene::scene_of({});
@@ -22,7 +27,26 @@ struct PointsOptions {
   std::string output;
   bool ascii = false;
   std::string stats;
+  Only only = Only::All;
 };
+
+bool wanted(const runtime::CloudPoint& p, Only only) {
+  switch (only) {
+    case Only::All: return true;
+    case Only::Surface: return p.kind == runtime::ObjectKind::Surface;
+    case Only::Curve: return p.kind == runtime::ObjectKind::Curve;
+    case Only::Singular: return p.kind == runtime::ObjectKind::Surface && (p.flags & runtime::Singular) != 0;
+  }
+  return false;
+}
+
+runtime::PointList chosen_points(const runtime::PointList& points, Only only) {
+  runtime::PointList chosen;
+  for (const runtime::CloudPoint& p : points) {
+    if (wanted(p, only)) chosen.push_back(p);
+  }
+  return chosen;
+}
 
 void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
   nlohmann::json depths = nlohmann::json::array();
@@ -45,8 +69,15 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
 void run_points(const PointsOptions& o) {
   scene::Session session = make_session(o.threads);
   const scene::CloudResult result = interruptible(session, "nothing written", [&](scene::Session& s) { return s.cloud(o.scene, o.run); });
+  check_intersections(session, o.scene, o.run, result, std::cerr);
   const runtime::PointCloud& cloud = result.cloud;
-  runtime::write_ply(cloud.points, o.output, o.ascii);
+  if (o.only == Only::All) {
+    runtime::write_ply(cloud.points, o.output, o.ascii);
+  } else {
+    const runtime::PointList chosen = chosen_points(cloud.points, o.only);
+    runtime::write_ply(chosen, o.output, o.ascii);
+    std::cerr << "isocloud: wrote " << chosen.size() << " of the points\n";
+  }
   if (!o.stats.empty()) write_stats(cloud, o.stats);
   std::cerr << "isocloud: " << cloud.points.size() << " points in " << cloud.stats.seconds << " s ("
             << cloud.stats.plotting_nodes << " plotting nodes, " << cloud.stats.pruned << " pruned)"
@@ -62,10 +93,18 @@ void add_points_command(CLI::App& app) {
   auto o = std::make_shared<PointsOptions>();
   CLI::App* command = app.add_subcommand("points", "Subdivide the box into an octree and write the point cloud (PLY)");
   add_surface_options(*command, o->scene.surfaces.front());
+  add_curve_options(*command, o->scene);
   add_box_option(*command, o->scene);
   add_run_options(*command, o->run, o->threads);
   command->add_option("-o,--output", o->output, "the PLY file to write")->required();
   command->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary");
+  const std::map<std::string, Only> only = {{"surface", Only::Surface}, {"curve", Only::Curve}, {"singular", Only::Singular}};
+  command
+      ->add_option_function<std::string>(
+          "--only", [o, only](const std::string& name) { o->only = only.at(name); },
+          "write only the surfaces' points, the curves' or the surfaces' singular points")
+      ->check(CLI::IsMember({"surface", "curve", "singular"}))
+      ->type_name("surface|curve|singular");
   command->add_option("--stats", o->stats, "also write statistics as JSON")->type_name("FILE");
   command->callback([o] { run_points(*o); });
 }

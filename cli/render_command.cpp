@@ -6,6 +6,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "interruptible.h"
+#include "intersection_check.h"
 #include "isocloud/render/image.h"
 #include "scene_options.h"
 
@@ -22,9 +23,11 @@ struct RenderCommandOptions {
 };
 
 void run_render(const RenderCommandOptions& o) {
+  check_scene(o.scene);
   scene::Session session = make_session(o.threads);
   const scene::ImageResult result =
       interruptible(session, "nothing written", [&](scene::Session& s) { return s.image(o.scene, o.run, o.view); });
+  check_intersections(session, o.scene, o.run, *session.kept_cloud(), std::cerr);
   const runtime::PointCloud& cloud = result.cloud;
   if (cloud.points.empty()) std::cerr << "isocloud: warning: no points: the surface does not meet the box\n";
   const auto start = std::chrono::steady_clock::now();
@@ -44,6 +47,7 @@ void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* command = app.add_subcommand("render", "Render the surface's point cloud to an image (PNG, EXR, ...)");
   add_surface_options(*command, o->scene.surfaces.front());
+  add_curve_options(*command, o->scene);
   add_box_option(*command, o->scene);
   add_run_options(*command, o->run, o->threads);
   add_drawing_options(*command, o->scene);

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "derivatives.h"
 #include "interruptible.h"
+#include "intersection_check.h"
 #include "isocloud/ir/derivative.h"
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
@@ -26,9 +27,11 @@ constexpr const char* help_text = R"(Commands:
   set OPTION VALUE            any option of 'isocloud render': depth, box, test, no-prune,
                               render-point, closeness, max-points, backend, threads, size, view,
                               look-from, orthographic, fov, distance, frame, aa, color-by,
-                              clip, clip-box, front, back, singular, background, splat
-                              ('none' switches off box, color-by, clip, clip-box, look-from
-                              and distance)
+                              clip, clip-box, explode, intersect, show, front, back, singular,
+                              curve-color, show-front, show-back, background, splat
+                              ('none' switches off box, color-by, clip, clip-box, explode,
+                              look-from and distance, and forgets every intersect; each
+                              'set intersect SURFACE' adds one; 'set show on|off')
   view AZ,EL                  the same as 'set view AZ,EL'
   render FILE                 render to an image (the cloud is reused when only the view,
                               colours or clipping changed)
@@ -143,7 +146,12 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
   const std::map<std::string, std::function<void()>> clearable = {
       {"box", [&] { scene.box.reset(); }},           {"color-by", [&] { scene.color_by.reset(); }},
       {"clip", [&] { scene.clip.reset(); }},         {"clip-box", [&] { scene.clip_box.reset(); }},
-      {"look-from", [&] { view.look_from.reset(); }}, {"distance", [&] { view.distance = 0; }}};
+      {"look-from", [&] { view.look_from.reset(); }}, {"distance", [&] { view.distance = 0; }},
+      {"explode", [&] { scene.explode.reset(); }},
+      {"intersect", [&] {
+         scene.surfaces.resize(1);
+         scene.curves.clear();
+       }}};
   if (value == "none" && clearable.contains(words[1])) {
     clearable.at(words[1])();
   } else {
@@ -151,6 +159,7 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
     add_box_option(parser, scene);
     add_run_options(parser, run, threads);
     add_drawing_options(parser, scene);
+    add_curve_options(parser, scene);
     add_view_options(parser, view);
     try {
       parser.parse(std::vector<std::string>{"--" + words[1] + "=" + value});
@@ -168,8 +177,10 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
 const scene::LoadedSurface& ReplSession::surface() { return session_.load(scene_.surfaces.front()); }
 
 void ReplSession::render(const std::string& output) {
+  check_scene(scene_);
   const scene::ImageResult result =
       interruptible(session_, "the session goes on", [&](scene::Session& s) { return s.image(scene_, run_, view_); });
+  check_intersections(session_, scene_, run_, *session_.kept_cloud(), out_);
   render::write_image(result.image, output);
   out_ << output << ": " << result.cloud.points.size() << " points ("
        << (result.cloud_reused ? "reused the point cloud" : "engine " + format_seconds(result.cloud.stats.seconds))
@@ -179,6 +190,7 @@ void ReplSession::render(const std::string& output) {
 void ReplSession::write_points(const std::string& output) {
   const scene::CloudResult result =
       interruptible(session_, "the session goes on", [&](scene::Session& s) { return s.cloud(scene_, run_); });
+  check_intersections(session_, scene_, run_, result, out_);
   runtime::write_ply(result.cloud.points, output, false);
   out_ << output << ": " << result.cloud.points.size() << " points\n";
 }

@@ -90,13 +90,13 @@ CLI::Option* add_parsed(CLI::App& command, const std::string& flag, T& target, P
   return command.add_option_function<std::string>(flag, [&target, parse](const std::string& text) { target = parse(text); }, help);
 }
 
+}  // namespace
+
 std::string box_text(const runtime::Box& b) {
   std::ostringstream out;
   out << b.lo[0] << ',' << b.hi[0] << ',' << b.lo[1] << ',' << b.hi[1] << ',' << b.lo[2] << ',' << b.hi[2];
   return out.str();
 }
-
-}  // namespace
 
 void add_surface_options(CLI::App& command, scene::SurfaceSource& surface) {
   command.add_option("formula", surface.formula.text, "a formula such as \"x^2 + y^2 + z^2 - 1\", a surface name, or a .surf file")
@@ -110,6 +110,22 @@ void add_box_option(CLI::App& command, scene::Scene& scene) {
       ->type_name("BOX");
 }
 
+void add_curve_options(CLI::App& command, scene::Scene& scene) {
+  command
+      .add_option_function<std::vector<std::string>>(
+          "--intersect",
+          [&scene](const std::vector<std::string>& formulas) {
+            for (const std::string& text : formulas) {
+              scene.surfaces.push_back({{"--intersect", text}, {}});
+              scene.curves.emplace_back(0, static_cast<int>(scene.surfaces.size() - 1));
+            }
+          },
+          "also draw the curve where this surface (a formula, name or .surf file) meets the first; repeatable")
+      ->type_name("SURFACE");
+  command.add_flag_function("--show", [&scene](std::int64_t on) { scene.shown = on > 0 ? scene::all_surfaces : 1; },
+                            "also draw the --intersect surfaces, in the --show-front and --show-back colours");
+}
+
 void add_drawing_options(CLI::App& command, scene::Scene& scene) {
   const auto expression = [](std::string origin) {
     return [origin](const std::string& text) { return scene::Expression{origin, text}; };
@@ -121,6 +137,8 @@ void add_drawing_options(CLI::App& command, scene::Scene& scene) {
   add_parsed(command, "--clip-box", scene.clip_box, [](const std::string& t) { return parse_box("--clip-box", t); },
              "keep only the points in this box")
       ->type_name("BOX");
+  command.add_option("--explode", scene.explode, "with --clip, draw the clipped-away side too, moved this far along the clip's normal")
+      ->type_name("DISTANCE");
 }
 
 void add_backend_option(CLI::App& command, codegen::Backend& backend) {
@@ -160,6 +178,9 @@ void add_view_options(CLI::App& command, scene::View& view) {
   add_parsed(command, "--back", view.back, parse_color, "colour where it faces away");
   add_parsed(command, "--singular", view.singular, parse_color, "colour of singular points (drawn unlit)");
   add_parsed(command, "--background", view.background, parse_color, "background colour");
+  add_parsed(command, "--curve-color", view.curve, parse_color, "colour of the --intersect curves (drawn unlit)");
+  add_parsed(command, "--show-front", view.show_front, parse_color, "front colour of the --show surfaces");
+  add_parsed(command, "--show-back", view.show_back, parse_color, "back colour of the --show surfaces");
   command.add_option("--splat", view.splat, "splat size over the projected node diagonal")->check(CLI::Range(0.25, 8.0));
 }
 
@@ -174,6 +195,10 @@ std::array<double, 3> parse_point(const std::string& text, const std::string& op
     start = comma + 1;
   }
   return point;
+}
+
+void check_scene(const scene::Scene& scene) {
+  if (scene.explode && !scene.clip) throw std::runtime_error("--explode needs --clip: it moves the side the clip hides");
 }
 
 std::string describe(const scene::Scene& s, const scene::Run& r, const scene::View& v) {
@@ -195,7 +220,10 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
   if (s.color_by) out << ", color-by " << s.color_by->text;
   if (s.clip) out << ", clip " << s.clip->text;
   if (s.clip_box) out << ", clip-box " << box_text(*s.clip_box);
+  if (s.explode) out << ", explode " << *s.explode;
   out << "\n";
+  for (std::size_t i = 1; i < s.surfaces.size(); ++i) out << "intersect " << s.surfaces[i].formula.text << "\n";
+  if (s.surfaces.size() > 1) out << "show " << (s.shown > 1 ? "on" : "off") << "\n";
   return out.str();
 }
 

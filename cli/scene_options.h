@@ -16,17 +16,30 @@ namespace isocloud::cli {
 void add_surface_options(CLI::App& command, scene::SurfaceSource& surface);
 // --box.
 void add_box_option(CLI::App& command, scene::Scene& scene);
-// --color-by, --clip, --clip-box.
+// --intersect G (repeatable: each a new surface and its curve with the first;
+// no -D applies to G) and --show (draw those surfaces too). Add them after
+// add_surface_options: they append to scene.surfaces, moving the first
+// surface that add_surface_options bound, and CLI11 stores options in the
+// order they were added.
+void add_curve_options(CLI::App& command, scene::Scene& scene);
+// --color-by, --clip, --clip-box, --explode.
 void add_drawing_options(CLI::App& command, scene::Scene& scene);
 // --depth, --test, --no-prune, --render-point, --closeness, --max-points, --backend; --threads for the session.
 void add_run_options(CLI::App& command, scene::Run& run, int& threads);
 // --backend alone, for the commands that evaluate without the engine.
 void add_backend_option(CLI::App& command, codegen::Backend& backend);
-// --size, --view, --look-from, --orthographic, --fov, --distance, --frame, --aa, --splat and the colours.
+// --size, --view, --look-from, --orthographic, --fov, --distance, --frame, --aa, --splat and the colours
+// (--front, --back, --singular, --curve-color, --show-front, --show-back, --background).
 void add_view_options(CLI::App& command, scene::View& view);
+
+// A box as --box takes it: x0,x1,y0,y1,z0,z1.
+std::string box_text(const runtime::Box& box);
 
 // "X,Y,Z" with each coordinate a constant expression; `option` names it in errors.
 std::array<double, 3> parse_point(const std::string& text, const std::string& option);
+
+// Refuses a scene the options cannot describe alone (--explode without --clip).
+void check_scene(const scene::Scene& scene);
 
 // The option values as `set NAME VALUE` would take them back, for the REPL's `show`.
 std::string describe(const scene::Scene& scene, const scene::Run& run, const scene::View& view);

@@ -41,10 +41,12 @@ runtime::Box shown_nodes(const Drawing& drawing) {
 
 double Drawing::node_side(std::size_t i) const { return std::ldexp(box_side, -points[i].depth); }
 
-Drawing drawing_of(const runtime::PointCloud& cloud, const runtime::Box& box) {
+Drawing drawing_of(const runtime::PointCloud& cloud, const runtime::Box& box) { return drawing_of(cloud.points, box); }
+
+Drawing drawing_of(const runtime::PointList& points, const runtime::Box& box) {
   double side = 0;
   for (std::size_t a = 0; a < 3; ++a) side = std::max(side, box.hi[a] - box.lo[a]);
-  return {cloud.points, side, box, {}, {}, 1};
+  return {points, side, box, {}, {}, 1};
 }
 
 runtime::Box framed_box(const Drawing& drawing, Framing framing) {

@@ -29,6 +29,9 @@ struct Drawing {
 // The drawing of a cloud as the engine made it in `box`: every point shown,
 // no field.
 Drawing drawing_of(const runtime::PointCloud& cloud, const runtime::Box& box);
+// The same for points that stand for a cloud made in `box` (moved copies of
+// its points included).
+Drawing drawing_of(const runtime::PointList& points, const runtime::Box& box);
 
 // The box the camera frames: for Framing::Points the bounding box of the
 // shown points' nodes (each point grown by half its node's side, so that a

@@ -37,7 +37,7 @@ class Shader {
     const glm::dvec3 v = camera_.towards_eye(vec(frame_.position[at]));
     const bool facing = glm::dot(n, v) >= 0;
     if (!facing) n = -n;
-    const Rgb base = base_colour(frame_.source[at], facing);
+    const Rgb base = base_colour(frame_.source[at], frame_.object[at], facing);
     double diffuse = 0, specular = 0;
     for (const WorldLight& light : lights_) {
       const double lambert = glm::dot(n, light.direction);
@@ -53,8 +53,9 @@ class Shader {
   }
 
  private:
-  Rgb base_colour(std::size_t i, bool facing) const {
+  Rgb base_colour(std::size_t i, std::uint8_t object, bool facing) const {
     if (!drawing_.marks.empty() && drawing_.marks[i] == Mark::Cut) return shading_.cut;
+    if (object > 0) return facing ? shading_.other_front : shading_.other_back;
     if (!drawing_.field.empty()) return diverging(drawing_.field[i] / drawing_.field_range);
     return facing ? shading_.front : shading_.back;
   }

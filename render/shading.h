@@ -27,6 +27,9 @@ struct Shading {
   Rgb cut = parse_color("grey");          // points on a clipping surface
   Rgb curve = parse_color("black");       // points of curves between surfaces, drawn unlit
   Rgb background = parse_color("white");
+  // The other surfaces' sides (object > 0), so a second shown surface stands apart from the first.
+  Rgb other_front = parse_color("#d3d3d3");
+  Rgb other_back = parse_color("#708090");
   double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };
@@ -34,7 +37,8 @@ struct Shading {
 // Adds the colour of each drawn pixel of `frame`, as `camera` sees it, to
 // `image`'s colour, and 1 to its coverage (alpha); empty pixels are left as
 // they are. A pixel's mark and field value are those of its source point
-// in `drawing`. `image` has the frame's size. Runs on the calling task
+// in `drawing`; the field colours only the first surface (object 0), and
+// the other surfaces take the other colours. `image` has the frame's size. Runs on the calling task
 // arena's threads.
 void add_shaded(const FrameBuffer& frame, const Drawing& drawing, const Shading& shading, const Camera& camera,
                 Image& image);

@@ -1,5 +1,6 @@
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(scene
-  SOURCES scene.cpp hash.cpp session.cpp point_fields.cpp
+  SOURCES scene.cpp hash.cpp session.cpp point_fields.cpp exploded.cpp
   DEPENDS isocloud::render isocloud::runtime isocloud::codegen isocloud::parser isocloud::ir
-  PRIVATE_DEPENDS TBB::tbb)
+  PRIVATE_DEPENDS TBB::tbb
+  INTERNAL_HEADERS exploded.h)

@@ -57,7 +57,8 @@ class Hasher {
 std::size_t hash_value(const SurfaceSource& s) { return (Hasher() << s).value(); }
 
 std::size_t hash_value(const Scene& s) {
-  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.clip << s.clip_box).value();
+  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.clip << s.clip_box << s.shown << s.explode)
+      .value();
 }
 
 std::size_t hash_value(const Run& r) {
@@ -66,7 +67,7 @@ std::size_t hash_value(const Run& r) {
 
 std::size_t hash_value(const View& v) {
   return (Hasher() << v.width << v.height << v.direction << v.look_from << v.orthographic << v.fov << v.distance
-                   << v.framing << v.antialias << v.splat << v.front << v.back << v.singular << v.curve << v.background)
+                   << v.framing << v.antialias << v.splat << v.front << v.back << v.singular << v.curve << v.background << v.show_front << v.show_back)
       .value();
 }
 

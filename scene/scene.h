@@ -3,6 +3,8 @@
 // clipping and the box. Comparable with ==, hashable (hash.h).
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,13 +30,20 @@ struct SurfaceSource {
   bool operator==(const SurfaceSource&) const = default;
 };
 
+// Scene::shown for every surface of the scene.
+inline constexpr std::size_t all_surfaces = std::numeric_limits<std::size_t>::max();
+
 struct Scene {
-  std::vector<SurfaceSource> surfaces;     // the first is drawn; the others only meet it in curves
+  std::vector<SurfaceSource> surfaces;     // the first `shown` are drawn; the others only meet them in curves
   std::vector<std::pair<int, int>> curves;  // f_i = f_j = 0, drawn with the first surface
   std::optional<runtime::Box> box;          // empty: the first surface's own box
   std::optional<Expression> color_by;       // "gauss", "mean" or a formula; empty: front and back colours
   std::optional<Expression> clip;           // keeps where this formula is <= 0
   std::optional<runtime::Box> clip_box;     // keeps the points inside it
+  std::size_t shown = 1;                    // the first `shown` surfaces are drawn (all_surfaces: every one)
+  // With a clip: the side it hides (clip > 0) drawn as well, moved by this
+  // distance along the clip's mean unit normal over the cut (docs/rendering.md).
+  std::optional<double> explode;
   bool operator==(const Scene&) const = default;
 };
 

@@ -17,6 +17,8 @@
 #include "isocloud/render/renderer.h"
 #include "isocloud/scene/point_fields.h"
 
+#include "exploded.h"
+
 namespace isocloud::scene {
 
 namespace {
@@ -27,6 +29,7 @@ Scene geometry_of(const Scene& scene) {
   g.color_by.reset();
   g.clip.reset();
   g.clip_box.reset();
+  g.explode.reset();
   return g;
 }
 
@@ -98,6 +101,9 @@ const LoadedSurface& Session::load(const SurfaceSource& source) {
   for (const std::string& define : source.defines) overrides.push_back(parser::parse_override(define));
   LoadedSurface loaded;
   loaded.surface = parser::resolve_surface(source.formula.text, state_->library, overrides);
+  // A formula's errors name where it was typed (the parser calls every typed formula "formula").
+  if (loaded.surface.name.empty() && loaded.surface.text->origin != source.formula.origin)
+    loaded.surface.text = parser::make_source(source.formula.origin, loaded.surface.text->text);
   loaded.root = parser::build(loaded.surface, state_->graph, overrides);
   return state_->loaded.emplace(source, std::move(loaded)).first->second;
 }
@@ -132,19 +138,26 @@ runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
       throw std::invalid_argument("a curve names surface " + std::to_string(i) + ", which the scene does not have");
     return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).root, run.test, run.backend);
   };
+  // Every surface compiled first, so that a bad one fails before any engine runs.
+  for (std::size_t i = 0; i < scene.surfaces.size(); ++i) surface(static_cast<int>(i));
   const auto generate = [&](const runtime::ImplicitSet& set) {
     runtime::PointCloud part = runtime::generate(set, options);
     if (part.stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
     return part;
   };
   runtime::PointCloud cloud = generate({{surface(0)}, runtime::ObjectKind::Surface, 0});
-  // Each curve is a run of its own over the two functions, its points after the surface's.
+  const auto append = [&](const runtime::PointCloud& part) {
+    cloud.points.insert(cloud.points.end(), part.points.begin(), part.points.end());
+    cloud.stats.seconds += part.stats.seconds;
+    if (cloud.stats.stopped == runtime::StopReason::Finished) cloud.stats.stopped = part.stats.stopped;
+  };
+  // The other shown surfaces and each curve are runs of their own, their points after the first surface's.
+  const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
+  for (std::size_t i = 1; i < shown; ++i)
+    append(generate({{surface(static_cast<int>(i))}, runtime::ObjectKind::Surface, static_cast<std::uint8_t>(i)}));
   for (std::size_t k = 0; k < scene.curves.size(); ++k) {
     const auto [i, j] = scene.curves[k];
-    const runtime::PointCloud curve = generate({{surface(i), surface(j)}, runtime::ObjectKind::Curve, static_cast<std::uint8_t>(k)});
-    cloud.points.insert(cloud.points.end(), curve.points.begin(), curve.points.end());
-    cloud.stats.seconds += curve.stats.seconds;
-    if (cloud.stats.stopped == runtime::StopReason::Finished) cloud.stats.stopped = curve.stats.stopped;
+    append(generate({{surface(i), surface(j)}, runtime::ObjectKind::Curve, static_cast<std::uint8_t>(k)}));
   }
   return cloud;
 }
@@ -193,6 +206,8 @@ render::Shading shading_of(const View& v) {
   s.singular = v.singular;
   s.curve = v.curve;
   s.background = v.background;
+  s.other_front = v.show_front;
+  s.other_back = v.show_back;
   return s;
 }
 
@@ -204,18 +219,31 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
   std::optional<Drawn>& kept = state_->drawn;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run) return *kept;
   const LoadedSurface& surface = load(scene.surfaces.front());
-  Drawn d{scene, run, {}, {}, 0};
+  Drawn d{scene, run, {}, {}, 0, {}};
+  const runtime::PointList& points = cloud.cloud.points;
   Clipping clipping;
   if (scene.clip) clipping.surface = field_expression(state_->graph, surface.root, *scene.clip);
   clipping.box = scene.clip_box;
-  if (clipping.surface || clipping.box) {
-    const double band = std::ldexp(largest_side(cloud.box), -run.depth);
-    d.marks = clip_marks(state_->graph, clipping, cloud.cloud.points, band, run.backend, state_->threads);
-  }
+  const double band = std::ldexp(largest_side(cloud.box), -run.depth);
+  if (clipping.surface || clipping.box) d.marks = clip_marks(state_->graph, clipping, points, band, run.backend, state_->threads);
   if (scene.color_by) {
     const ir::NodeId field = field_expression(state_->graph, surface.root, *scene.color_by);
-    d.field = evaluate_at_points(state_->graph, field, cloud.cloud.points, run.backend, state_->threads);
+    d.field = evaluate_at_points(state_->graph, field, points, run.backend, state_->threads);
+    // The field colours the first surface alone; its range is that surface's.
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (points[i].kind != runtime::ObjectKind::Surface || points[i].object != 0) d.field[i] = std::nanf("");
+    }
     d.field_range = symmetric_range(d.field);
+  }
+  if (scene.explode && clipping.surface) {
+    const ExplodedSide side = explode_side(state_->graph, *clipping.surface, clipping.box, points, d.marks, band,
+                                           *scene.explode, run.backend, state_->threads);
+    d.points = points;
+    d.points.insert(d.points.end(), side.points.begin(), side.points.end());
+    d.marks.insert(d.marks.end(), side.marks.begin(), side.marks.end());
+    if (!d.field.empty()) {
+      for (std::size_t i : side.from) d.field.push_back(d.field[i]);
+    }
   }
   kept.reset();
   return kept.emplace(std::move(d));
@@ -223,6 +251,7 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
 
 ImageResult Session::image(const Scene& scene, const Run& run, const View& view) {
   const LoadedSurface& surface = load(scene.surfaces.front());
+  if (scene.explode && !scene.clip) throw std::invalid_argument("an exploded view needs a clip to explode along");
   // The fields' formulas are parsed before the long part, so that a bad one fails at once.
   if (scene.color_by) field_expression(state_->graph, surface.root, *scene.color_by);
   if (scene.clip) field_expression(state_->graph, surface.root, *scene.clip);
@@ -233,7 +262,7 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
 
   const auto start = std::chrono::steady_clock::now();
   const Drawn& d = drawn(scene, run, cloud);
-  render::Drawing drawing = render::drawing_of(cloud.cloud, cloud.box);
+  render::Drawing drawing = render::drawing_of(d.points.empty() ? cloud.cloud.points : d.points, cloud.box);
   drawing.marks = d.marks;
   drawing.field = d.field;
   drawing.field_range = d.field_range;

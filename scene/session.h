@@ -89,6 +89,7 @@ class Session {
     std::vector<render::Mark> marks;
     std::vector<float> field;
     double field_range;
+    runtime::PointList points;  // exploded: the cloud's points, then the moved copies; else empty (the cloud's)
   };
   const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
 
