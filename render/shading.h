@@ -28,8 +28,8 @@ struct Shading {
   Rgb curve = parse_color("black");       // points of curves between surfaces, drawn unlit
   Rgb background = parse_color("white");
   // The other surfaces' sides (object > 0), so a second shown surface stands apart from the first.
-  Rgb other_front = parse_color("#d3d3d3");
-  Rgb other_back = parse_color("#708090");
+  Rgb other_front = parse_color("#c4ecf2");  // pale cyan
+  Rgb other_back = parse_color("#8cb4c4");
   double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };

@@ -25,8 +25,8 @@ struct View {
   render::Rgb singular = render::parse_color("crimson");
   render::Rgb curve = render::parse_color("black");
   render::Rgb background = render::parse_color("white");
-  render::Rgb show_front = render::parse_color("#d3d3d3");  // light grey: the other shown surfaces' (Scene::shown)
-  render::Rgb show_back = render::parse_color("#708090");  // slate grey
+  render::Rgb show_front = render::parse_color("#c4ecf2");  // pale cyan: the other shown surfaces' (Scene::shown)
+  render::Rgb show_back = render::parse_color("#8cb4c4");
   bool operator==(const View&) const = default;
 };
 
