@@ -150,3 +150,32 @@ TEST_CASE("render --intersect --show --curve-color --explode draws an image") {
   CHECK(r.status == 0);
   CHECK(std::filesystem::exists(dir.path / "t.png"));
 }
+
+TEST_CASE("the REPL sets and clears intersections, shown surfaces and explosions, and shows them") {
+  TempFolder dir("curves-repl");
+  const std::string script = "set depth 5\n"
+                             "set size 64\n"
+                             "set intersect y\n"
+                             "set show on\n"
+                             "set clip z\n"
+                             "set explode 0.5\n"
+                             "show\n"
+                             "render " + (dir.path / "a.png").string() + "\n"
+                             "set explode none\n"
+                             "set show off\n"
+                             "render " + (dir.path / "b.png").string() + "\n"
+                             "set intersect none\n"
+                             "show\n"
+                             "quit\n";
+  const auto r = isocloud::testing::run_command("printf '%s' " + isocloud::testing::shell_quote(script) + " | " +
+                                                isocloud::testing::shell_quote(ISOCLOUD_PROGRAM) + " repl");
+  REQUIRE(r.status == 0);
+  const std::size_t first = r.out.find("explode 0.5\nintersect y\nshow on\n");
+  REQUIRE(first != std::string::npos);
+  const std::size_t b = r.out.find("b.png: ");
+  REQUIRE(b != std::string::npos);
+  CHECK(r.out.find("intersect y", b) == std::string::npos);  // forgotten
+  CHECK(r.out.find("error") == std::string::npos);  // the REPL reports errors and goes on
+  CHECK(std::filesystem::exists(dir.path / "a.png"));
+  CHECK(std::filesystem::exists(dir.path / "b.png"));
+}
