@@ -44,9 +44,19 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
 
 void run_points(const PointsOptions& o) {
   scene::Session session = make_session(o.threads);
+  // The contours first: their fields are parsed before the engine runs, and the cloud is kept for cloud().
+  runtime::PointList contours;
+  if (!o.scene.contours.empty())
+    contours = interruptible(session, "nothing written", [&](scene::Session& s) { return s.contour_points(o.scene, o.run); });
   const scene::CloudResult result = interruptible(session, "nothing written", [&](scene::Session& s) { return s.cloud(o.scene, o.run); });
   const runtime::PointCloud& cloud = result.cloud;
-  runtime::write_ply(cloud.points, o.output, o.ascii);
+  if (contours.empty()) {
+    runtime::write_ply(cloud.points, o.output, o.ascii);
+  } else {
+    runtime::PointList points = cloud.points;
+    points.insert(points.end(), contours.begin(), contours.end());
+    runtime::write_ply(points, o.output, o.ascii);
+  }
   if (!o.stats.empty()) write_stats(cloud, o.stats);
   std::cerr << "isocloud: " << cloud.points.size() << " points in " << cloud.stats.seconds << " s ("
             << cloud.stats.plotting_nodes << " plotting nodes, " << cloud.stats.pruned << " pruned)"
@@ -64,6 +74,7 @@ void add_points_command(CLI::App& app) {
   add_surface_options(*command, o->scene.surfaces.front());
   add_box_option(*command, o->scene);
   add_run_options(*command, o->run, o->threads);
+  add_contour_options(*command, o->scene);
   command->add_option("-o,--output", o->output, "the PLY file to write")->required();
   command->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary");
   command->add_option("--stats", o->stats, "also write statistics as JSON")->type_name("FILE");

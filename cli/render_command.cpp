@@ -47,6 +47,7 @@ void add_render_command(CLI::App& app) {
   add_box_option(*command, o->scene);
   add_run_options(*command, o->run, o->threads);
   add_drawing_options(*command, o->scene);
+  add_contour_options(*command, o->scene);
   add_view_options(*command, o->view);
   command->add_option("-o,--output", o->output, "the image to write; its extension names the format")->required();
   command->callback([o] { run_render(*o); });

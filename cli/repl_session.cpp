@@ -26,9 +26,11 @@ constexpr const char* help_text = R"(Commands:
   set OPTION VALUE            any option of 'isocloud render': depth, box, test, no-prune,
                               render-point, closeness, max-points, backend, threads, size, view,
                               look-from, orthographic, fov, distance, frame, aa, color-by,
-                              clip, clip-box, front, back, singular, background, splat
+                              clip, clip-box, front, back, singular, background, splat,
+                              contour (adds one), levels, every, contour-space, contour-width,
+                              contour-color (of the latest contour)
                               ('none' switches off box, color-by, clip, clip-box, look-from
-                              and distance)
+                              and distance; 'set contour none' removes every contour)
   view AZ,EL                  the same as 'set view AZ,EL'
   render FILE                 render to an image (the cloud is reused when only the view,
                               colours or clipping changed)
@@ -143,7 +145,8 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
   const std::map<std::string, std::function<void()>> clearable = {
       {"box", [&] { scene.box.reset(); }},           {"color-by", [&] { scene.color_by.reset(); }},
       {"clip", [&] { scene.clip.reset(); }},         {"clip-box", [&] { scene.clip_box.reset(); }},
-      {"look-from", [&] { view.look_from.reset(); }}, {"distance", [&] { view.distance = 0; }}};
+      {"look-from", [&] { view.look_from.reset(); }}, {"distance", [&] { view.distance = 0; }},
+      {"contour", [&] { scene.contours.clear(); }}};
   if (value == "none" && clearable.contains(words[1])) {
     clearable.at(words[1])();
   } else {
@@ -151,6 +154,7 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
     add_box_option(parser, scene);
     add_run_options(parser, run, threads);
     add_drawing_options(parser, scene);
+    add_contour_options(parser, scene);
     add_view_options(parser, view);
     try {
       parser.parse(std::vector<std::string>{"--" + words[1] + "=" + value});

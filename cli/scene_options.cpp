@@ -90,6 +90,40 @@ CLI::Option* add_parsed(CLI::App& command, const std::string& flag, T& target, P
   return command.add_option_function<std::string>(flag, [&target, parse](const std::string& text) { target = parse(text); }, help);
 }
 
+// The latest --contour, which `option` applies to.
+scene::Contour& latest_contour(scene::Scene& scene, const std::string& option) {
+  if (scene.contours.empty()) throw std::runtime_error(option + ": give --contour FIELD first; it applies to the latest --contour");
+  return scene.contours.back();
+}
+
+// "c1,c2,..." with each level a constant expression.
+std::vector<double> parse_levels(const std::string& text) {
+  const parser::SourcePtr source = parser::make_source("--levels", text);
+  std::vector<double> levels;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    levels.push_back(parser::parse_constant(source, start, comma, parser::Environment{}));
+    start = comma + 1;
+  }
+  return levels;
+}
+
+// An option that sets something of the latest contour, in command-line order.
+template <class Parse>
+CLI::Option* add_contour_setting(CLI::App& command, const std::string& flag, scene::Scene& scene, Parse set, const std::string& help) {
+  return command
+      .add_option_function<std::string>(flag, [&scene, flag, set](const std::string& text) { set(latest_contour(scene, flag), text); }, help)
+      ->trigger_on_parse();
+}
+
+const Names<render::ContourSpace> contour_spaces = {{"image", render::ContourSpace::Image}, {"object", render::ContourSpace::Object}};
+
+std::string levels_text(const std::vector<double>& levels) {
+  std::ostringstream out;
+  for (std::size_t k = 0; k < levels.size(); ++k) out << (k == 0 ? "" : ",") << levels[k];
+  return out.str();
+}
+
 std::string box_text(const runtime::Box& b) {
   std::ostringstream out;
   out << b.lo[0] << ',' << b.hi[0] << ',' << b.lo[1] << ',' << b.hi[1] << ',' << b.lo[2] << ',' << b.hi[2];
@@ -121,6 +155,38 @@ void add_drawing_options(CLI::App& command, scene::Scene& scene) {
   add_parsed(command, "--clip-box", scene.clip_box, [](const std::string& t) { return parse_box("--clip-box", t); },
              "keep only the points in this box")
       ->type_name("BOX");
+}
+
+void add_contour_options(CLI::App& command, scene::Scene& scene) {
+  command
+      .add_option_function<std::string>(
+          "--contour", [&scene](const std::string& text) {
+            scene::Contour c;
+            c.field.text = text;
+            scene.contours.push_back(c);
+          },
+          "draw contour lines of gauss, mean, a formula or a surface on the surface (repeatable)")
+      ->trigger_on_parse()
+      ->type_name("FIELD");
+  add_contour_setting(command, "--levels", scene, [](scene::Contour& c, const std::string& t) { c.levels = parse_levels(t); },
+                      "the contour's levels (default ten spread over the field's range)")
+      ->type_name("C1,C2,...");
+  add_contour_setting(command, "--every", scene, [](scene::Contour& c, const std::string& t) {
+    const double d = parser::parse_constant(parser::make_source("--every", t), 0, t.size(), parser::Environment{});
+    if (!(d > 0)) throw std::runtime_error("--every '" + t + "': the spacing must be positive");
+    c.every = d;
+  }, "a level at every multiple of D in the field's range")->type_name("D");
+  add_contour_setting(command, "--contour-space", scene, [](scene::Contour& c, const std::string& t) {
+    if (!contour_spaces.contains(t)) throw std::runtime_error("--contour-space '" + t + "': expected image or object");
+    c.space = contour_spaces.at(t);
+  }, "image: g at each pixel (default); object: over each node's polygon")->type_name("image|object");
+  add_contour_setting(command, "--contour-width", scene, [](scene::Contour& c, const std::string& t) {
+    const double w = parser::parse_constant(parser::make_source("--contour-width", t), 0, t.size(), parser::Environment{});
+    if (!(w >= 0.25 && w <= 64)) throw std::runtime_error("--contour-width '" + t + "': expected pixels from 0.25 to 64");
+    c.width = w;
+  }, "the lines' width in pixels (default 1.5)")->type_name("PX");
+  add_contour_setting(command, "--contour-color", scene, [](scene::Contour& c, const std::string& t) { c.color = parse_color(t); },
+                      "the lines' colour (default black)")->type_name("COLOR");
 }
 
 void add_backend_option(CLI::App& command, codegen::Backend& backend) {
@@ -196,6 +262,13 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
   if (s.clip) out << ", clip " << s.clip->text;
   if (s.clip_box) out << ", clip-box " << box_text(*s.clip_box);
   out << "\n";
+  for (const scene::Contour& c : s.contours) {
+    out << "contour " << c.field.text;
+    if (!c.levels.empty()) out << ", levels " << levels_text(c.levels);
+    if (c.every) out << ", every " << *c.every;
+    out << ", contour-space " << name_of(contour_spaces, c.space) << ", contour-width " << c.width << ", contour-color "
+        << c.color.r << "," << c.color.g << "," << c.color.b << "\n";
+  }
   return out.str();
 }
 

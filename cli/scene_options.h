@@ -18,6 +18,10 @@ void add_surface_options(CLI::App& command, scene::SurfaceSource& surface);
 void add_box_option(CLI::App& command, scene::Scene& scene);
 // --color-by, --clip, --clip-box.
 void add_drawing_options(CLI::App& command, scene::Scene& scene);
+// --contour FIELD, and for the latest --contour: --levels, --every,
+// --contour-space, --contour-width, --contour-color (any of them before a
+// --contour is refused). Each --contour starts a new one.
+void add_contour_options(CLI::App& command, scene::Scene& scene);
 // --depth, --test, --no-prune, --render-point, --closeness, --max-points, --backend; --threads for the session.
 void add_run_options(CLI::App& command, scene::Run& run, int& threads);
 // --backend alone, for the commands that evaluate without the engine.

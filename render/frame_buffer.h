@@ -35,6 +35,9 @@ struct FrameBuffer {
   Plane<runtime::ObjectKind> kind;
   Plane<std::uint8_t> object;
   Plane<std::uint32_t> source;  // the index of the cloud point drawn there, or no_source
+  // 0, or 1 + the index of the contour line drawn there (render/contours.h);
+  // empty: no contours. resize leaves it to mark_contours.
+  Plane<std::uint8_t> contour;
 
   // Sizes every plane for a width x height image (contents unspecified).
   void resize(int w, int h);

@@ -39,6 +39,17 @@ struct Layout {
 
 constexpr const char* font = "DejaVuSans";
 
+// "label: c1, c2, ..." with each level to three significant digits.
+std::string key_text(const ContourLines& lines) {
+  std::string text = lines.label + ":";
+  for (std::size_t k = 0; k < lines.levels.size(); ++k) {
+    char level[32];
+    std::snprintf(level, sizeof level, "%s %.3g", k == 0 ? "" : ",", lines.levels[k]);
+    text += level;
+  }
+  return text;
+}
+
 }  // namespace
 
 int legend_margin(int width, int height, const Legend& legend) {
@@ -66,6 +77,26 @@ void draw_legend(Image& image, const Legend& legend) {
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
   for (const Layout::Text& t : layout.texts)
     OIIO::ImageBufAlgo::render_text(buffer, layout.text_right, t.y, t.s, layout.font_size, font, ink, OIIO::ImageBufAlgo::TextAlignX::Right);
+}
+
+void draw_contour_key(Image& image, const std::vector<ContourLines>& contours) {
+  if (contours.empty()) return;
+  const int unit = std::max(1, std::min(image.width, image.height) / 60), font_size = std::max(8, 3 * unit / 2);
+  const int stroke = 3 * unit, x = unit + stroke + unit / 2;
+  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
+  const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
+  int y = image.height - unit - static_cast<int>(contours.size() - 1) * font_size * 3 / 2;
+  for (const ContourLines& lines : contours) {
+    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, key_text(lines), font_size, font, ink)) return;
+    const int thick = std::max(1, static_cast<int>(std::lround(lines.width)));
+    for (int sy = y - font_size / 3 - thick / 2; sy < y - font_size / 3 - thick / 2 + thick; ++sy) {
+      for (int sx = unit; sx < unit + stroke && sy >= 0 && sx < image.width; ++sx) {
+        float* px = image.pixel(sx, sy);
+        px[0] = lines.color.r, px[1] = lines.color.g, px[2] = lines.color.b, px[3] = 1;
+      }
+    }
+    y += font_size * 3 / 2;
+  }
 }
 
 }  // namespace isocloud::render

@@ -1,8 +1,11 @@
-// The legend bar of a colour map, drawn into the image's right margin.
+// The legend bar of a colour map, drawn into the image's right margin, and
+// the key of the contour lines.
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "isocloud/render/contours.h"
 #include "isocloud/render/image.h"
 
 namespace isocloud::render {
@@ -21,5 +24,10 @@ int legend_margin(int width, int height, const Legend& legend);
 // title. Labels need a font (DejaVu Sans); without one only the bar is
 // drawn. An image too small for a bar is left as it is.
 void draw_legend(Image& image, const Legend& legend);
+
+// The key of the contour lines at the image's lower left: per field a
+// stroke of its colour and "label: c1, c2, ..." (the levels). Needs a font
+// as draw_legend does; nothing is drawn without one or without contours.
+void draw_contour_key(Image& image, const std::vector<ContourLines>& contours);
 
 }  // namespace isocloud::render

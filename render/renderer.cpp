@@ -43,6 +43,7 @@ Image render(const Drawing& drawing, const RenderOptions& options) {
   if (options.antialias < 1 || options.antialias > max_antialias)
     throw std::invalid_argument("antialiasing must be from 1 to " + std::to_string(max_antialias) + " passes");
   if (drawing.points.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("too many points to render (at most 2^32 - 1)");
+  if (options.contours.size() > 255) throw std::invalid_argument("too many contour fields (at most 255)");
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   return arena.execute([&] {
@@ -50,16 +51,20 @@ Image render(const Drawing& drawing, const RenderOptions& options) {
     Image image(camera.width(), camera.height());
     image.background = options.shading.background;
     FrameBuffer frame;
+    Shading shading = options.shading;
+    for (const ContourLines& lines : options.contours) shading.contours.push_back(lines.color);
     const std::vector<std::array<double, 2>> offsets = jitter_offsets(options.antialias);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
       const Camera pass = camera.jittered(offsets[k][0], offsets[k][1]);
       splat(drawing, pass, options.splat_scale, frame);
-      add_shaded(frame, drawing, options.shading, pass, image);
+      mark_contours(drawing, pass, options.contours, frame);
+      add_shaded(frame, drawing, shading, pass, image);
       if (k == 0) image.depth.assign(frame.depth.begin(), frame.depth.end());
     }
     const float scale = 1.0F / static_cast<float>(options.antialias);
     for (float& v : image.rgba) v *= scale;
     if (options.legend) draw_legend(image, *options.legend);
+    draw_contour_key(image, options.contours);
     return image;
   });
 }

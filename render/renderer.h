@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "isocloud/render/camera.h"
+#include "isocloud/render/contours.h"
 #include "isocloud/render/drawing.h"
 #include "isocloud/render/image.h"
 #include "isocloud/render/legend.h"
@@ -24,6 +25,7 @@ struct RenderOptions {
   double splat_scale = 1;  // splat side over the projected node diagonal
   std::optional<Legend> legend;  // drawn over the image, unaffected by antialiasing
   int threads = 0;               // 0: all cores
+  std::vector<ContourLines> contours;  // drawn in every pass, listed in a key at the lower left
 };
 
 // The camera `render` uses for `drawing`: fitted to framed_box(drawing,
@@ -32,7 +34,8 @@ struct RenderOptions {
 Camera camera_of(const Drawing& drawing, const RenderOptions& options);
 
 // Throws std::invalid_argument for antialiasing outside [1, max_antialias],
-// more than 2^32 - 1 points, or a view the camera refuses.
+// more than 2^32 - 1 points, more than 255 contours, contours
+// mark_contours refuses, or a view the camera refuses.
 Image render(const Drawing& drawing, const RenderOptions& options);
 
 }  // namespace isocloud::render

@@ -31,6 +31,7 @@ class Shader {
   // back colour used. Singular points have no normal and are drawn unlit.
   Rgb shade(std::size_t at) const {
     const Shading& s = shading_;
+    if (!frame_.contour.empty() && frame_.contour[at] != 0) return s.contours[frame_.contour[at] - 1U];
     glm::dvec3 n = vec(frame_.normal[at]);
     if ((frame_.flags[at] & runtime::Singular) != 0 || glm::dot(n, n) == 0) return s.singular;
     if (frame_.kind[at] == runtime::ObjectKind::Curve) return s.curve;  // a curve has no normal to light it by

@@ -27,6 +27,7 @@ struct Shading {
   Rgb cut = parse_color("grey");          // points on a clipping surface
   Rgb curve = parse_color("black");       // points of curves between surfaces, drawn unlit
   Rgb background = parse_color("white");
+  std::vector<Rgb> contours;  // the colour of each contour line (FrameBuffer::contour), drawn unlit
   double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };

@@ -44,6 +44,7 @@ class Hasher {
   Hasher& operator<<(const SurfaceSource& s) { return *this << s.formula << s.defines; }
   Hasher& operator<<(const runtime::Box& b) { return *this << b.lo << b.hi; }
   Hasher& operator<<(const render::Rgb& c) { return *this << c.r << c.g << c.b; }
+  Hasher& operator<<(const Contour& c) { return *this << c.field << c.levels << c.every << c.space << c.width << c.color; }
 
   std::size_t value() const { return seed_; }
 
@@ -57,7 +58,7 @@ class Hasher {
 std::size_t hash_value(const SurfaceSource& s) { return (Hasher() << s).value(); }
 
 std::size_t hash_value(const Scene& s) {
-  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.clip << s.clip_box).value();
+  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.clip << s.clip_box << s.contours).value();
 }
 
 std::size_t hash_value(const Run& r) {

@@ -1,6 +1,6 @@
 // What to draw, as plain values that front ends build and the Session
 // memoises on: the surfaces, the curves between them, the colour field,
-// clipping and the box. Comparable with ==, hashable (hash.h).
+// clipping, the box and the contour lines. Comparable with ==, hashable (hash.h).
 #pragma once
 
 #include <optional>
@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "isocloud/render/color.h"
+#include "isocloud/render/contours.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::scene {
@@ -28,6 +30,21 @@ struct SurfaceSource {
   bool operator==(const SurfaceSource&) const = default;
 };
 
+// Contour lines g = c on the drawn surface (Section V). g is "gauss",
+// "mean", a formula in x, y, z, or a surface name or .surf file (its
+// formula). The levels: `levels` where given, else every multiple of
+// `every` in g's range on the cloud, else ten spread evenly over that range
+// (for curvature its 2nd to 98th percentile).
+struct Contour {
+  Expression field{"--contour", ""};
+  std::vector<double> levels;
+  std::optional<double> every;
+  render::ContourSpace space = render::ContourSpace::Image;
+  double width = 1.5;  // pixels
+  render::Rgb color = render::parse_color("black");
+  bool operator==(const Contour&) const = default;
+};
+
 struct Scene {
   std::vector<SurfaceSource> surfaces;     // the first is drawn; the others only meet it in curves
   std::vector<std::pair<int, int>> curves;  // f_i = f_j = 0, drawn with the first surface
@@ -35,6 +52,7 @@ struct Scene {
   std::optional<Expression> color_by;       // "gauss", "mean" or a formula; empty: front and back colours
   std::optional<Expression> clip;           // keeps where this formula is <= 0
   std::optional<runtime::Box> clip_box;     // keeps the points inside it
+  std::vector<Contour> contours;            // drawn on the first surface; they leave the cloud as it is
   bool operator==(const Scene&) const = default;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -15,6 +16,8 @@
 #include "isocloud/ir/derivative.h"
 #include "isocloud/parser/parser.h"
 #include "isocloud/render/renderer.h"
+#include "isocloud/scene/contour_levels.h"
+#include "isocloud/scene/contour_nodes.h"
 #include "isocloud/scene/point_fields.h"
 
 namespace isocloud::scene {
@@ -27,6 +30,7 @@ Scene geometry_of(const Scene& scene) {
   g.color_by.reset();
   g.clip.reset();
   g.clip_box.reset();
+  g.contours.clear();
   return g;
 }
 
@@ -172,6 +176,17 @@ ir::NodeId field_expression(ir::Graph& graph, ir::NodeId f, const Expression& fi
   return parser::parse_formula(graph, parser::make_source(field.origin, field.text));
 }
 
+// A contour's field: a library surface or .surf file's formula, or else
+// what field_expression makes of it.
+ir::NodeId contour_expression(ir::Graph& graph, const parser::SurfaceLibrary& library, ir::NodeId f, const Expression& field) {
+  const std::string& t = field.text;
+  if (library.find(t) || (t.size() > 5 && t.ends_with(".surf")))
+    return parser::build(parser::resolve_surface(t, library, {}), graph, {});
+  return field_expression(graph, f, field);
+}
+
+bool is_curvature(const Expression& field) { return field.text == "gauss" || field.text == "mean"; }
+
 render::ViewOptions camera_of(const View& v, const parser::View& surface_view) {
   render::ViewOptions c;
   c.width = v.width;
@@ -204,7 +219,7 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
   std::optional<Drawn>& kept = state_->drawn;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run) return *kept;
   const LoadedSurface& surface = load(scene.surfaces.front());
-  Drawn d{scene, run, {}, {}, 0};
+  Drawn d{scene, run, {}, {}, 0, {}};
   Clipping clipping;
   if (scene.clip) clipping.surface = field_expression(state_->graph, surface.root, *scene.clip);
   clipping.box = scene.clip_box;
@@ -217,12 +232,60 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
     d.field = evaluate_at_points(state_->graph, field, cloud.cloud.points, run.backend, state_->threads);
     d.field_range = symmetric_range(d.field);
   }
+  d.contours = contour_lines(scene, run, cloud);
   kept.reset();
   return kept.emplace(std::move(d));
 }
 
+std::vector<ir::NodeId> Session::contour_fields(const Scene& scene) {
+  const ir::NodeId f = load(scene.surfaces.front()).root;
+  std::vector<ir::NodeId> fields;
+  for (const Contour& c : scene.contours) fields.push_back(contour_expression(state_->graph, state_->library, f, c.field));
+  return fields;
+}
+
+// Each contour's g compiled, its levels chosen on the cloud's surface
+// points, and in object space its node fields.
+std::vector<render::ContourLines> Session::contour_lines(const Scene& scene, const Run& run, const CloudResult& cloud) {
+  const std::vector<ir::NodeId> fields = contour_fields(scene);
+  const runtime::PointList& points = cloud.cloud.points;
+  std::vector<render::ContourLines> all;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const Contour& c = scene.contours[k];
+    const auto g = codegen::make_evaluator(state_->graph, fields[k], {.gradient = false, .interval = false, .mean_value = false}, run.backend);
+    render::ContourLines lines{c.field.text, c.space, c.levels, c.width, c.color, {}, {}};
+    lines.field = [g](std::size_t n, const double* x, const double* y, const double* z, double* out) { g->batch(n, x, y, z, out); };
+    if (c.levels.empty()) {
+      std::vector<float> values = evaluate_at_points(state_->graph, fields[k], points, run.backend, state_->threads);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (points[i].kind != runtime::ObjectKind::Surface) values[i] = std::numeric_limits<float>::quiet_NaN();
+      }
+      lines.levels = contour_levels(c, values, is_curvature(c.field));
+    }
+    if (c.space == render::ContourSpace::Object)
+      lines.nodes = node_fields(points, {cloud.box, functions(load(scene.surfaces.front()).root, run.test, run.backend).batch, lines.field, state_->threads});
+    all.push_back(std::move(lines));
+  }
+  return all;
+}
+
+runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
+  contour_fields(scene);
+  const CloudResult cloud = this->cloud(scene, run);
+  const Drawn& d = drawn(scene, run, cloud);
+  const runtime::PointBatch& f = functions(load(scene.surfaces.front()).root, run.test, run.backend).batch;
+  runtime::PointList points;
+  for (std::size_t k = 0; k < d.contours.size(); ++k) {
+    const runtime::PointList part =
+        scene::contour_points(cloud.cloud.points, {cloud.box, f, d.contours[k].field, state_->threads}, d.contours[k].levels, static_cast<std::uint8_t>(k));
+    points.insert(points.end(), part.begin(), part.end());
+  }
+  return points;
+}
+
 ImageResult Session::image(const Scene& scene, const Run& run, const View& view) {
   const LoadedSurface& surface = load(scene.surfaces.front());
+  contour_fields(scene);
   // The fields' formulas are parsed before the long part, so that a bad one fails at once.
   if (scene.color_by) field_expression(state_->graph, surface.root, *scene.color_by);
   if (scene.clip) field_expression(state_->graph, surface.root, *scene.clip);
@@ -243,6 +306,7 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   options.antialias = view.antialias;
   options.splat_scale = view.splat;
   options.threads = state_->threads;
+  options.contours = d.contours;
   if (scene.color_by) options.legend = render::Legend{d.field_range, scene.color_by->text};
   render::Image image = render::render(drawing, options);
   kept.reset();

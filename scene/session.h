@@ -79,6 +79,10 @@ class Session {
   // The cloud computed again, neither taken from nor kept in the memo (for benchmarks).
   runtime::PointCloud fresh_cloud(const Scene& scene, const Run& run);
   ImageResult image(const Scene& scene, const Run& run, const View& view);
+  // The points of the scene's contours on its cloud (contour_nodes.h), of
+  // kind Contour with object the contour's index, in the scene's order; the
+  // cloud is computed (or reused) as cloud() does.
+  runtime::PointList contour_points(const Scene& scene, const Run& run);
   // The last cloud computed, if any.
   std::optional<CloudResult> kept_cloud() const;
 
@@ -89,7 +93,11 @@ class Session {
     std::vector<render::Mark> marks;
     std::vector<float> field;
     double field_range;
+    std::vector<render::ContourLines> contours;  // one per scene contour, its levels chosen
   };
+  // g of each contour, parsed now so that a bad formula fails before the long stages.
+  std::vector<ir::NodeId> contour_fields(const Scene& scene);
+  std::vector<render::ContourLines> contour_lines(const Scene& scene, const Run& run, const CloudResult& cloud);
   const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
 
   struct State;
