@@ -21,7 +21,8 @@ glm::dvec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
 // Each surface pixel's point: its camera ray met with the source point's
 // tangent plane, so that g varies across a splat instead of being constant
 // on it. The point itself where the normal is undefined or the ray grazes,
-// and never further from it than its node's side.
+// and never further from it than two node diagonals (a splat reaches half a
+// diagonal on the screen, which is further on a plane seen at a slant).
 class SurfacePixels {
  public:
   SurfacePixels(const Drawing& drawing, const Camera& camera, const FrameBuffer& frame)
@@ -41,7 +42,7 @@ class SurfacePixels {
     if (frame_.empty_at(i) || frame_.kind[i] != runtime::ObjectKind::Surface) return;
     const glm::dvec3 p = vec(frame_.position[i]), n = vec(frame_.normal[i]);
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    const double facing = glm::dot(ray.direction, n), reach = drawing.node_side(frame_.source[i]);
+    const double facing = glm::dot(ray.direction, n), reach = 2 * std::sqrt(3.0) * drawing.node_side(frame_.source[i]);
     glm::dvec3 q = p;
     if (std::abs(facing) > 0.05 * std::sqrt(glm::dot(n, n))) {
       const glm::dvec3 hit = ray.origin + (glm::dot(p - ray.origin, n) / facing) * ray.direction;
@@ -132,14 +133,14 @@ class LineMarker {
   }
 
   // The level crosses the node's polygon, its range widened by the line's
-  // half width (so that a line ending at a node's edge keeps its width) and
-  // by how far the pixel lies beyond the polygon (where the splat covers
-  // the neighbouring nodes, the line goes on into them).
+  // half width and by the pixel's distance from the point: splats overlap
+  // (each is a node's diagonal wide), so a node's crossing may be hidden
+  // under its neighbours' splats, whose linear models carry it on.
   bool crosses_node(std::size_t i, double c) const {
     const std::uint32_t s = frame_.source[i];
     const NodeField& node = lines_.nodes[s];
-    const double beyond = std::max(0.0, glm::length(pixels_.at(i) - vec(drawing_.points[s].position)) - node.radius);
-    const double reach = 0.5 * lines_.width / camera_.pixels_per_unit(pixels_.depth(i)) + beyond;
+    const double off = glm::length(pixels_.at(i) - vec(drawing_.points[s].position));
+    const double reach = 0.5 * lines_.width / camera_.pixels_per_unit(pixels_.depth(i)) + off;
     const double margin = reach * glm::length(vec(node.gradient));
     return node.min - margin <= c && c <= node.max + margin;
   }

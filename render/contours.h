@@ -22,14 +22,12 @@ namespace isocloud::render {
 enum class ContourSpace { Image, Object };
 
 // g over one plotting node's polygon: the least-squares linear model about
-// the cloud point (value there, gradient in the polygon's plane), the
-// least and greatest g at the polygon's vertices (NaN: none known), and the
-// greatest distance from the point to a vertex.
+// the cloud point (value there, gradient in the polygon's plane) and the
+// least and greatest g at the polygon's vertices (NaN: none known).
 struct NodeField {
   float value = 0;
   float gradient[3] = {0, 0, 0};
   float min = 0, max = 0;
-  float radius = 0;
 };
 
 // out[i] = g(x[i], y[i], z[i]) for i < n, NaN where g is undefined; called

@@ -134,7 +134,7 @@ std::array<double, 2> range_of(const Polygon& polygon) {
 // polygon's fit finite).
 render::NodeField fit(const Polygon& polygon, const glm::dvec3& point) {
   const std::array<double, 2> range = range_of(polygon);
-  if (std::isnan(range[0])) return {nan, {0, 0, 0}, nan, nan, 0};
+  if (std::isnan(range[0])) return {nan, {0, 0, 0}, nan, nan};
   double m[3][3] = {}, r[3] = {};
   for (std::size_t k = 0; k < polygon.vertices.size(); ++k) {
     const double g = polygon.g[k];
@@ -162,10 +162,8 @@ render::NodeField fit(const Polygon& polygon, const glm::dvec3& point) {
     solution[c] = det(a) / d;
   }
   const glm::dvec3 gradient = solution[1] * polygon.u + solution[2] * polygon.w;
-  double radius = 0;
-  for (const glm::dvec3& v : polygon.vertices) radius = std::max(radius, glm::length(v - point));
   return {static_cast<float>(solution[0]), {static_cast<float>(gradient.x), static_cast<float>(gradient.y), static_cast<float>(gradient.z)},
-          static_cast<float>(range[0]), static_cast<float>(range[1]), static_cast<float>(radius)};
+          static_cast<float>(range[0]), static_cast<float>(range[1])};
 }
 
 // The midpoint of level c's crossings of the polygon's edges.
