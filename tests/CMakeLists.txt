@@ -41,7 +41,7 @@ isocloud_test(emit_tests emit_test.cpp)
 target_link_libraries(emit_tests PRIVATE isocloud::codegen)
 target_compile_definitions(emit_tests PRIVATE ISOCLOUD_CONSUMER_C="${PROJECT_SOURCE_DIR}/examples/consumer/consumer.c")
 add_dependencies(emit_tests isocloud)
-isocloud_test(cli_tests cli_test.cpp points_command_test.cpp render_command_test.cpp)
+isocloud_test(cli_tests cli_test.cpp points_command_test.cpp render_command_test.cpp contour_command_test.cpp)
 add_dependencies(cli_tests isocloud)
 add_subdirectory(layering)
 # Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
