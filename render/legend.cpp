@@ -39,12 +39,18 @@ struct Layout {
 
 constexpr const char* font = "DejaVuSans";
 
-// "label: c1, c2, ..." with each level to three significant digits.
-std::string key_text(const ContourLines& lines) {
+// "label: c1, c2, ..." with each level to three significant digits, as
+// many levels as fit in `room` pixels (then "...").
+std::string key_text(const ContourLines& lines, int font_size, int room) {
+  const auto fits = [&](const std::string& t) {
+    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(t, font_size, font);
+    return !size.defined() || size.width() <= room;
+  };
   std::string text = lines.label + ":";
   for (std::size_t k = 0; k < lines.levels.size(); ++k) {
     char level[32];
     std::snprintf(level, sizeof level, "%s %.3g", k == 0 ? "" : ",", lines.levels[k]);
+    if (!fits(text + level + ", ...")) return text + (k == 0 ? " ..." : ", ...");
     text += level;
   }
   return text;
@@ -87,7 +93,7 @@ void draw_contour_key(Image& image, const std::vector<ContourLines>& contours) {
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
   int y = image.height - unit - static_cast<int>(contours.size() - 1) * font_size * 3 / 2;
   for (const ContourLines& lines : contours) {
-    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, key_text(lines), font_size, font, ink)) return;
+    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, key_text(lines, font_size, image.width - x - unit), font_size, font, ink)) return;
     const int thick = std::max(1, static_cast<int>(std::lround(lines.width)));
     for (int sy = y - font_size / 3 - thick / 2; sy < y - font_size / 3 - thick / 2 + thick; ++sy) {
       for (int sx = unit; sx < unit + stroke && sy >= 0 && sx < image.width; ++sx) {
