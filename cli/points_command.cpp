@@ -18,7 +18,7 @@ namespace isocloud::cli {
 namespace {
 
 // Which of the cloud's points are written.
-enum class Only { All, Surface, Curve, Singular };
+enum class Only { All, Surface, Curve, Contour, Singular };
 
 struct PointsOptions {
   scene::Scene scene = scene::scene_of({});
@@ -35,6 +35,7 @@ bool wanted(const runtime::CloudPoint& p, Only only) {
     case Only::All: return true;
     case Only::Surface: return p.kind == runtime::ObjectKind::Surface;
     case Only::Curve: return p.kind == runtime::ObjectKind::Curve;
+    case Only::Contour: return p.kind == runtime::ObjectKind::Contour;
     case Only::Singular: return p.kind == runtime::ObjectKind::Surface && (p.flags & runtime::Singular) != 0;
   }
   return false;
@@ -68,15 +69,22 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
 
 void run_points(const PointsOptions& o) {
   scene::Session session = make_session(o.threads);
+  // The contours first: their fields are parsed before the engine runs, and the cloud is kept for cloud().
+  runtime::PointList contours;
+  if (!o.scene.contours.empty())
+    contours = interruptible(session, "nothing written", [&](scene::Session& s) { return s.contour_points(o.scene, o.run); });
   const scene::CloudResult result = interruptible(session, "nothing written", [&](scene::Session& s) { return s.cloud(o.scene, o.run); });
   check_intersections(session, o.scene, o.run, result, std::cerr);
   const runtime::PointCloud& cloud = result.cloud;
-  if (o.only == Only::All) {
+  if (o.only == Only::All && contours.empty()) {
     runtime::write_ply(cloud.points, o.output, o.ascii);
   } else {
-    const runtime::PointList chosen = chosen_points(cloud.points, o.only);
+    runtime::PointList chosen = chosen_points(cloud.points, o.only);
+    for (const runtime::CloudPoint& p : contours) {
+      if (wanted(p, o.only)) chosen.push_back(p);
+    }
     runtime::write_ply(chosen, o.output, o.ascii);
-    std::cerr << "isocloud: wrote " << chosen.size() << " of the points\n";
+    if (o.only != Only::All) std::cerr << "isocloud: wrote " << chosen.size() << " of the points\n";
   }
   if (!o.stats.empty()) write_stats(cloud, o.stats);
   std::cerr << "isocloud: " << cloud.points.size() << " points in " << cloud.stats.seconds << " s ("
@@ -96,15 +104,17 @@ void add_points_command(CLI::App& app) {
   add_curve_options(*command, o->scene);
   add_box_option(*command, o->scene);
   add_run_options(*command, o->run, o->threads);
+  add_contour_options(*command, o->scene);
   command->add_option("-o,--output", o->output, "the PLY file to write")->required();
   command->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary");
-  const std::map<std::string, Only> only = {{"surface", Only::Surface}, {"curve", Only::Curve}, {"singular", Only::Singular}};
+  const std::map<std::string, Only> only = {
+      {"surface", Only::Surface}, {"curve", Only::Curve}, {"contour", Only::Contour}, {"singular", Only::Singular}};
   command
       ->add_option_function<std::string>(
           "--only", [o, only](const std::string& name) { o->only = only.at(name); },
-          "write only the surfaces' points, the curves' or the surfaces' singular points")
-      ->check(CLI::IsMember({"surface", "curve", "singular"}))
-      ->type_name("surface|curve|singular");
+          "write only the surfaces' points, the curves', the contours' or the surfaces' singular points")
+      ->check(CLI::IsMember(only))
+      ->type_name("surface|curve|contour|singular");
   command->add_option("--stats", o->stats, "also write statistics as JSON")->type_name("FILE");
   command->callback([o] { run_points(*o); });
 }

@@ -28,10 +28,12 @@ constexpr const char* help_text = R"(Commands:
                               render-point, closeness, max-points, backend, threads, size, view,
                               look-from, orthographic, fov, distance, frame, aa, color-by,
                               clip, clip-box, explode, intersect, show, front, back, singular,
-                              curve-color, show-front, show-back, background, splat
+                              curve-color, show-front, show-back, background, splat,
+                              contour (adds one), levels, every, contour-space, contour-width,
+                              contour-color (of the latest contour)
                               ('none' switches off box, color-by, clip, clip-box, explode,
-                              look-from and distance, and forgets every intersect; each
-                              'set intersect SURFACE' adds one; 'set show on|off')
+                              look-from and distance, and forgets every intersect and
+                              contour; each 'set intersect SURFACE' adds one; 'set show on|off')
   view AZ,EL                  the same as 'set view AZ,EL'
   render FILE                 render to an image (the cloud is reused when only the view,
                               colours or clipping changed)
@@ -151,7 +153,8 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
       {"intersect", [&] {
          scene.surfaces.resize(1);
          scene.curves.clear();
-       }}};
+       }},
+      {"contour", [&] { scene.contours.clear(); }}};
   if (value == "none" && clearable.contains(words[1])) {
     clearable.at(words[1])();
   } else {
@@ -160,6 +163,7 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
     add_run_options(parser, run, threads);
     add_drawing_options(parser, scene);
     add_curve_options(parser, scene);
+    add_contour_options(parser, scene);
     add_view_options(parser, view);
     try {
       parser.parse(std::vector<std::string>{"--" + words[1] + "=" + value});

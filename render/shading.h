@@ -30,6 +30,7 @@ struct Shading {
   // The other surfaces' sides (object > 0), so a second shown surface stands apart from the first.
   Rgb other_front = parse_color("#c4ecf2");  // pale cyan
   Rgb other_back = parse_color("#8cb4c4");
+  std::vector<Rgb> contours;  // the colour of each contour line (FrameBuffer::contour), drawn unlit
   double ambient = 0.22, diffuse = 0.78, specular = 0.3, shininess = 40;
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };

@@ -53,8 +53,9 @@ ExplodedSide explode_side(ir::Graph& graph, ir::NodeId clip, const std::optional
   }
   std::array<double, 3> direction = mean_unit_gradient(graph, clip, cut, backend, threads);
   if (direction == std::array<double, 3>{0, 0, 0}) direction = mean_unit_gradient(graph, clip, side.points, backend, threads);
+  for (std::size_t a = 0; a < 3; ++a) side.shift[a] = distance * direction[a];
   for (runtime::CloudPoint& p : side.points) {
-    for (std::size_t a = 0; a < 3; ++a) p.position[a] = static_cast<float>(p.position[a] + distance * direction[a]);
+    for (std::size_t a = 0; a < 3; ++a) p.position[a] = static_cast<float>(p.position[a] + side.shift[a]);
   }
   return side;
 }

@@ -20,6 +20,7 @@ struct ExplodedSide {
   runtime::PointList points;        // moved
   std::vector<std::size_t> from;    // the index in the cloud of each copy's point
   std::vector<render::Mark> marks;  // Shown, or Cut within the band of the clipping surface
+  std::array<double, 3> shift{};    // the translation every copy was moved by
 };
 
 // The points where `clip` >= 0 (and inside `clip_box`, if given), those

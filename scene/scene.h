@@ -1,6 +1,6 @@
 // What to draw, as plain values that front ends build and the Session
 // memoises on: the surfaces, the curves between them, the colour field,
-// clipping and the box. Comparable with ==, hashable (hash.h).
+// clipping, the box and the contour lines. Comparable with ==, hashable (hash.h).
 #pragma once
 
 #include <cstddef>
@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "isocloud/render/color.h"
+#include "isocloud/render/contours.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::scene {
@@ -32,6 +34,20 @@ struct SurfaceSource {
 
 // Scene::shown for every surface of the scene.
 inline constexpr std::size_t all_surfaces = std::numeric_limits<std::size_t>::max();
+// Contour lines g = c on the drawn surface (Section V). g is "gauss",
+// "mean", a formula in x, y, z, or a surface name or .surf file (its
+// formula). The levels: `levels` where given, else every multiple of
+// `every` in g's range on the cloud, else ten spread evenly over that range
+// (for curvature its 2nd to 98th percentile).
+struct Contour {
+  Expression field{"--contour", ""};
+  std::vector<double> levels;
+  std::optional<double> every;
+  render::ContourSpace space = render::ContourSpace::Image;
+  double width = 1.5;  // pixels
+  render::Rgb color = render::parse_color("black");
+  bool operator==(const Contour&) const = default;
+};
 
 struct Scene {
   std::vector<SurfaceSource> surfaces;     // the first `shown` are drawn; the others only meet them in curves
@@ -44,6 +60,7 @@ struct Scene {
   // With a clip: the side it hides (clip > 0) drawn as well, moved by this
   // distance along the clip's mean unit normal over the cut (docs/rendering.md).
   std::optional<double> explode;
+  std::vector<Contour> contours;            // drawn on the first surface; they leave the cloud as it is
   bool operator==(const Scene&) const = default;
 };
 
