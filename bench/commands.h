@@ -15,4 +15,7 @@ int run_render_bench(const parser::SurfaceLibrary& library);
 // `only`: the surfaces to measure (all of the paper's when empty).
 int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only);
 
+// Formula to PNG per formula, with the JIT's compile time per kernel group.
+int run_curvature_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& formulas);
+
 }  // namespace isocloud::bench

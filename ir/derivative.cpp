@@ -11,6 +11,7 @@ NodeId Differentiator::derivative(NodeId f, Var v) {
   // operand before its users, without recursion.
   for (NodeId id : reachable(graph_, std::span<const NodeId>(&f, 1))) {
     if (!memo.contains(id)) memo.emplace(id, rule(id, v));
+    if (graph_.size() > node_limit_) throw GraphTooLarge();
   }
   return memo.at(f);
 }

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "isocloud/ir/graph.h"
@@ -11,6 +14,11 @@ namespace isocloud::ir {
 
 using Gradient = std::array<NodeId, 3>;
 using Hessian = std::array<std::array<NodeId, 3>, 3>;  // symmetric: [i][j] == [j][i]
+
+// Thrown by a Differentiator whose graph would grow beyond its node limit.
+struct GraphTooLarge : std::length_error {
+  GraphTooLarge() : std::length_error("the expression graph grows beyond its node limit") {}
+};
 
 // Remembers every derivative it has built, so that the gradient, the Hessian
 // and higher derivatives of one function are each built once.
@@ -23,12 +31,16 @@ class Differentiator {
   Hessian hessian(NodeId f);
 
   Graph& graph() { return graph_; }
+  // Differentiation that grows the graph beyond `nodes` stops there and throws
+  // GraphTooLarge (what it built so far stays in the graph, unused).
+  void set_node_limit(std::size_t nodes) { node_limit_ = nodes; }
 
  private:
   NodeId rule(NodeId id, Var v);  // d(id)/dv, given the derivatives of its operands
 
   Graph& graph_;
   std::unordered_map<NodeId, NodeId> memo_[3];
+  std::size_t node_limit_ = std::numeric_limits<std::size_t>::max();
 };
 
 NodeId derivative(Graph& graph, NodeId f, Var v);

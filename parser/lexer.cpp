@@ -50,6 +50,7 @@ class Lexer {
       while (pos_ < end_ && is_identifier_char(text_[pos_])) ++pos_;
       return Token{TokenKind::Identifier, {start, pos_}};
     }
+    if (c == '@') return surface_name();
     TokenKind kind;
     switch (c) {
       case '+': kind = TokenKind::Plus; break;
@@ -91,6 +92,25 @@ class Lexer {
     if (ec == std::errc::result_out_of_range) value = std::strtod(digits.c_str(), nullptr);
     if (!std::isfinite(value)) throw FormulaError(source_, {start, pos_}, "number out of range");
     return Token{TokenKind::Number, {start, pos_}, value};
+  }
+
+  // @ then a library name (letters, digits and '_', words joined by '-' as in
+  // bohemian-star) or a quoted path.
+  Token surface_name() {
+    const std::size_t start = pos_++;
+    const bool quoted = peek() == '"';
+    if (quoted) {
+      const std::size_t close = text_.find('"', pos_ + 1);
+      if (close == std::string::npos || close >= end_)
+        throw FormulaError(source_, {start, end_}, "unterminated path after '@'");
+      pos_ = close + 1;
+    } else {
+      // '-' joins words ("bohemian-star") but is a minus before anything else ("@torus-0.1")
+      while (pos_ < end_ && (is_identifier_char(text_[pos_]) || (text_[pos_] == '-' && is_identifier_start(peek(1))))) ++pos_;
+    }
+    if (pos_ == start + (quoted ? 3 : 1))
+      throw FormulaError(source_, {start, pos_}, "expected a surface name or a quoted .surf path after '@'");
+    return Token{TokenKind::SurfaceName, {start, pos_}};
   }
 
   [[noreturn]] void unexpected_character(std::size_t at) {

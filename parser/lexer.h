@@ -11,6 +11,7 @@ namespace isocloud::parser {
 
 enum class TokenKind {
   Number, Identifier,
+  SurfaceName,  // @name or @"path.surf": a surface named inside a formula
   Plus, Minus, Star, Slash, Caret,
   LeftParen, RightParen, Comma, Semicolon, Equals,
   End,

@@ -4,6 +4,7 @@
 #include <set>
 #include <system_error>
 
+#include "isocloud/parser/lexer.h"
 #include "isocloud/parser/parser.h"
 #include "isocloud/parser/suggest.h"
 #include "isocloud/parser/surface_file.h"
@@ -49,7 +50,51 @@ bool usable_in_formula(std::string_view word, const std::vector<Override>& overr
   return std::any_of(overrides.begin(), overrides.end(), [&](const Override& o) { return o.name == word; });
 }
 
+// The box and view of the first surface the formula names, if it names one
+// that exists (a wrong name is reported when the formula is built).
+void adopt_named_box(Surface& surface, const SurfaceLibrary& library) {
+  std::vector<Token> tokens;
+  try {
+    tokens = tokenize(surface.text, surface.formula.begin, surface.formula.end);
+  } catch (const FormulaError&) {
+    return;
+  }
+  for (const Token& t : tokens) {
+    if (t.kind != TokenKind::SurfaceName) continue;
+    try {
+      const Surface named = named_surface(library, surface.text, t.span);
+      surface.box = named.box;
+      surface.view = named.view;
+      surface.box_from_named_surface = true;
+    } catch (const std::exception&) {
+    }
+    return;
+  }
+}
+
 }  // namespace
+
+Surface named_surface(const SurfaceLibrary& library, const SourcePtr& source, Span reference) {
+  const std::string_view text = std::string_view(source->text).substr(reference.begin, reference.end - reference.begin);
+  const bool quoted = text.size() > 1 && text[1] == '"';
+  const std::string name(quoted ? text.substr(2, text.size() - 3) : text.substr(1));
+  if (quoted) {
+    std::error_code error;
+    if (!fs::is_regular_file(fs::path(name), error))
+      throw FormulaError(source, reference, "no surface file '" + name + "'");
+    try {
+      return read_surface_file(fs::path(name));
+    } catch (const FormulaError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw FormulaError(source, reference, e.what());
+    }
+  }
+  if (const auto file = library.find(name)) return read_surface_file(*file);
+  std::string message = "unknown surface '" + name + "'";
+  if (const auto near = nearest_name(name, library.names())) message += "; did you mean '@" + *near + "'?";
+  throw FormulaError(source, reference, message + " ('isocloud list' shows them all)");
+}
 
 Surface resolve_surface(std::string_view argument, const SurfaceLibrary& library,
                         const std::vector<Override>& overrides) {
@@ -68,7 +113,9 @@ Surface resolve_surface(std::string_view argument, const SurfaceLibrary& library
                              "'? ('isocloud list' shows them all)");
     }
   }
-  return formula_surface(std::string(argument), overrides);
+  Surface surface = formula_surface(std::string(argument), overrides);
+  adopt_named_box(surface, library);
+  return surface;
 }
 
 }  // namespace isocloud::parser

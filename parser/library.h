@@ -26,10 +26,16 @@ class SurfaceLibrary {
   std::vector<std::filesystem::path> folders_;
 };
 
+// The surface that `@name` (a library surface) or `@"path.surf"` at
+// source->text[reference] names. Throws FormulaError positioned there when
+// there is none (suggesting the nearest library name) or the file is unreadable.
+Surface named_surface(const SurfaceLibrary& library, const SourcePtr& source, Span reference);
+
 // What a formula argument means: the name of a library surface, the path of a
 // surface file, or else a formula. A single word that is neither a surface
 // nor a name the formula could use is reported as an unknown surface, with
-// the nearest surface name suggested.
+// the nearest surface name suggested. A formula that names surfaces (@name)
+// takes the box and view of the first one it names (box_from_named_surface).
 Surface resolve_surface(std::string_view argument, const SurfaceLibrary& library,
                         const std::vector<Override>& overrides);
 

@@ -1,5 +1,6 @@
 #include "isocloud/parser/parser.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "isocloud/ir/printer.h"
 #include "isocloud/parser/functions.h"
 #include "isocloud/parser/lexer.h"
+#include "isocloud/parser/library.h"
 #include "isocloud/parser/suggest.h"
 
 namespace isocloud::parser {
@@ -23,7 +25,7 @@ struct Operand {
   Span span;
 };
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 // A name made only of x, y and z ("xy", "xyz"), which was probably meant as a product.
 std::optional<std::string> as_product_of_variables(std::string_view name) {
@@ -63,7 +65,7 @@ class Parser {
   [[noreturn]] void fail(Span span, const std::string& message) const { throw FormulaError(source_, span, message); }
 
   std::string describe(const Token& t) const {
-    return t.kind == TokenKind::End ? "the end of the formula" : quoted(text(t));
+    return t.kind == TokenKind::End ? "the end of the formula" : in_quotes(text(t));
   }
 
   void definition() {
@@ -71,15 +73,15 @@ class Parser {
     const Token name = advance();
     if (name.kind != TokenKind::Identifier) fail(name.span, "expected a name after 'let', found " + describe(name));
     const std::string id(text(name));
-    if (is_reserved_name(id)) fail(name.span, quoted(id) + " is a built-in name and cannot be redefined");
+    if (is_reserved_name(id)) fail(name.span, in_quotes(id) + " is a built-in name and cannot be redefined");
     if (lets_.contains(id) || environment_.parameters.contains(id))
-      fail(name.span, quoted(id) + " is already defined");
+      fail(name.span, in_quotes(id) + " is already defined");
     if (peek().kind != TokenKind::Equals)
       fail(peek().span, "expected '=' after 'let " + id + "', found " + describe(peek()));
     advance();
     const Operand value = expression();
     if (peek().kind != TokenKind::Semicolon)
-      fail(peek().span, "expected ';' to end the definition of " + quoted(id) + ", found " + describe(peek()));
+      fail(peek().span, "expected ';' to end the definition of " + in_quotes(id) + ", found " + describe(peek()));
     advance();
     lets_.emplace(id, value.node);
   }
@@ -105,7 +107,7 @@ class Parser {
       if (kind == TokenKind::Star || kind == TokenKind::Slash) {
         divide = advance().kind == TokenKind::Slash;
       } else if (kind == TokenKind::Number) {
-        fail(peek().span, "missing operator before the number " + quoted(text(peek())));
+        fail(peek().span, "missing operator before the number " + in_quotes(text(peek())));
       } else if (!((kind == TokenKind::Identifier && !at_identifier("let")) || kind == TokenKind::LeftParen)) {
         return left;
       }
@@ -143,6 +145,7 @@ class Parser {
     switch (t.kind) {
       case TokenKind::Number: advance(); return {graph_.constant(t.number), t.span};
       case TokenKind::Identifier: return identifier();
+      case TokenKind::SurfaceName: return surface_reference();
       case TokenKind::LeftParen: return group();
       default: missing_operand();
     }
@@ -153,6 +156,18 @@ class Parser {
     const Operand inner = expression();
     expect_close(open, "");
     return {inner.node, {open.span.begin, tokens_[pos_ - 1].span.end}};
+  }
+
+  // @name: the named surface's formula, parsed into the same graph.
+  Operand surface_reference() {
+    const Token t = advance();
+    if (environment_.constant_only) fail(t.span, "a parameter value must be a constant; it cannot name a surface");
+    if (environment_.library == nullptr) fail(t.span, "surfaces cannot be named here");
+    const Surface surface = named_surface(*environment_.library, source_, t.span);
+    const auto& enclosing = environment_.enclosing;
+    if (std::find(enclosing.begin(), enclosing.end(), surface.name) != enclosing.end())
+      fail(t.span, "surface " + in_quotes(surface.name) + " names itself");
+    return {build_inside(surface, graph_, environment_), t.span};
   }
 
   void expect_close(const Token& open, const std::string& context) {
@@ -172,13 +187,13 @@ class Parser {
     const std::string_view id = text(name);
     const bool call = peek().kind == TokenKind::LeftParen;
     if (const Function* f = find_function(id)) {
-      if (!call) fail(name.span, quoted(id) + " is a function: write " + std::string(id) + "(...)");
+      if (!call) fail(name.span, in_quotes(id) + " is a function: write " + std::string(id) + "(...)");
       return function_call(*f, name);
     }
     if (const std::optional<NodeId> value = named_value(name)) return {*value, name.span};
     if (call) {
-      std::string message = "unknown function " + quoted(id);
-      if (const auto near = nearest_name(id, function_names())) message += "; did you mean " + quoted(*near) + "?";
+      std::string message = "unknown function " + in_quotes(id);
+      if (const auto near = nearest_name(id, function_names())) message += "; did you mean " + in_quotes(*near) + "?";
       fail(name.span, message);
     }
     unknown_identifier(name);
@@ -187,14 +202,14 @@ class Parser {
   std::optional<NodeId> named_value(const Token& name) {
     const std::string_view id = text(name);
     if (id == "x" || id == "y" || id == "z") {
-      if (environment_.constant_only) fail(name.span, "a parameter value must be a constant; it cannot use " + quoted(id));
+      if (environment_.constant_only) fail(name.span, "a parameter value must be a constant; it cannot use " + in_quotes(id));
       return graph_.var(static_cast<ir::Var>(id[0] - 'x'));
     }
     if (id == "pi") return graph_.constant(std::numbers::pi);
     if (id == "e") return graph_.constant(std::numbers::e);
     if (const auto it = lets_.find(id); it != lets_.end()) return it->second;
     if (const auto it = environment_.parameters.find(id); it != environment_.parameters.end()) {
-      if (!it->second) fail(name.span, "parameter " + quoted(id) + " has no value; give it one with -D " +
+      if (!it->second) fail(name.span, "parameter " + in_quotes(id) + " has no value; give it one with -D " +
                                            std::string(id) + "=VALUE");
       return graph_.constant(*it->second);
     }
@@ -204,14 +219,14 @@ class Parser {
 
   [[noreturn]] void unknown_identifier(const Token& name) {
     const std::string id(text(name));
-    std::string message = "unknown identifier " + quoted(id);
+    std::string message = "unknown identifier " + in_quotes(id);
     std::vector<std::string> candidates = {"x", "y", "z", "pi", "e"};
     for (const auto& [let, node] : lets_) candidates.push_back(let);
     for (const auto& [parameter, value] : environment_.parameters) candidates.push_back(parameter);
     if (const auto product = as_product_of_variables(id)) {
-      message += "; did you mean " + quoted(*product) + "?";
+      message += "; did you mean " + in_quotes(*product) + "?";
     } else if (const auto near = nearest_name(id, candidates)) {
-      message += "; did you mean " + quoted(*near) + "?";
+      message += "; did you mean " + in_quotes(*near) + "?";
     } else if (!environment_.constant_only) {
       message += " (a parameter needs a value: -D " + id + "=VALUE)";
     }
@@ -226,11 +241,6 @@ class Parser {
 
   Operand function_call(const Function& f, const Token& name) {
     const Token open = advance();
-    const bool curvature = f.kind == FunctionKind::Curvature;
-    // Each curvature level takes second derivatives of the one inside it, so
-    // the expression grows exponentially with the nesting.
-    if (curvature && ++curvature_nesting_ > max_curvature_nesting)
-      fail(name.span, "curvature functions nested more than " + std::to_string(max_curvature_nesting) + " deep");
     std::vector<Operand> args;
     if (peek().kind != TokenKind::RightParen) {
       args.push_back(expression());
@@ -239,7 +249,6 @@ class Parser {
         args.push_back(expression());
       }
     }
-    if (curvature) --curvature_nesting_;
     expect_close(open, "',' or ");
     const Span call{name.span.begin, tokens_[pos_ - 1].span.end};
     const bool variadic = f.kind == FunctionKind::Variadic;
@@ -247,12 +256,17 @@ class Parser {
     if (variadic ? count < f.arguments : count != f.arguments) {
       const std::string takes = (variadic ? "at least " : "") + std::to_string(f.arguments) +
                                 (f.arguments == 1 ? " argument" : " arguments");
-      fail(call, "wrong number of arguments: " + quoted(f.name) + " takes " + takes + ", got " + std::to_string(count));
+      fail(call, "wrong number of arguments: " + in_quotes(f.name) + " takes " + takes + ", got " + std::to_string(count));
     }
-    const NodeId result = build_call(f, args);
-    if (graph_.size() > max_graph_nodes)
-      fail(call, "the formula grows beyond " + std::to_string(max_graph_nodes) + " DAG nodes here");
-    return {result, call};
+    // Each curvature level takes second derivatives of the one inside it, so
+    // the graph grows exponentially with their nesting; differentiation stops
+    // at the limit rather than after it.
+    try {
+      const NodeId result = build_call(f, args);
+      if (graph_.size() <= max_graph_nodes) return {result, call};
+    } catch (const ir::GraphTooLarge&) {
+    }
+    fail(call, "the formula grows beyond " + std::to_string(max_graph_nodes) + " DAG nodes here (curvature functions nested too deeply)");
   }
 
   NodeId build_call(const Function& f, const std::vector<Operand>& args) {
@@ -266,7 +280,10 @@ class Parser {
       }
       case FunctionKind::Chebyshev: return graph_.chebyshev(chebyshev_order(args[0]), args[1].node);
       case FunctionKind::Curvature: {
-        if (!differentiator_) differentiator_.emplace(graph_);
+        if (!differentiator_) {
+          differentiator_.emplace(graph_);
+          differentiator_->set_node_limit(max_graph_nodes);
+        }
         return ir::curvature(*differentiator_, args[0].node, f.name == "gauss" ? ir::Curvature::Gauss : ir::Curvature::Mean);
       }
     }
@@ -315,7 +332,6 @@ class Parser {
   std::vector<Token> tokens_;
   std::size_t pos_ = 0;
   int depth_ = 0;
-  int curvature_nesting_ = 0;
   std::map<std::string, NodeId, std::less<>> lets_;
   std::optional<ir::Differentiator> differentiator_;
 };

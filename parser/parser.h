@@ -6,11 +6,14 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "isocloud/ir/graph.h"
 #include "isocloud/parser/source.h"
 
 namespace isocloud::parser {
+
+class SurfaceLibrary;
 
 // Names a formula may use beyond x, y, z, pi, e and the functions.
 struct Environment {
@@ -18,6 +21,11 @@ struct Environment {
   std::map<std::string, std::optional<double>, std::less<>> parameters;
   // Parameter values are constants: x, y and z are refused.
   bool constant_only = false;
+  // Where @name finds the surfaces a formula names; null: @name is refused.
+  const SurfaceLibrary* library = nullptr;
+  // The named surfaces being parsed around this formula, outermost first
+  // (a surface that names itself is refused).
+  std::vector<std::string> enclosing;
 };
 
 // Parses source->text[begin, end). Throws FormulaError, positioned in the
@@ -39,12 +47,10 @@ bool is_identifier(std::string_view name);
 // Nesting deeper than this (parentheses, signs, exponents) is refused.
 inline constexpr int max_nesting = 256;
 
-// gauss() and mean() nested deeper than this are refused: two levels give the
-// curvature surface of a curvature surface.
-inline constexpr int max_curvature_nesting = 2;
-
 // A formula whose graph (derivatives of curvature functions included) grows
-// beyond this many nodes is refused.
+// beyond this many nodes is refused, where it grows: this is what bounds the
+// nesting of gauss() and mean(), each level of which takes second derivatives
+// of the one inside.
 inline constexpr std::size_t max_graph_nodes = 2'000'000;
 
 }  // namespace isocloud::parser

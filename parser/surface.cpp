@@ -47,8 +47,34 @@ const Override* find_override(const std::vector<Override>& overrides, const std:
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::optional<double>>> parameter_values(
-    const Surface& surface, const std::vector<Override>& overrides) {
+using ParameterValues = std::vector<std::pair<std::string, std::optional<double>>>;
+
+namespace {
+
+// Each parameter's value in declaration order: given(name) where it has one,
+// else the default, which may use the parameters before it.
+template <class Given>
+ParameterValues resolve_parameters(const Surface& surface, Given&& given) {
+  ParameterValues values;
+  Environment earlier;
+  for (const ParameterDecl& p : surface.parameters) {
+    std::optional<double> value = given(p.name);
+    if (!value && p.value) value = parse_constant(surface.text, p.value->begin, p.value->end, earlier);
+    earlier.parameters[p.name] = value;
+    values.emplace_back(p.name, value);
+  }
+  return values;
+}
+
+ir::NodeId parse_with(const Surface& surface, ir::Graph& graph, const ParameterValues& values, Environment environment) {
+  environment.parameters.clear();
+  for (const auto& [name, value] : values) environment.parameters[name] = value;
+  return parse_formula(graph, surface.text, environment, surface.formula.begin, surface.formula.end);
+}
+
+}  // namespace
+
+ParameterValues parameter_values(const Surface& surface, const std::vector<Override>& overrides) {
   for (const Override& o : overrides) {
     bool known = false;
     for (const ParameterDecl& p : surface.parameters) known = known || p.name == o.name;
@@ -58,25 +84,29 @@ std::vector<std::pair<std::string, std::optional<double>>> parameter_values(
                              parameter_list(surface) + ")");
     }
   }
-  std::vector<std::pair<std::string, std::optional<double>>> values;
-  Environment earlier;
-  for (const ParameterDecl& p : surface.parameters) {
-    std::optional<double> value;
-    if (const Override* o = find_override(overrides, p.name)) {
-      value = parse_constant(o->text, o->value.begin, o->value.end, Environment{});
-    } else if (p.value) {
-      value = parse_constant(surface.text, p.value->begin, p.value->end, earlier);
-    }
-    earlier.parameters[p.name] = value;
-    values.emplace_back(p.name, value);
-  }
-  return values;
+  return resolve_parameters(surface, [&](const std::string& name) -> std::optional<double> {
+    const Override* o = find_override(overrides, name);
+    if (!o) return std::nullopt;
+    return parse_constant(o->text, o->value.begin, o->value.end, Environment{});
+  });
 }
 
-ir::NodeId build(const Surface& surface, ir::Graph& graph, const std::vector<Override>& overrides) {
+ir::NodeId build(const Surface& surface, ir::Graph& graph, const std::vector<Override>& overrides,
+                 const SurfaceLibrary* library) {
   Environment environment;
-  for (auto& [name, value] : parameter_values(surface, overrides)) environment.parameters[name] = value;
-  return parse_formula(graph, surface.text, environment, surface.formula.begin, surface.formula.end);
+  environment.library = library;
+  if (!surface.name.empty()) environment.enclosing.push_back(surface.name);
+  return parse_with(surface, graph, parameter_values(surface, overrides), std::move(environment));
+}
+
+ir::NodeId build_inside(const Surface& surface, ir::Graph& graph, const Environment& enclosing) {
+  const ParameterValues values = resolve_parameters(surface, [&](const std::string& name) -> std::optional<double> {
+    const auto it = enclosing.parameters.find(name);
+    return it == enclosing.parameters.end() ? std::nullopt : it->second;
+  });
+  Environment environment = enclosing;
+  environment.enclosing.push_back(surface.name);
+  return parse_with(surface, graph, values, std::move(environment));
 }
 
 }  // namespace isocloud::parser

@@ -14,6 +14,9 @@
 
 namespace isocloud::parser {
 
+class SurfaceLibrary;
+struct Environment;
+
 struct Box {
   std::array<double, 3> lo{-2, -2, -2};
   std::array<double, 3> hi{2, 2, 2};
@@ -38,6 +41,9 @@ struct Surface {
   std::string reference;  // where the equation comes from
   Box box;
   View view;
+  // The box is that of the first surface the formula names (@name): a front
+  // end may widen it where the formula's zero set outgrows it.
+  bool box_from_named_surface = false;
   std::vector<ParameterDecl> parameters;
   SourcePtr text;  // the whole file, or the formula itself
   Span formula;    // the definitions and the formula within `text`
@@ -63,7 +69,14 @@ Surface formula_surface(std::string formula, const std::vector<Override>& overri
 std::vector<std::pair<std::string, std::optional<double>>> parameter_values(
     const Surface& surface, const std::vector<Override>& overrides);
 
-// Parses the surface's formula into `graph` with its parameter values.
-ir::NodeId build(const Surface& surface, ir::Graph& graph, const std::vector<Override>& overrides);
+// Parses the surface's formula into `graph` with its parameter values;
+// `library` resolves the surfaces it names (@name; null: none may be named).
+ir::NodeId build(const Surface& surface, ir::Graph& graph, const std::vector<Override>& overrides,
+                 const SurfaceLibrary* library = nullptr);
+
+// Parses a surface named inside a formula (@name) into `graph`: the value of
+// each of its parameters is that of the enclosing formula's parameter of the
+// same name where that has one, else its own default.
+ir::NodeId build_inside(const Surface& surface, ir::Graph& graph, const Environment& enclosing);
 
 }  // namespace isocloud::parser

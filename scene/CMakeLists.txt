@@ -1,5 +1,5 @@
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(scene
-  SOURCES scene.cpp hash.cpp session.cpp point_fields.cpp
+  SOURCES scene.cpp hash.cpp session.cpp point_fields.cpp box_fitting.cpp
   DEPENDS isocloud::render isocloud::runtime isocloud::codegen isocloud::parser isocloud::ir
   PRIVATE_DEPENDS TBB::tbb)

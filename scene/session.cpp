@@ -15,6 +15,7 @@
 #include "isocloud/ir/derivative.h"
 #include "isocloud/parser/parser.h"
 #include "isocloud/render/renderer.h"
+#include "isocloud/scene/box_fitting.h"
 #include "isocloud/scene/point_fields.h"
 
 namespace isocloud::scene {
@@ -98,7 +99,7 @@ const LoadedSurface& Session::load(const SurfaceSource& source) {
   for (const std::string& define : source.defines) overrides.push_back(parser::parse_override(define));
   LoadedSurface loaded;
   loaded.surface = parser::resolve_surface(source.formula.text, state_->library, overrides);
-  loaded.root = parser::build(loaded.surface, state_->graph, overrides);
+  loaded.root = parser::build(loaded.surface, state_->graph, overrides, &state_->library);
   return state_->loaded.emplace(source, std::move(loaded)).first->second;
 }
 
@@ -109,16 +110,18 @@ const runtime::SurfaceFunctions& Session::functions(ir::NodeId f, runtime::Exclu
   return state_->compiled.emplace(key, std::move(compiled)).first->second;
 }
 
-runtime::Box Session::box_of(const Scene& scene) {
+runtime::Box Session::box_of(const Scene& scene, const Run& run) {
   if (scene.box) return *scene.box;
   if (scene.surfaces.empty()) throw std::invalid_argument("the scene has no surface");
-  const parser::Box& b = load(scene.surfaces.front()).surface.box;
-  return runtime::Box{b.lo, b.hi};
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  const runtime::Box box{surface.surface.box.lo, surface.surface.box.hi};
+  if (!surface.surface.box_from_named_surface) return box;
+  return fitted_box(functions(surface.root, run.test, run.backend), box);
 }
 
 runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
   runtime::EngineOptions options;
-  options.box = box_of(scene);
+  options.box = box_of(scene, run);
   options.depth = run.depth;
   options.prune = run.prune;
   options.render_point = run.render_point;
@@ -153,7 +156,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
   std::optional<State::KeptCloud>& kept = state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
-  const runtime::Box box = box_of(scene);
+  const runtime::Box box = box_of(scene, run);
   runtime::PointCloud computed = fresh_cloud(scene, run);
   state_->drawn.reset();
   state_->image.reset();

@@ -73,8 +73,10 @@ class Session {
   const LoadedSurface& load(const SurfaceSource& source);
   // f's evaluators for the engine, compiled once per test and back end.
   const runtime::SurfaceFunctions& functions(ir::NodeId f, runtime::ExclusionTest test, codegen::Backend backend);
-  // The scene's box: its own, or the first surface's.
-  runtime::Box box_of(const Scene& scene);
+  // The scene's box: its own, or the first surface's; where that is the box
+  // of a surface the formula names (@name), widened so that the formula's
+  // zero set is not cut off (box_fitting.h), with the run's functions.
+  runtime::Box box_of(const Scene& scene, const Run& run = {});
   CloudResult cloud(const Scene& scene, const Run& run);
   // The cloud computed again, neither taken from nor kept in the memo (for benchmarks).
   runtime::PointCloud fresh_cloud(const Scene& scene, const Run& run);
