@@ -25,7 +25,7 @@ struct Environment {
   const SurfaceLibrary* library = nullptr;
   // The named surfaces being parsed around this formula, outermost first
   // (a surface that names itself is refused).
-  std::vector<std::string> enclosing;
+  std::vector<std::string> enclosing = {};
 };
 
 // Parses source->text[begin, end). Throws FormulaError, positioned in the

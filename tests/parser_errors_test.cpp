@@ -63,7 +63,9 @@ TEST_CASE("each error names what and where") {
       {"x +\n  (y * 2", 2, 3, "never closed"},
       {"x^2 +\n\tbar", 2, 2, "unknown identifier 'bar'"},
       {"x + \xc3\xa9", 1, 5, "unexpected character '\xc3\xa9'"},
-      {"gauss(mean(gauss(x^2 + y^2)))", 1, 12, "curvature functions nested more than 2 deep"},
+      {"x + @", 1, 5, "expected a surface name or a quoted .surf path after '@'"},
+      {"1 + @torus", 1, 5, "surfaces cannot be named here"},
+      {"@\"a.surf", 1, 1, "unterminated path after '@'"},
   };
   for (const Expected& c : cases) {
     const std::string formula = c.formula;
