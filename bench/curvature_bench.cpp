@@ -9,7 +9,7 @@
 
 #include "commands.h"
 #include "isocloud/codegen/compiled.h"
-#include "isocloud/ir/tape.h"
+#include "isocloud/codegen/kernels.h"
 #include "isocloud/render/image.h"
 #include "isocloud/scene/session.h"
 #include "timing.h"
@@ -49,8 +49,9 @@ void breakdown(const parser::SurfaceLibrary& library, const std::string& formula
   run.depth = 8;
   const ir::NodeId f = session.load(scene.surfaces.front()).root;
   const double parsed = seconds_since(start);
-  std::printf("%s\n  parse %.3f s, %zu tape instructions\n", formula.c_str(), parsed,
-              ir::Tape(session.graph(), std::vector<ir::NodeId>{f}).instructions().size());
+  const codegen::KernelSources sources = codegen::kernel_sources(session.graph(), f);
+  std::printf("%s\n  parse %.3f s, %zu tape instructions, %zu with the gradient\n", formula.c_str(), parsed,
+              sources.value.instructions().size(), sources.with_gradient.instructions().size());
   double alone = 0;
   for (const KernelGroup& g : groups) {
     // Dropped at once, so that compile()'s cache does not serve the next.

@@ -103,7 +103,18 @@ bool has_single_use_variables(const ir::Tape& tape) {
   return true;
 }
 
+bool mean_value_pays(const ir::Tape& value, const ir::Tape& with_gradient) {
+  return is_continuous(value) && !has_single_use_variables(value) &&
+         with_gradient.instructions().size() <= max_mean_value_instructions;
+}
+
 }  // namespace
+
+bool mean_value_form_applies(ir::Graph& graph, ir::NodeId f) {
+  const ir::Gradient g = ir::gradient(graph, f);
+  const ir::Tape value(graph, std::vector<ir::NodeId>{f});
+  return mean_value_pays(value, ir::Tape(graph, std::vector<ir::NodeId>{f, g[0], g[1], g[2]}));
+}
 
 KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
   std::vector<ir::NodeId> roots = {f};
@@ -115,7 +126,7 @@ KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& ke
   ir::Tape with_gradient(graph, roots);
   ScalarProgram value_program = lower_to_scalar(value);
   ScalarProgram gradient_program = lower_to_scalar(with_gradient);
-  const bool use_mean_value = is_continuous(value) && !has_single_use_variables(value);
+  const bool use_mean_value = mean_value_pays(value, with_gradient);
   return KernelSources{std::move(value), std::move(with_gradient), std::move(value_program),
                        std::move(gradient_program), use_mean_value};
 }

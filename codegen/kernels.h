@@ -112,11 +112,24 @@ struct KernelSources {
   // Whether the mean-value kernels compute the mean-value form. They give the
   // natural enclosure instead where the form is invalid (it needs f
   // continuous: not with sign, or atan2, which jumps across the negative x
-  // axis) or cannot help: where each variable occurs once in f, the natural
-  // enclosure is already the exact range (up to rounding), as for
-  // T(n, x) + T(n, y) + T(n, z).
+  // axis), cannot help (where each variable occurs once in f, the natural
+  // enclosure is already the exact range, up to rounding, as for
+  // T(n, x) + T(n, y) + T(n, z)), or does not pay (with_gradient longer
+  // than max_mean_value_instructions).
   bool use_mean_value;
 };
+
+// The longest tape of f with its gradient for which the mean-value kernels
+// compute the mean-value form. Past it, the vectorised kernel's compile time
+// (LLVM's loop vectoriser grows faster than the loop body) and its cost per
+// box outweigh what it prunes: for K = -1 on Boy's surface (872
+// instructions) it took 10 s to compile and made the engine 3 times slower
+// than the natural enclosure alone, for 2% fewer plotting nodes.
+inline constexpr std::size_t max_mean_value_instructions = 512;
+
+// Whether the mean-value kernels of f compute the mean-value form
+// (KernelSources::use_mean_value); `graph` gains f's gradient.
+bool mean_value_form_applies(ir::Graph& graph, ir::NodeId f);
 
 // Differentiates f in `graph` (which gains the derivative nodes) where the
 // kernels need its gradient.

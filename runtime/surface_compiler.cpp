@@ -46,6 +46,8 @@ struct MeanValueAfterNatural {
 }  // namespace
 
 SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test, codegen::Backend backend) {
+  // Where the mean-value kernels would give the natural enclosure, they are not built.
+  if (test == ExclusionTest::MeanValue && !codegen::mean_value_form_applies(graph, f)) test = ExclusionTest::Interval;
   const codegen::KernelSet set{.gradient = true, .interval = test != ExclusionTest::Affine,
                                .mean_value = test == ExclusionTest::MeanValue, .vectorized_intervals = true};
   std::shared_ptr<const codegen::Evaluator> e = codegen::make_evaluator(graph, f, set, backend);
@@ -55,7 +57,6 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
                      [e](std::size_t n, const double* x, const double* y, const double* z, double* value, double* gx,
                          double* gy, double* gz) { e->gradient_batch(n, x, y, z, value, gx, gy, gz); },
                      {}, e};
-  if (test == ExclusionTest::MeanValue && e->mean_value_is_natural()) test = ExclusionTest::Interval;
   switch (test) {
     case ExclusionTest::Interval:
       s.make_enclosure = [e] {
