@@ -4,6 +4,9 @@
 #include <stdexcept>
 
 #include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
+#include <llvm/IR/DiagnosticHandler.h>
+#include <llvm/IR/DiagnosticInfo.h>
+#include <llvm/IR/LLVMContext.h>
 #include <llvm/IR/Verifier.h>
 #include <llvm/Passes/PassBuilder.h>
 #include <llvm/Support/TargetSelect.h>
@@ -27,7 +30,19 @@ std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic) {
   return std::move(*machine);
 }
 
+namespace {
+
+// Takes the optimisers' remarks and warnings (a loop the vectorisation hint
+// cannot vectorise, as one that calls atan2), which a JIT has no one to show;
+// errors go on to LLVM's default handling.
+struct QuietRemarks : llvm::DiagnosticHandler {
+  bool handleDiagnostics(const llvm::DiagnosticInfo& info) override { return info.getSeverity() != llvm::DS_Error; }
+};
+
+}  // namespace
+
 void prepare_module(llvm::Module& module, const llvm::TargetMachine& machine) {
+  module.getContext().setDiagnosticHandler(std::make_unique<QuietRemarks>());
   module.setDataLayout(machine.createDataLayout());
   module.setTargetTriple(machine.getTargetTriple().str());
 }

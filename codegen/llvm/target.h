@@ -15,7 +15,8 @@ namespace isocloud::codegen::llvm_backend {
 // objects and shared libraries). Initialises LLVM's native target once.
 std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic);
 
-// Gives the module the machine's data layout and triple.
+// Gives the module the machine's data layout and triple, and its context a
+// diagnostic handler that keeps the optimisers' remarks to itself.
 void prepare_module(llvm::Module& module, const llvm::TargetMachine& machine);
 
 // The O3 pipeline for the machine. Throws std::runtime_error if the module
