@@ -16,6 +16,7 @@
 #include "isocloud/ir/derivative.h"
 #include "isocloud/parser/parser.h"
 #include "isocloud/render/renderer.h"
+#include "isocloud/scene/box_fitting.h"
 #include "isocloud/scene/contour_levels.h"
 #include "isocloud/scene/contour_nodes.h"
 #include "isocloud/scene/point_fields.h"
@@ -108,7 +109,7 @@ const LoadedSurface& Session::load(const SurfaceSource& source) {
   // A formula's errors name where it was typed (the parser calls every typed formula "formula").
   if (loaded.surface.name.empty() && loaded.surface.text->origin != source.formula.origin)
     loaded.surface.text = parser::make_source(source.formula.origin, loaded.surface.text->text);
-  loaded.root = parser::build(loaded.surface, state_->graph, overrides);
+  loaded.root = parser::build(loaded.surface, state_->graph, overrides, &state_->library);
   return state_->loaded.emplace(source, std::move(loaded)).first->second;
 }
 
@@ -119,16 +120,18 @@ const runtime::SurfaceFunctions& Session::functions(ir::NodeId f, runtime::Exclu
   return state_->compiled.emplace(key, std::move(compiled)).first->second;
 }
 
-runtime::Box Session::box_of(const Scene& scene) {
+runtime::Box Session::box_of(const Scene& scene, const Run& run) {
   if (scene.box) return *scene.box;
   if (scene.surfaces.empty()) throw std::invalid_argument("the scene has no surface");
-  const parser::Box& b = load(scene.surfaces.front()).surface.box;
-  return runtime::Box{b.lo, b.hi};
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  const runtime::Box box{surface.surface.box.lo, surface.surface.box.hi};
+  if (!surface.surface.box_from_named_surface) return box;
+  return fitted_box(functions(surface.root, run.test, run.backend), box);
 }
 
 runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
   runtime::EngineOptions options;
-  options.box = box_of(scene);
+  options.box = box_of(scene, run);
   options.depth = run.depth;
   options.prune = run.prune;
   options.render_point = run.render_point;
@@ -170,7 +173,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
   std::optional<State::KeptCloud>& kept = state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
-  const runtime::Box box = box_of(scene);
+  const runtime::Box box = box_of(scene, run);
   runtime::PointCloud computed = fresh_cloud(scene, run);
   state_->drawn.reset();
   state_->image.reset();

@@ -22,7 +22,7 @@ endfunction()
 isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp
   ir_printer_test.cpp)
 isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser_surface_test.cpp
-  library_surfaces_test.cpp)
+  library_surfaces_test.cpp parser_named_surface_test.cpp)
 isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp)
 target_link_libraries(codegen_tests PRIVATE isocloud::codegen)
 isocloud_test(conformance_tests codegen_conformance_test.cpp)
@@ -35,7 +35,8 @@ isocloud_test(render_tests render_test.cpp render_camera_test.cpp render_contour
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(render_tests PRIVATE isocloud::scene PkgConfig::OIIO)
-isocloud_test(scene_tests scene_session_test.cpp scene_explode_test.cpp scene_contours_test.cpp)
+isocloud_test(scene_tests scene_session_test.cpp scene_explode_test.cpp scene_contours_test.cpp
+              scene_curvature_test.cpp)
 target_link_libraries(scene_tests PRIVATE isocloud::scene)
 isocloud_test(emit_tests emit_test.cpp)
 target_link_libraries(emit_tests PRIVATE isocloud::codegen)
