@@ -47,7 +47,7 @@ void breakdown(const parser::SurfaceLibrary& library, const std::string& formula
   scene::Scene scene = scene::scene_of({{"formula", formula}, {}});
   scene::Run run;
   run.depth = 8;
-  const ir::NodeId f = session.load(scene.surfaces.front()).root;
+  const ir::NodeId f = session.load(scene.surfaces.front()).plotted;
   const double parsed = seconds_since(start);
   const codegen::KernelSources sources = codegen::kernel_sources(session.graph(), f);
   std::printf("%s\n  parse %.3f s, %zu tape instructions, %zu with the gradient\n", formula.c_str(), parsed,

@@ -52,7 +52,7 @@ void end_to_end(const parser::SurfaceLibrary& library) {
       scene::Session session(library, 2);
       const scene::Scene surface = scene::scene_of({{"surface", name}, {}});
       const scene::Run run;
-      session.functions(session.load(surface.surfaces.front()).root, run.test, run.backend);
+      session.functions(session.load(surface.surfaces.front()).plotted, run.test, run.backend);
       const double compiled = seconds_since(start);
       const runtime::PointCloud& cloud = session.cloud(surface, run).cloud;
       const auto rendering = std::chrono::steady_clock::now();

@@ -57,7 +57,7 @@ Run run(scene::Session& session, const scene::Scene& surface, runtime::Exclusion
   r.prune = prune;
   r.render_point = point;
   std::size_t points = 0;
-  session.functions(session.load(surface.surfaces.front()).root, test, r.backend);  // compiled before timing
+  session.functions(session.load(surface.surfaces.front()).plotted, test, r.backend);  // compiled before timing
   const double seconds = median_seconds(runs, [&] { points = session.fresh_cloud(surface, r).points.size(); });
   return {seconds, static_cast<double>(points) / 1e6};
 }
@@ -66,7 +66,7 @@ Run run(scene::Session& session, const scene::Scene& surface, runtime::Exclusion
 // session since compiled expressions are cached.
 double compile_seconds(const scene::Scene& surface) {
   scene::Session session(parser::SurfaceLibrary({ISOCLOUD_SOURCE_SURFACES}), 2);
-  const ir::NodeId f = session.load(surface.surfaces.front()).root;
+  const ir::NodeId f = session.load(surface.surfaces.front()).plotted;
   const auto start = std::chrono::steady_clock::now();
   session.functions(f, runtime::ExclusionTest::MeanValue, codegen::Backend::Jit);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -14,6 +14,7 @@
 
 #include "isocloud/ir/curvature.h"
 #include "isocloud/ir/derivative.h"
+#include "isocloud/ir/sign_form.h"
 #include "isocloud/parser/parser.h"
 #include "isocloud/render/renderer.h"
 #include "isocloud/scene/box_fitting.h"
@@ -110,6 +111,7 @@ const LoadedSurface& Session::load(const SurfaceSource& source) {
   if (loaded.surface.name.empty() && loaded.surface.text->origin != source.formula.origin)
     loaded.surface.text = parser::make_source(source.formula.origin, loaded.surface.text->text);
   loaded.root = parser::build(loaded.surface, state_->graph, overrides, &state_->library);
+  loaded.plotted = ir::sign_form(state_->graph, loaded.root);
   return state_->loaded.emplace(source, std::move(loaded)).first->second;
 }
 
@@ -126,7 +128,7 @@ runtime::Box Session::box_of(const Scene& scene, const Run& run) {
   const LoadedSurface& surface = load(scene.surfaces.front());
   const runtime::Box box{surface.surface.box.lo, surface.surface.box.hi};
   if (!surface.surface.box_from_named_surface) return box;
-  return fitted_box(functions(surface.root, run.test, run.backend), box);
+  return fitted_box(functions(surface.plotted, run.test, run.backend), box);
 }
 
 runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
@@ -143,7 +145,7 @@ runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
   const auto surface = [&](int i) -> const runtime::SurfaceFunctions& {
     if (i < 0 || static_cast<std::size_t>(i) >= scene.surfaces.size())
       throw std::invalid_argument("a curve names surface " + std::to_string(i) + ", which the scene does not have");
-    return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).root, run.test, run.backend);
+    return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).plotted, run.test, run.backend);
   };
   // Every surface compiled first, so that a bad one fails before any engine runs.
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) surface(static_cast<int>(i));
@@ -302,7 +304,7 @@ std::vector<render::ContourLines> Session::contour_lines(const Scene& scene, con
       lines.levels = contour_levels(c, values, is_curvature(c.field));
     }
     if (c.space == render::ContourSpace::Object)
-      lines.nodes = node_fields(points, {cloud.box, functions(load(scene.surfaces.front()).root, run.test, run.backend).batch, lines.field, state_->threads});
+      lines.nodes = node_fields(points, {cloud.box, functions(load(scene.surfaces.front()).plotted, run.test, run.backend).batch, lines.field, state_->threads});
     all.push_back(std::move(lines));
   }
   return all;
@@ -312,7 +314,7 @@ runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
   contour_fields(scene);
   const CloudResult cloud = this->cloud(scene, run);
   const Drawn& d = drawn(scene, run, cloud);
-  const runtime::PointBatch& f = functions(load(scene.surfaces.front()).root, run.test, run.backend).batch;
+  const runtime::PointBatch& f = functions(load(scene.surfaces.front()).plotted, run.test, run.backend).batch;
   runtime::PointList points;
   for (std::size_t k = 0; k < d.contours.size(); ++k) {
     const runtime::PointList part =

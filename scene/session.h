@@ -30,6 +30,7 @@ enum class Stage { Subdivide };
 struct LoadedSurface {
   parser::Surface surface;
   ir::NodeId root;
+  ir::NodeId plotted;  // what the engine draws: root with its divisions cleared (ir/sign_form.h)
 };
 
 struct CloudResult {

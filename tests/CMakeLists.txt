@@ -19,7 +19,7 @@ function(isocloud_test name)
   doctest_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp
+isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp ir_sign_form_test.cpp
   ir_printer_test.cpp)
 isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser_surface_test.cpp
   library_surfaces_test.cpp parser_named_surface_test.cpp)
