@@ -27,12 +27,12 @@ constexpr const char* help_text = R"(Commands:
   set OPTION VALUE            any option of 'isocloud render': depth, box, test, no-prune,
                               render-point, closeness, max-points, backend, threads, size, view,
                               look-from, orthographic, fov, distance, frame, aa, color-by,
-                              clip, clip-box, explode, intersect, show, front, back, singular,
-                              curve-color, show-front, show-back, background, splat,
-                              contour (adds one), levels, every, contour-space, contour-width,
-                              contour-color (of the latest contour)
-                              ('none' switches off box, color-by, clip, clip-box, explode,
-                              look-from and distance, and forgets every intersect and
+                              color-range, clip, clip-box, explode, intersect, show, front,
+                              back, singular, curve-color, show-front, show-back, background,
+                              splat, contour (adds one), levels, every, contour-space,
+                              contour-width, contour-color (of the latest contour)
+                              ('none' switches off box, color-by, color-range, clip, clip-box,
+                              explode, look-from and distance, and forgets every intersect and
                               contour; each 'set intersect SURFACE' adds one; 'set show on|off')
   view AZ,EL                  the same as 'set view AZ,EL'
   render FILE                 render to an image (the cloud is reused when only the view,
@@ -147,6 +147,7 @@ void ReplSession::set_option(const std::vector<std::string>& words) {
   // Settings that 'none' switches off, which no command-line value can say.
   const std::map<std::string, std::function<void()>> clearable = {
       {"box", [&] { scene.box.reset(); }},           {"color-by", [&] { scene.color_by.reset(); }},
+      {"color-range", [&] { scene.color_range.reset(); }},
       {"clip", [&] { scene.clip.reset(); }},         {"clip-box", [&] { scene.clip_box.reset(); }},
       {"look-from", [&] { view.look_from.reset(); }}, {"distance", [&] { view.distance = 0; }},
       {"explode", [&] { scene.explode.reset(); }},

@@ -97,6 +97,13 @@ scene::Contour& latest_contour(scene::Scene& scene, const std::string& option) {
   return scene.contours.back();
 }
 
+// A constant expression that must be a positive number, for `option`.
+double positive_constant(const std::string& option, const std::string& text) {
+  const double v = parser::parse_constant(parser::make_source(option, text), 0, text.size(), parser::Environment{});
+  if (!(v > 0) || !std::isfinite(v)) throw std::runtime_error(option + " '" + text + "': must be a positive number");
+  return v;
+}
+
 // "c1,c2,..." with each level a constant expression.
 std::vector<double> parse_levels(const std::string& text) {
   const parser::SourcePtr source = parser::make_source("--levels", text);
@@ -165,6 +172,12 @@ void add_drawing_options(CLI::App& command, scene::Scene& scene) {
   };
   add_parsed(command, "--color-by", scene.color_by, expression("--color-by"), "colour by gauss, mean or any formula, on a diverging map")
       ->type_name("FIELD");
+  add_parsed(command, "--color-range", scene.color_range,
+             [](const std::string& t) {
+               return positive_constant("--color-range", t);
+             },
+             "the --color-by value drawn fully saturated (default: the 98th percentile of its size on the cloud)")
+      ->type_name("VALUE");
   add_parsed(command, "--clip", scene.clip, expression("--clip"), "keep only where this formula is <= 0 (e.g. \"x+y+z\")")
       ->type_name("FORMULA");
   add_parsed(command, "--clip-box", scene.clip_box, [](const std::string& t) { return parse_box("--clip-box", t); },
@@ -189,9 +202,7 @@ void add_contour_options(CLI::App& command, scene::Scene& scene) {
                       "the contour's levels (default ten spread over the field's range)")
       ->type_name("C1,C2,...");
   add_contour_setting(command, "--every", scene, [](scene::Contour& c, const std::string& t) {
-    const double d = parser::parse_constant(parser::make_source("--every", t), 0, t.size(), parser::Environment{});
-    if (!(d > 0)) throw std::runtime_error("--every '" + t + "': the spacing must be positive");
-    c.every = d;
+    c.every = positive_constant("--every", t);
   }, "a level at every multiple of D in the field's range")->type_name("D");
   add_contour_setting(command, "--contour-space", scene, [](scene::Contour& c, const std::string& t) {
     if (!contour_spaces.contains(t)) throw std::runtime_error("--contour-space '" + t + "': expected image or object");
@@ -283,6 +294,7 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
   if (v.distance > 0) out << ", distance " << v.distance;
   out << ", frame " << (v.framing == render::Framing::Points ? "points" : "box") << ", aa " << v.antialias;
   if (s.color_by) out << ", color-by " << s.color_by->text;
+  if (s.color_range) out << ", color-range " << *s.color_range;
   if (s.clip) out << ", clip " << s.clip->text;
   if (s.clip_box) out << ", clip-box " << box_text(*s.clip_box);
   if (s.explode) out << ", explode " << *s.explode;

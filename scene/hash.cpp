@@ -58,7 +58,7 @@ class Hasher {
 std::size_t hash_value(const SurfaceSource& s) { return (Hasher() << s).value(); }
 
 std::size_t hash_value(const Scene& s) {
-  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.clip << s.clip_box << s.shown << s.explode
+  return (Hasher() << s.surfaces << s.curves << s.box << s.color_by << s.color_range << s.clip << s.clip_box << s.shown << s.explode
                    << s.contours)
       .value();
 }

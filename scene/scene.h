@@ -54,6 +54,7 @@ struct Scene {
   std::vector<std::pair<int, int>> curves;  // f_i = f_j = 0, drawn with the first surface
   std::optional<runtime::Box> box;          // empty: the first surface's own box
   std::optional<Expression> color_by;       // "gauss", "mean" or a formula; empty: front and back colours
+  std::optional<double> color_range;        // the field value drawn fully saturated; empty: symmetric_range's
   std::optional<Expression> clip;           // keeps where this formula is <= 0
   std::optional<runtime::Box> clip_box;     // keeps the points inside it
   std::size_t shown = 1;                    // the first `shown` surfaces are drawn (all_surfaces: every one)

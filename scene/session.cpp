@@ -253,7 +253,7 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (points[i].kind != runtime::ObjectKind::Surface || points[i].object != 0) d.field[i] = std::nanf("");
     }
-    d.field_range = symmetric_range(d.field);
+    d.field_range = scene.color_range ? *scene.color_range : symmetric_range(d.field);
   }
   d.contours = contour_lines(scene, run, cloud);
   if (scene.explode && clipping.surface) {

@@ -49,11 +49,12 @@ TEST_CASE("bad contour options are refused with a clear message, and nothing is 
       {"render sphere --contour 'x +* y'", "--contour:1:"},
       {"render sphere --contour z --levels 0.5,abc", "--levels:1:"},
       {"render sphere --levels 0.5", "--levels: give --contour FIELD first"},
-      {"render sphere --contour z --every=-1", "--every '-1': the spacing must be positive"},
+      {"render sphere --contour z --every=-1", "--every '-1': must be a positive number"},
       {"render sphere --contour z --contour-space paper", "expected image or object"},
       {"render sphere --contour z --contour-width 0", "--contour-width '0'"},
       {"render sphere --contour z --contour-color mauve", "unknown colour 'mauve'"},
       {"points sphere --contour 'sqr(x)'", "did you mean 'sqrt'"},
+      {"render sphere --color-by gauss --color-range=-2", "--color-range '-2': must be a positive number"},
   };
   for (const auto& c : cases) {
     CAPTURE(std::string(c.arguments));
@@ -76,4 +77,15 @@ TEST_CASE("the REPL sets contours as the command does and shows them") {
   const std::size_t shown = r.out.find("contour z, levels 0.5,-0.5, contour-space object, contour-width 1.5");
   CHECK(shown != std::string::npos);
   CHECK(r.out.find("contour z", shown + 1) == std::string::npos);
+}
+
+TEST_CASE("--color-range sets the value the colour map saturates at") {
+  TempFolder dir("color-range");
+  // On the unit sphere K = 1 everywhere: the default range is 1, a given one is kept.
+  const auto plain = run_isocloud("render sphere --color-by gauss --depth 5 --size 64 -o " + dir / "a.png");
+  const auto given = run_isocloud("render sphere --color-by gauss --color-range 2.5 --depth 5 --size 64 -o " + dir / "b.png");
+  REQUIRE(plain.status == 0);
+  REQUIRE(given.status == 0);
+  CHECK(plain.out.find("saturates at +-1") != std::string::npos);
+  CHECK(given.out.find("saturates at +-2.5") != std::string::npos);
 }
