@@ -9,6 +9,7 @@
 
 #include "isocloud/ir/curvature.h"
 #include "isocloud/ir/printer.h"
+#include "isocloud/ir/tape.h"
 #include "isocloud/parser/functions.h"
 #include "isocloud/parser/lexer.h"
 #include "isocloud/parser/library.h"
@@ -280,6 +281,10 @@ class Parser {
       }
       case FunctionKind::Chebyshev: return graph_.chebyshev(chebyshev_order(args[0]), args[1].node);
       case FunctionKind::Curvature: {
+        // A level multiplies the expression some 5 to 15 times (Boy's: 70, 342, 2297, 27073
+        // nodes); one that would pass the limit is refused before it is built, not after seconds.
+        if (ir::reachable(graph_, std::span(&args[0].node, 1)).size() * curvature_growth > max_graph_nodes)
+          throw ir::GraphTooLarge();
         if (!differentiator_) {
           differentiator_.emplace(graph_);
           differentiator_->set_node_limit(max_graph_nodes);

@@ -52,5 +52,8 @@ inline constexpr int max_nesting = 256;
 // nesting of gauss() and mean(), each level of which takes second derivatives
 // of the one inside.
 inline constexpr std::size_t max_graph_nodes = 2'000'000;
+// How many times one curvature level may multiply its argument's size: a
+// gauss() or mean() whose argument times this passes max_graph_nodes is refused at once.
+inline constexpr std::size_t curvature_growth = 20;
 
 }  // namespace isocloud::parser

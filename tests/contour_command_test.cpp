@@ -69,8 +69,7 @@ TEST_CASE("the REPL sets contours as the command does and shows them") {
   TempFolder dir("contour-repl");
   const std::string script = "surface sphere\nset depth 5\nset size 96\nset levels 1\nset contour z\nset levels 0.5,-0.5\n"
                              "set contour-space object\nrender " + (dir.path / "a.png").string() + "\nshow\nset contour none\nshow\n";
-  const auto r = isocloud::testing::run_command("printf '%s' " + isocloud::testing::shell_quote(script) + " | " +
-                                                isocloud::testing::shell_quote(ISOCLOUD_PROGRAM) + " repl");
+  const auto r = isocloud::testing::run_repl(script);
   CHECK(r.status == 0);
   CHECK(r.out.find("--levels: give --contour FIELD first") != std::string::npos);
   CHECK(std::filesystem::exists(dir.path / "a.png"));

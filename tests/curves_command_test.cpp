@@ -167,8 +167,7 @@ TEST_CASE("the REPL sets and clears intersections, shown surfaces and explosions
                              "set intersect none\n"
                              "show\n"
                              "quit\n";
-  const auto r = isocloud::testing::run_command("printf '%s' " + isocloud::testing::shell_quote(script) + " | " +
-                                                isocloud::testing::shell_quote(ISOCLOUD_PROGRAM) + " repl");
+  const auto r = isocloud::testing::run_repl(script);
   REQUIRE(r.status == 0);
   const std::size_t first = r.out.find("explode 0.5\nintersect y\nshow on\n");
   REQUIRE(first != std::string::npos);

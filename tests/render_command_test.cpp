@@ -5,9 +5,8 @@
 
 #include "support/program.h"
 
-using isocloud::testing::run_command;
 using isocloud::testing::run_isocloud;
-using isocloud::testing::shell_quote;
+using isocloud::testing::run_repl;
 using isocloud::testing::TempFolder;
 
 TEST_CASE("render writes the image and a one-line summary") {
@@ -82,7 +81,7 @@ TEST_CASE("the REPL, driven from a script, renders twice with a changed view and
                              "surface x^2 + sqr(y)\n"
                              "stats\n"
                              "quit\n";
-  const auto r = run_command("printf '%s' " + shell_quote(script) + " | " + shell_quote(ISOCLOUD_PROGRAM) + " repl");
+  const auto r = run_repl(script);
   REQUIRE(r.status == 0);
   const std::size_t first = r.out.find("a.png: "), second = r.out.find("b.png: ");
   REQUIRE(first != std::string::npos);

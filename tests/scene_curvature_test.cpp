@@ -35,12 +35,19 @@ TEST_CASE("gauss(x^2+y^2+z^2-1) - 1 = 0 is the unit sphere") {
   const scene::CloudResult result = session.cloud(scene, run_at(6));
   REQUIRE(result.cloud.points.size() > 100);
   const double tolerance = diagonal(result.box, 6);
+  int on_sphere = 0;
   for (const runtime::CloudPoint& p : result.cloud.points) {
     const double r = std::hypot(p.position[0], p.position[1], p.position[2]);
-    // K's pole at the origin, where grad f = 0, is the one singular point
-    if (p.flags & runtime::Singular) CHECK(r <= tolerance);
-    else CHECK(std::abs(r - 1) <= tolerance);
+    // The only other point is K's pole at the origin, where grad f = 0 and the
+    // plotted sign form (ir/sign_form.h) vanishes too; it is singular.
+    if (r <= tolerance) {
+      CHECK((p.flags & runtime::Singular) != 0);
+    } else {
+      CHECK(std::abs(r - 1) <= tolerance);
+      ++on_sphere;
+    }
   }
+  CHECK(on_sphere + 1 >= static_cast<int>(result.cloud.points.size()));
 }
 
 TEST_CASE("a curvature surface outgrowing its named surface's box gets a box that holds it") {

@@ -17,6 +17,11 @@ inline CommandResult run_isocloud(const std::string& arguments) {
   return run_command(shell_quote(ISOCLOUD_PROGRAM) + " " + arguments);
 }
 
+// The REPL, its standard input the lines of `script`.
+inline CommandResult run_repl(const std::string& script) {
+  return run_command("printf '%s' " + shell_quote(script) + " | " + shell_quote(ISOCLOUD_PROGRAM) + " repl");
+}
+
 inline std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
