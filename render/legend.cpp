@@ -85,6 +85,20 @@ void draw_legend(Image& image, const Legend& legend) {
     OIIO::ImageBufAlgo::render_text(buffer, layout.text_right, t.y, t.s, layout.font_size, font, ink, OIIO::ImageBufAlgo::TextAlignX::Right);
 }
 
+// Veils the rows from `top` down in the background colour, so that a key
+// drawn there reads over whatever the picture has under it.
+void veil(Image& image, int top, int right) {
+  constexpr float opacity = 0.8F;
+  const Rgb& bg = image.background;
+  const float c[4] = {static_cast<float>(bg.r), static_cast<float>(bg.g), static_cast<float>(bg.b), 1};
+  for (int y = std::max(0, top); y < image.height; ++y) {
+    for (int x = 0; x < std::min(right, image.width); ++x) {
+      float* px = image.pixel(x, y);
+      for (int k = 0; k < 4; ++k) px[k] = (1 - opacity) * px[k] + opacity * c[k];
+    }
+  }
+}
+
 void draw_contour_key(Image& image, const std::vector<ContourLines>& contours) {
   if (contours.empty()) return;
   const int unit = std::max(1, std::min(image.width, image.height) / 60), font_size = std::max(8, 3 * unit / 2);
@@ -92,8 +106,17 @@ void draw_contour_key(Image& image, const std::vector<ContourLines>& contours) {
   OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
   int y = image.height - unit - static_cast<int>(contours.size() - 1) * font_size * 3 / 2;
+  std::vector<std::string> texts;
+  int right = 0;
   for (const ContourLines& lines : contours) {
-    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, key_text(lines, font_size, image.width - x - unit), font_size, font, ink)) return;
+    texts.push_back(key_text(lines, font_size, image.width - x - unit));
+    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(texts.back(), font_size, font);
+    right = std::max(right, x + (size.defined() ? size.width() : 0) + unit);
+  }
+  veil(image, y - font_size - unit / 2, right);
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    const ContourLines& lines = contours[k];
+    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, texts[k], font_size, font, ink)) return;
     const int thick = std::max(1, static_cast<int>(std::lround(lines.width)));
     for (int sy = y - font_size / 3 - thick / 2; sy < y - font_size / 3 - thick / 2 + thick; ++sy) {
       for (int sx = unit; sx < unit + stroke && sy >= 0 && sx < image.width; ++sx) {

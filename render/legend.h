@@ -28,6 +28,8 @@ void draw_legend(Image& image, const Legend& legend);
 // The key of the contour lines at the image's lower left: per field a
 // stroke of its colour and "label: c1, c2, ..." (the levels). Needs a font
 // as draw_legend does; nothing is drawn without one or without contours.
+// The rows it covers are veiled in the background colour so it reads over
+// the picture.
 void draw_contour_key(Image& image, const std::vector<ContourLines>& contours);
 
 }  // namespace isocloud::render

@@ -2,12 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace isocloud::scene {
 
 namespace {
+
+// Six significant digits, for messages.
+std::string short_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 // The least and greatest finite value, or the 2nd and 98th percentiles.
 std::vector<double> range_of(const std::vector<float>& values, bool robust) {
@@ -37,8 +45,9 @@ std::vector<double> contour_levels(const Contour& contour, const std::vector<flo
     if (!(d > 0)) throw std::runtime_error("contour of " + contour.field.text + ": the spacing of its levels must be positive");
     const double first = std::ceil(lo / d), last = std::floor(hi / d);
     if (last - first + 1 > static_cast<double>(max_contour_levels))
-      throw std::runtime_error("contour of " + contour.field.text + ": levels every " + std::to_string(d) + " would be more than " +
-                               std::to_string(max_contour_levels) + " over its range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw std::runtime_error("contour of " + contour.field.text + ": levels every " + short_number(d) + " would be more than " +
+                               std::to_string(max_contour_levels) + " over its range [" + short_number(lo) + ", " +
+                               short_number(hi) + "]");
     for (double k = first; k <= last; ++k) levels.push_back(k * d);
     return levels;
   }
