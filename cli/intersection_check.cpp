@@ -33,6 +33,9 @@ void check_intersections(scene::Session& session, const scene::Scene& scene, con
     scene::Scene alone = scene::scene_of(other);
     alone.box = cloud.box;
     const std::string name = other.formula.origin + " '" + other.formula.text + "'";
+    const scene::SurfaceSource& first = scene.surfaces.at(static_cast<std::size_t>(scene.curves[k].first));
+    if (session.load(other).plotted == session.load(first).plotted)
+      throw std::runtime_error(name + " is the surface it meets: they have no curve, they share the whole surface");
     if (session.fresh_cloud(alone, presence_run(run)).points.empty())
       throw std::runtime_error(name + " does not meet the box " + box_text(cloud.box));
     warnings << "isocloud: warning: " << name << " does not meet the surface in the box: no curve drawn\n";

@@ -124,6 +124,7 @@ TEST_CASE("bad --intersect, --explode and --only requests say why, fail, and wri
       {R"(render sphere --intersect "x - 5")", "--intersect 'x - 5' does not meet the box"},
       {R"(points sphere --intersect "x +* 2")", "--intersect:1:4"},
       {"render sphere --explode 1", "--explode needs --clip"},
+      {"render sphere --intersect x^2+y^2+z^2-1", "is the surface it meets"},
       {"points sphere --only edges", "--only: edges not in {contour,curve,singular,surface}"},
   };
   for (const Bad& b : bad) {
