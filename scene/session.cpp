@@ -186,12 +186,15 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) {
 
 namespace {
 
-// gauss, mean (of the surface f), or a formula in x, y and z.
-ir::NodeId field_expression(ir::Graph& graph, ir::NodeId f, const Expression& field) {
+// gauss, mean (of the surface f), or a formula in x, y and z, which may name
+// library surfaces (@name).
+ir::NodeId field_expression(ir::Graph& graph, const parser::SurfaceLibrary& library, ir::NodeId f, const Expression& field) {
   ir::Differentiator d(graph);
   if (field.text == "gauss") return ir::gaussian_curvature(d, f);
   if (field.text == "mean") return ir::mean_curvature(d, f);
-  return parser::parse_formula(graph, parser::make_source(field.origin, field.text));
+  parser::Environment environment;
+  environment.library = &library;
+  return parser::parse_formula(graph, parser::make_source(field.origin, field.text), environment);
 }
 
 // A contour's field: a library surface or .surf file's formula, or else
@@ -199,8 +202,8 @@ ir::NodeId field_expression(ir::Graph& graph, ir::NodeId f, const Expression& fi
 ir::NodeId contour_expression(ir::Graph& graph, const parser::SurfaceLibrary& library, ir::NodeId f, const Expression& field) {
   const std::string& t = field.text;
   if (library.find(t) || (t.size() > 5 && t.ends_with(".surf")))
-    return parser::build(parser::resolve_surface(t, library, {}), graph, {});
-  return field_expression(graph, f, field);
+    return parser::build(parser::resolve_surface(t, library, {}), graph, {}, &library);
+  return field_expression(graph, library, f, field);
 }
 
 bool is_curvature(const Expression& field) { return field.text == "gauss" || field.text == "mean"; }
@@ -242,12 +245,12 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
   Drawn d{scene, run, {}, {}, 0, {}, {}};
   const runtime::PointList& points = cloud.cloud.points;
   Clipping clipping;
-  if (scene.clip) clipping.surface = field_expression(state_->graph, surface.root, *scene.clip);
+  if (scene.clip) clipping.surface = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
   clipping.box = scene.clip_box;
   const double band = std::ldexp(largest_side(cloud.box), -run.depth);
   if (clipping.surface || clipping.box) d.marks = clip_marks(state_->graph, clipping, points, band, run.backend, state_->threads);
   if (scene.color_by) {
-    const ir::NodeId field = field_expression(state_->graph, surface.root, *scene.color_by);
+    const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
     d.field = evaluate_at_points(state_->graph, field, points, run.backend, state_->threads);
     // The field colours the first surface alone; its range is that surface's.
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -329,8 +332,8 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   if (scene.explode && !scene.clip) throw std::invalid_argument("an exploded view needs a clip to explode along");
   contour_fields(scene);
   // The fields' formulas are parsed before the long part, so that a bad one fails at once.
-  if (scene.color_by) field_expression(state_->graph, surface.root, *scene.color_by);
-  if (scene.clip) field_expression(state_->graph, surface.root, *scene.clip);
+  if (scene.color_by) field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
+  if (scene.clip) field_expression(state_->graph, state_->library, surface.root, *scene.clip);
   const CloudResult cloud = this->cloud(scene, run);
   std::optional<State::KeptImage>& kept = state_->image;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)

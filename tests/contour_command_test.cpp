@@ -87,4 +87,11 @@ TEST_CASE("--color-range sets the value the colour map saturates at") {
   REQUIRE(given.status == 0);
   CHECK(plain.out.find("saturates at +-1") != std::string::npos);
   CHECK(given.out.find("saturates at +-2.5") != std::string::npos);
+  // A field may name a library surface: @sphere is x^2 + y^2 + z^2 - 1, 0 on the unit sphere.
+  const auto named = run_isocloud("render sphere --color-by @sphere --color-range 1 --depth 5 --size 64 -o " + dir / "c.png");
+  CHECK(named.status == 0);
+  const auto misspelt = run_isocloud("render sphere --color-by @sphre --depth 5 --size 64 -o " + dir / "d.png");
+  CHECK(misspelt.status != 0);
+  CHECK(misspelt.err.find("--color-by:1:1: error: unknown surface 'sphre'") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.path / "d.png"));
 }
