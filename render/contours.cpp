@@ -39,8 +39,11 @@ class SurfacePixels {
  private:
   void place(const Drawing& drawing, const Camera& camera, int x, int y) {
     const std::size_t i = frame_.index(x, y);
-    // Contours are drawn on the first surface alone: their fields belong to it.
-    if (frame_.empty_at(i) || frame_.kind[i] != runtime::ObjectKind::Surface || frame_.object[i] != 0) return;
+    // Contours are drawn on the first surface alone, whose fields they are, and
+    // not on its singular points: a ray or a crossing keeps its own colour.
+    if (frame_.empty_at(i) || frame_.kind[i] != runtime::ObjectKind::Surface || frame_.object[i] != 0 ||
+        (frame_.flags[i] & runtime::Singular) != 0)
+      return;
     const glm::dvec3 p = vec(frame_.position[i]), n = vec(frame_.normal[i]);
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
     const double facing = glm::dot(ray.direction, n), reach = 2 * std::sqrt(3.0) * drawing.node_side(frame_.source[i]);
@@ -157,7 +160,7 @@ class LineMarker {
 
 }  // namespace
 
-void mark_contours(const Drawing& drawing, const Camera& camera, const std::vector<ContourLines>& contours, FrameBuffer& frame) {
+void mark_contours(const Drawing& drawing, const Camera& camera, std::span<const ContourLines> contours, FrameBuffer& frame) {
   if (contours.empty()) {
     frame.contour.clear();
     return;

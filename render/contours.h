@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <array>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,7 @@ struct ContourLines {
   std::array<double, 3> moved_by{};
 };
 
-// Fills frame.contour: at each pixel showing a surface point (kind Surface),
+// Fills frame.contour: at each pixel showing a non-singular point of the first surface,
 // 1 + the index in `contours` of the first line within half its width of
 // the pixel centre, otherwise 0. A pixel's distance to level c is
 // |v - c| / |screen gradient of v|, v the field at the pixel's point on its
@@ -59,6 +60,6 @@ struct ContourLines {
 // silhouette). Object-space lines need nodes.size() == the drawing's
 // points; throws std::invalid_argument otherwise. Runs on the calling task
 // arena's threads.
-void mark_contours(const Drawing& drawing, const Camera& camera, const std::vector<ContourLines>& contours, FrameBuffer& frame);
+void mark_contours(const Drawing& drawing, const Camera& camera, std::span<const ContourLines> contours, FrameBuffer& frame);
 
 }  // namespace isocloud::render

@@ -99,7 +99,7 @@ void veil(Image& image, int top, int right) {
   }
 }
 
-void draw_contour_key(Image& image, const std::vector<ContourLines>& contours) {
+void draw_contour_key(Image& image, std::span<const ContourLines> contours) {
   if (contours.empty()) return;
   const int unit = std::max(1, std::min(image.width, image.height) / 60), font_size = std::max(8, 3 * unit / 2);
   const int stroke = 3 * unit, x = unit + stroke + unit / 2;

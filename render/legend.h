@@ -2,8 +2,8 @@
 // the key of the contour lines.
 #pragma once
 
+#include <span>
 #include <string>
-#include <vector>
 
 #include "isocloud/render/contours.h"
 #include "isocloud/render/image.h"
@@ -30,6 +30,6 @@ void draw_legend(Image& image, const Legend& legend);
 // as draw_legend does; nothing is drawn without one or without contours.
 // The rows it covers are veiled in the background colour so it reads over
 // the picture.
-void draw_contour_key(Image& image, const std::vector<ContourLines>& contours);
+void draw_contour_key(Image& image, std::span<const ContourLines> contours);
 
 }  // namespace isocloud::render

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 
 #include "isocloud/render/camera.h"
 #include "isocloud/render/contours.h"
@@ -25,7 +26,9 @@ struct RenderOptions {
   double splat_scale = 1;  // splat side over the projected node diagonal
   std::optional<Legend> legend;  // drawn over the image, unaffected by antialiasing
   int threads = 0;               // 0: all cores
-  std::vector<ContourLines> contours;  // drawn in every pass, listed in a key at the lower left
+  // Drawn in every pass, listed in a key at the lower left. Not owned (object
+  // space holds a model per point): the caller keeps them through render().
+  std::span<const ContourLines> contours;
 };
 
 // The camera `render` uses for `drawing`: fitted to framed_box(drawing,

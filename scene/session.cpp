@@ -131,9 +131,11 @@ runtime::Box Session::box_of(const Scene& scene, const Run& run) {
   return fitted_box(functions(surface.plotted, run.test, run.backend), box);
 }
 
-runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) {
+runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) { return generate_cloud(scene, run, box_of(scene, run)); }
+
+runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box) {
   runtime::EngineOptions options;
-  options.box = box_of(scene, run);
+  options.box = box;
   options.depth = run.depth;
   options.prune = run.prune;
   options.render_point = run.render_point;
@@ -176,7 +178,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) {
   std::optional<State::KeptCloud>& kept = state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene, run);
-  runtime::PointCloud computed = fresh_cloud(scene, run);
+  runtime::PointCloud computed = generate_cloud(scene, run, box);
   state_->drawn.reset();
   state_->image.reset();
   kept.reset();  // the old cloud goes before the next is kept

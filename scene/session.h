@@ -103,6 +103,8 @@ class Session {
   std::vector<ir::NodeId> contour_fields(const Scene& scene);
   std::vector<render::ContourLines> contour_lines(const Scene& scene, const Run& run, const CloudResult& cloud);
   const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
+  // The scene's cloud in `box` (box_of's, fitted once by the caller).
+  runtime::PointCloud generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box);
 
   struct State;
   std::unique_ptr<State> state_;

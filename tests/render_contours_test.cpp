@@ -56,7 +56,8 @@ struct Contoured {
     options.shading.front = options.shading.back = {1, 0, 0};
     options.shading.specular = 0;
     options.threads = 2;
-    options.contours.push_back(std::move(l));
+    const std::vector<render::ContourLines> contours{std::move(l)};
+    options.contours = contours;
     return render::render(cloud.drawing(), options);
   }
 };
