@@ -23,12 +23,13 @@ const std::atomic<bool>* Interruption::flag() const { return &interrupted; }
 
 std::function<void(scene::Stage, double)> stage_progress_bar() {
   if (isatty(STDERR_FILENO) == 0) return {};
-  return [last = -1](scene::Stage, double fraction) mutable {
+  return [last = -1, last_stage = scene::Stage::Subdivide](scene::Stage stage, double fraction) mutable {
     const int percent = static_cast<int>(fraction * 100);
-    if (percent == last) return;
+    if (percent == last && stage == last_stage) return;
     last = percent;
+    last_stage = stage;
     const int filled = percent / 5;
-    std::fprintf(stderr, "\rsubdividing [%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+    std::fprintf(stderr, "\r%s [%s%s] %3d%%", stage == scene::Stage::Raycast ? "ray casting" : "subdividing", std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(20 - filled), ' ').c_str(), percent);
     std::fflush(stderr);
   };

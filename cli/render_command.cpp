@@ -2,6 +2,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "command_support.h"
 #include "commands.h"
@@ -13,6 +14,13 @@
 namespace isocloud::cli {
 
 namespace {
+
+std::string ray_stats_text(const render::RayStats& rays) {
+  std::string text = std::to_string(rays.hits) + " of " + std::to_string(rays.rays) + " rays hit, " +
+                     std::to_string(rays.work.segments) + " segments";
+  if (rays.work.at_limit > 0) text += ", " + std::to_string(rays.work.at_limit) + " searches stopped at the work limit";
+  return text;
+}
 
 struct RenderCommandOptions {
   scene::Scene scene = scene::scene_of({});
@@ -33,8 +41,13 @@ void run_render(const RenderCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   render::write_image(result.image, o.output);
   const double writing = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "isocloud: " << o.output << ": " << cloud.points.size() << " points, engine "
-            << format_seconds(cloud.stats.seconds) << ", render " << format_seconds(result.seconds + writing);
+  std::cout << "isocloud: " << o.output << ": ";
+  if (result.rays) {
+    std::cout << ray_stats_text(*result.rays) << ", ray cast in " << format_seconds(result.seconds + writing);
+  } else {
+    std::cout << cloud.points.size() << " points, engine " << format_seconds(cloud.stats.seconds) << ", render "
+              << format_seconds(result.seconds + writing);
+  }
   if (o.scene.color_by) std::cout << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
   if (cloud.stats.stopped != runtime::StopReason::Finished)
     std::cout << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";

@@ -22,6 +22,7 @@ const Names<runtime::ExclusionTest> tests = {
     {"interval", runtime::ExclusionTest::Interval}, {"affine", runtime::ExclusionTest::Affine}, {"mvf", runtime::ExclusionTest::MeanValue}};
 const Names<runtime::RenderPoint> render_points = {{"center", runtime::RenderPoint::Center}, {"centroid", runtime::RenderPoint::Centroid}};
 const Names<runtime::Closeness> closenesses = {{"value", runtime::Closeness::Value}, {"distance", runtime::Closeness::Distance}};
+const Names<scene::Renderer> renderers = {{"points", scene::Renderer::Points}, {"raycast", scene::Renderer::Raycast}};
 const Names<codegen::Backend> backends = {
     {"jit", codegen::Backend::Jit}, {"interpreter", codegen::Backend::Interpreter}, {"emitted-c", codegen::Backend::EmittedC}};
 
@@ -258,6 +259,9 @@ void add_view_options(CLI::App& command, scene::View& view) {
   add_parsed(command, "--show-front", view.show_front, parse_color, "front colour of the --show surfaces");
   add_parsed(command, "--show-back", view.show_back, parse_color, "back colour of the --show surfaces");
   command.add_option("--splat", view.splat, "splat size over the projected node diagonal")->check(CLI::Range(0.25, 8.0));
+  add_choice(command, "--renderer", view.renderer, renderers, "the cloud's points splatted, or interval ray casting");
+  command.add_option("--eps", view.eps, "ray casting: the width along the ray to which roots are isolated (default 1e-9)")
+      ->check(CLI::PositiveNumber);
 }
 
 std::array<double, 3> parse_point(const std::string& text, const std::string& option) {
@@ -292,7 +296,9 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
   }
   if (v.look_from) out << ", look-from " << (*v.look_from)[0] << "," << (*v.look_from)[1] << "," << (*v.look_from)[2];
   if (v.distance > 0) out << ", distance " << v.distance;
-  out << ", frame " << (v.framing == render::Framing::Points ? "points" : "box") << ", aa " << v.antialias;
+  out << ", frame " << (v.framing == render::Framing::Points ? "points" : "box") << ", aa " << v.antialias << ", renderer "
+      << name_of(renderers, v.renderer);
+  if (v.renderer == scene::Renderer::Raycast) out << ", eps " << v.eps;
   if (s.color_by) out << ", color-by " << s.color_by->text;
   if (s.color_range) out << ", color-range " << *s.color_range;
   if (s.clip) out << ", clip " << s.clip->text;

@@ -31,23 +31,51 @@ std::vector<std::array<double, 2>> jitter_offsets(int passes) {
   return offsets;
 }
 
+// The cloud splatted in every pass.
+class Splats final : public FrameSource {
+ public:
+  Splats(const Drawing& drawing, const RenderOptions& options) : drawing_(drawing), options_(options) {}
+  runtime::Box framed(Framing framing) const override { return framed_box(drawing_, framing); }
+  Pass fill(const Camera& camera, FrameBuffer& frame) override {
+    splat(drawing_, camera, options_.splat_scale, frame);
+    return {drawing_, options_.contours};
+  }
+
+ private:
+  const Drawing& drawing_;
+  const RenderOptions& options_;
+};
+
+Camera fitted_camera(const runtime::Box& framed, const RenderOptions& options) {
+  const ViewOptions& view = options.view;
+  const int margin = options.legend ? legend_margin(view.width, view.height, *options.legend) : 0;
+  return Camera(framed, view, margin);
+}
+
 }  // namespace
 
 Camera camera_of(const Drawing& drawing, const RenderOptions& options) {
-  const ViewOptions& view = options.view;
-  const int margin = options.legend ? legend_margin(view.width, view.height, *options.legend) : 0;
-  return Camera(framed_box(drawing, view.framing), view, margin);
+  return fitted_camera(framed_box(drawing, options.view.framing), options);
+}
+
+Camera camera_of(const FrameSource& source, const RenderOptions& options) {
+  return fitted_camera(source.framed(options.view.framing), options);
 }
 
 Image render(const Drawing& drawing, const RenderOptions& options) {
+  if (drawing.points.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("too many points to render (at most 2^32 - 1)");
+  Splats splats(drawing, options);
+  return render(splats, options);
+}
+
+Image render(FrameSource& source, const RenderOptions& options) {
   if (options.antialias < 1 || options.antialias > max_antialias)
     throw std::invalid_argument("antialiasing must be from 1 to " + std::to_string(max_antialias) + " passes");
-  if (drawing.points.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("too many points to render (at most 2^32 - 1)");
   if (options.contours.size() > 255) throw std::invalid_argument("too many contour fields (at most 255)");
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   return arena.execute([&] {
-    const Camera camera = camera_of(drawing, options);
+    const Camera camera = camera_of(source, options);
     Image image(camera.width(), camera.height());
     image.background = options.shading.background;
     FrameBuffer frame;
@@ -56,9 +84,9 @@ Image render(const Drawing& drawing, const RenderOptions& options) {
     const std::vector<std::array<double, 2>> offsets = jitter_offsets(options.antialias);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
       const Camera pass = camera.jittered(offsets[k][0], offsets[k][1]);
-      splat(drawing, pass, options.splat_scale, frame);
-      mark_contours(drawing, pass, options.contours, frame);
-      add_shaded(frame, drawing, shading, pass, image);
+      const Pass drawn = source.fill(pass, frame);
+      mark_contours(drawn.drawing, pass, drawn.contours, frame);
+      add_shaded(frame, drawn.drawing, shading, pass, image);
       if (k == 0) image.depth.assign(frame.depth.begin(), frame.depth.end());
     }
     const float scale = 1.0F / static_cast<float>(options.antialias);

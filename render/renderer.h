@@ -1,6 +1,6 @@
 // From what is drawn to a picture, in three parts: a frame buffer per pass
-// (splatting the cloud), shaded into the image, jittered passes averaged for
-// antialiasing, then the overlays (the legend) drawn on top.
+// (splatting the cloud, or ray casting), shaded into the image, jittered
+// passes averaged for antialiasing, then the overlays (the legend) drawn on top.
 #pragma once
 
 #include <optional>
@@ -9,6 +9,7 @@
 #include "isocloud/render/camera.h"
 #include "isocloud/render/contours.h"
 #include "isocloud/render/drawing.h"
+#include "isocloud/render/frame_buffer.h"
 #include "isocloud/render/image.h"
 #include "isocloud/render/legend.h"
 #include "isocloud/render/shading.h"
@@ -31,14 +32,39 @@ struct RenderOptions {
   std::span<const ContourLines> contours;
 };
 
+// What one pass drew: the points its frame's sources index, and the contour
+// lines to mark on it (their nodes, in object space, one per point).
+struct Pass {
+  const Drawing& drawing;
+  std::span<const ContourLines> contours;
+};
+
+// What fills each pass's frame buffer.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  // The box the camera frames.
+  virtual runtime::Box framed(Framing framing) const = 0;
+  // Fills `frame` as `camera` sees it (resized to its image). What it
+  // returns stays valid until the next call.
+  virtual Pass fill(const Camera& camera, FrameBuffer& frame) = 0;
+};
+
 // The camera `render` uses for `drawing`: fitted to framed_box(drawing,
 // view.framing), left of the legend's margin where there is a legend.
 // Throws what Camera's constructor throws.
 Camera camera_of(const Drawing& drawing, const RenderOptions& options);
+// The same for the box a source frames.
+Camera camera_of(const FrameSource& source, const RenderOptions& options);
 
 // Throws std::invalid_argument for antialiasing outside [1, max_antialias],
 // more than 2^32 - 1 points, more than 255 contours, contours
 // mark_contours refuses, or a view the camera refuses.
 Image render(const Drawing& drawing, const RenderOptions& options);
+// The passes filled by `source`; options.splat_scale is the source's
+// business, options.contours are listed in the key and give the lines'
+// colours, and each pass marks the lines it returns. Throws what the other
+// overload throws for the options, and what the source throws.
+Image render(FrameSource& source, const RenderOptions& options);
 
 }  // namespace isocloud::render

@@ -69,7 +69,8 @@ std::size_t hash_value(const Run& r) {
 
 std::size_t hash_value(const View& v) {
   return (Hasher() << v.width << v.height << v.direction << v.look_from << v.orthographic << v.fov << v.distance
-                   << v.framing << v.antialias << v.splat << v.front << v.back << v.singular << v.curve << v.background << v.show_front << v.show_back)
+                   << v.framing << v.antialias << v.splat << v.front << v.back << v.singular << v.curve << v.background << v.show_front << v.show_back
+                   << v.renderer << v.eps)
       .value();
 }
 

@@ -36,10 +36,14 @@ void over_points(const runtime::PointList& points, int threads, Evaluate&& evalu
 std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points,
                                       codegen::Backend backend, int threads) {
   const auto evaluator = codegen::make_evaluator(graph, expression, {.gradient = false, .interval = false, .mean_value = false}, backend);
+  return evaluate_at_points(*evaluator, points, threads);
+}
+
+std::vector<float> evaluate_at_points(const codegen::Evaluator& expression, const runtime::PointList& points, int threads) {
   std::vector<float> field(points.size());
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> out(n);
-    evaluator->batch(n, x, y, z, out.data());
+    expression.batch(n, x, y, z, out.data());
     for (std::size_t i = 0; i < n; ++i) field[first + i] = static_cast<float>(out[i]);
   });
   return field;
@@ -59,9 +63,17 @@ double symmetric_range(const std::vector<float>& field) {
 
 std::vector<render::Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
                                      codegen::Backend backend, int threads) {
+  std::shared_ptr<const codegen::Evaluator> surface;
+  if (clipping.surface)
+    surface = codegen::make_evaluator(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false}, backend);
+  return clip_marks(surface.get(), clipping.box, points, band, threads);
+}
+
+std::vector<render::Mark> clip_marks(const codegen::Evaluator* surface, const std::optional<runtime::Box>& box,
+                                     const runtime::PointList& points, double band, int threads) {
   std::vector<render::Mark> marks(points.size(), render::Mark::Shown);
-  if (clipping.box) {
-    const runtime::Box& b = *clipping.box;
+  if (box) {
+    const runtime::Box& b = *box;
     for (std::size_t i = 0; i < points.size(); ++i) {
       for (std::size_t a = 0; a < 3; ++a) {
         const double v = points[i].position[a];
@@ -69,11 +81,10 @@ std::vector<render::Mark> clip_marks(ir::Graph& graph, const Clipping& clipping,
       }
     }
   }
-  if (!clipping.surface) return marks;
-  const auto evaluator = codegen::make_evaluator(graph, *clipping.surface, {.gradient = true, .interval = false, .mean_value = false}, backend);
+  if (surface == nullptr) return marks;
   over_points(points, threads, [&](std::size_t first, std::size_t n, const double* x, const double* y, const double* z) {
     std::vector<double> value(n), gx(n), gy(n), gz(n);
-    evaluator->gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
+    surface->gradient_batch(n, x, y, z, value.data(), gx.data(), gy.data(), gz.data());
     for (std::size_t i = 0; i < n; ++i) {
       render::Mark& m = marks[first + i];
       if (m == render::Mark::Hidden) continue;

@@ -16,6 +16,8 @@ namespace isocloud::scene {
 // `threads` threads (0: all cores).
 std::vector<float> evaluate_at_points(ir::Graph& graph, ir::NodeId expression, const runtime::PointList& points,
                                       codegen::Backend backend, int threads = 0);
+// The same with an evaluator compiled already (point and batch kernels).
+std::vector<float> evaluate_at_points(const codegen::Evaluator& expression, const runtime::PointList& points, int threads = 0);
 
 // The value at which the diverging map saturates: the 98th percentile of
 // |field|, so that the blow-up at singular points does not wash out the rest.
@@ -31,5 +33,9 @@ struct Clipping {
 // the cut shows in a colour of its own.
 std::vector<render::Mark> clip_marks(ir::Graph& graph, const Clipping& clipping, const runtime::PointList& points, double band,
                                      codegen::Backend backend, int threads = 0);
+// The same with the clipping surface's evaluator compiled already (with
+// its gradient kernels; null: no clipping surface).
+std::vector<render::Mark> clip_marks(const codegen::Evaluator* surface, const std::optional<runtime::Box>& box,
+                                     const runtime::PointList& points, double band, int threads = 0);
 
 }  // namespace isocloud::scene

@@ -23,6 +23,7 @@
 #include "isocloud/scene/point_fields.h"
 
 #include "exploded.h"
+#include "ray_frames.h"
 
 namespace isocloud::scene {
 
@@ -67,6 +68,7 @@ struct Session::State {
     View view;
     render::Image image;
     double field_range;
+    std::optional<render::RayStats> rays;
   };
   using FunctionsKey = std::tuple<ir::NodeId, runtime::ExclusionTest, codegen::Backend>;
 
@@ -77,6 +79,7 @@ struct Session::State {
   const std::atomic<bool>* cancel = nullptr;
   std::unordered_map<SurfaceSource, LoadedSurface> loaded;
   std::map<FunctionsKey, runtime::SurfaceFunctions> compiled;
+  std::map<std::pair<ir::NodeId, codegen::Backend>, std::shared_ptr<const codegen::Evaluator>> ray_evaluators;
   std::optional<KeptCloud> cloud;  // one: clouds are large
   std::optional<KeptImage> image;
 };
@@ -329,6 +332,27 @@ runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
   return points;
 }
 
+std::shared_ptr<const codegen::Evaluator> Session::ray_evaluator(ir::NodeId f, codegen::Backend backend) {
+  auto& kept = state_->ray_evaluators[{f, backend}];
+  if (!kept) {
+    const codegen::KernelSet set{.gradient = true, .interval = true, .mean_value = false, .vectorized_intervals = true};
+    kept = codegen::make_evaluator(state_->graph, f, set, backend);
+  }
+  return kept;
+}
+
+render::RenderOptions Session::render_options(const Scene& scene, const View& view, const Drawn& drawn) {
+  render::RenderOptions options;
+  options.view = camera_of(view, load(scene.surfaces.front()).surface.view);
+  options.shading = shading_of(view);
+  options.antialias = view.antialias;
+  options.splat_scale = view.splat;
+  options.threads = state_->threads;
+  options.contours = drawn.contours;
+  if (scene.color_by) options.legend = render::Legend{drawn.field_range, scene.color_by->text};
+  return options;
+}
+
 ImageResult Session::image(const Scene& scene, const Run& run, const View& view) {
   const LoadedSurface& surface = load(scene.surfaces.front());
   if (scene.explode && !scene.clip) throw std::invalid_argument("an exploded view needs a clip to explode along");
@@ -336,10 +360,11 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   // The fields' formulas are parsed before the long part, so that a bad one fails at once.
   if (scene.color_by) field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
   if (scene.clip) field_expression(state_->graph, state_->library, surface.root, *scene.clip);
+  if (view.renderer == Renderer::Raycast) return ray_cast_image(scene, run, view);
   const CloudResult cloud = this->cloud(scene, run);
   std::optional<State::KeptImage>& kept = state_->image;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
-    return {kept->image, cloud.cloud, true, 0, kept->field_range};
+    return {kept->image, cloud.cloud, true, 0, kept->field_range, {}};
 
   const auto start = std::chrono::steady_clock::now();
   const Drawn& d = drawn(scene, run, cloud);
@@ -347,18 +372,73 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   drawing.marks = d.marks;
   drawing.field = d.field;
   drawing.field_range = d.field_range;
-  render::RenderOptions options;
-  options.view = camera_of(view, surface.surface.view);
-  options.shading = shading_of(view);
-  options.antialias = view.antialias;
-  options.splat_scale = view.splat;
-  options.threads = state_->threads;
-  options.contours = d.contours;
-  if (scene.color_by) options.legend = render::Legend{d.field_range, scene.color_by->text};
-  render::Image image = render::render(drawing, options);
+  render::Image image = render::render(drawing, render_options(scene, view, d));
   kept.reset();
-  kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range});
-  return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range};
+  kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range, {}});
+  return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range, {}};
+}
+
+namespace {
+
+runtime::Box intersection(const runtime::Box& a, const runtime::Box& b) {
+  runtime::Box r;
+  for (std::size_t k = 0; k < 3; ++k) {
+    r.lo[k] = std::max(a.lo[k], b.lo[k]);
+    r.hi[k] = std::min(a.hi[k], b.hi[k]);
+  }
+  return r;
+}
+
+}  // namespace
+
+// The shown surfaces ray cast in the scene's box. A coarse cloud places the
+// camera, and gives the colour field's range and the contours' levels.
+ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const View& view) {
+  if (!scene.curves.empty())
+    throw std::invalid_argument("ray casting draws surfaces, not the curves where they meet: --intersect needs --renderer points");
+  if (scene.explode) throw std::invalid_argument("an exploded view needs --renderer points");
+  if (!(view.eps > 0) || !std::isfinite(view.eps)) throw std::invalid_argument("eps must be a positive number");
+  Run coarse = run;
+  coarse.depth = std::min(run.depth, ray_framing_depth);
+  const CloudResult cloud = this->cloud(scene, coarse);
+  std::optional<State::KeptImage>& kept = state_->image;
+  if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
+    return {kept->image, cloud.cloud, true, 0, kept->field_range, kept->rays};
+
+  const auto start = std::chrono::steady_clock::now();
+  const Drawn& d = drawn(scene, coarse, cloud);
+  render::RayCasting casting;
+  casting.box = scene.clip_box ? intersection(cloud.box, *scene.clip_box) : cloud.box;
+  const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
+  for (std::size_t i = 0; i < shown; ++i) casting.surfaces.push_back(ray_evaluator(load(scene.surfaces[i]).plotted, run.backend));
+  casting.search.eps = view.eps;
+  casting.hit_depth = run.depth;
+  casting.cancel = state_->cancel;
+  if (state_->progress) casting.progress = [this](double fraction) { state_->progress(Stage::Raycast, fraction); };
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  HitFields fields;
+  if (scene.clip) {
+    const ir::NodeId clip = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
+    fields.clip = codegen::make_evaluator(state_->graph, clip, {.gradient = true, .interval = false, .mean_value = false}, run.backend);
+    casting.search.keep = [c = fields.clip](const glm::dvec3& p) { return c->point(p.x, p.y, p.z) <= 0; };
+  }
+  fields.clip_box = scene.clip_box;
+  fields.band = std::ldexp(largest_side(cloud.box), -run.depth);
+  if (scene.color_by) {
+    const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
+    fields.color = codegen::make_evaluator(state_->graph, field, {.gradient = false, .interval = false, .mean_value = false}, run.backend);
+  }
+  fields.field_range = d.field_range;
+  fields.contours = d.contours;
+  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
+  fields.surface = functions(surface.plotted, run.test, run.backend).batch;
+  fields.threads = state_->threads;
+  const runtime::Box framed = render::framed_box(render::drawing_of(cloud.cloud.points, cloud.box), render::Framing::Points);
+  RayFrames frames(std::move(casting), framed, std::move(fields), view.antialias);
+  render::Image image = render::render(frames, render_options(scene, view, d));
+  kept.reset();
+  kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range, frames.stats()});
+  return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range, frames.stats()};
 }
 
 }  // namespace isocloud::scene

@@ -13,6 +13,7 @@
 #include "isocloud/ir/graph.h"
 #include "isocloud/parser/library.h"
 #include "isocloud/render/image.h"
+#include "isocloud/render/raycast.h"
 #include "isocloud/render/renderer.h"
 #include "isocloud/runtime/engine.h"
 #include "isocloud/scene/hash.h"
@@ -24,8 +25,8 @@ struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("cancelled") {}
 };
 
-// The long stages that report progress (the octree today; ray casting next).
-enum class Stage { Subdivide };
+// The long stages that report progress.
+enum class Stage { Subdivide, Raycast };
 
 struct LoadedSurface {
   parser::Surface surface;
@@ -45,7 +46,14 @@ struct ImageResult {
   bool cloud_reused;
   double seconds;      // rendering, this call (0 when the image itself was reused)
   double field_range;  // where the scene colours by a field: the value drawn fully saturated
+  // Ray cast (View::renderer): the rays' work, summed over the passes. The
+  // cloud is then the coarse one the camera was framed on (ray_framing_depth).
+  std::optional<render::RayStats> rays;
 };
+
+// The depth of the cloud a ray-cast image frames (Framing::Points), at most
+// the run's: coarse, since it only places the camera.
+inline constexpr int ray_framing_depth = 7;
 
 class Session {
  public:
@@ -103,6 +111,10 @@ class Session {
   std::vector<ir::NodeId> contour_fields(const Scene& scene);
   std::vector<render::ContourLines> contour_lines(const Scene& scene, const Run& run, const CloudResult& cloud);
   const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
+  ImageResult ray_cast_image(const Scene& scene, const Run& run, const View& view);
+  // f's evaluator for ray casting (point, gradient and ray kernels), compiled once per back end.
+  std::shared_ptr<const codegen::Evaluator> ray_evaluator(ir::NodeId f, codegen::Backend backend);
+  render::RenderOptions render_options(const Scene& scene, const View& view, const Drawn& drawn);
   // The scene's cloud in `box` (box_of's, fitted once by the caller).
   runtime::PointCloud generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box);
 

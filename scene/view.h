@@ -10,6 +10,10 @@
 
 namespace isocloud::scene {
 
+// What makes the picture: the cloud's points splatted (the paper's method),
+// or interval ray casting of the surfaces (its comparison, Table IV).
+enum class Renderer { Points, Raycast };
+
 struct View {
   int width = 1200, height = 1200;  // from render::min_image_side to render::max_image_side
   std::optional<std::array<double, 2>> direction;  // azimuth and elevation in degrees; empty: the surface's
@@ -27,6 +31,8 @@ struct View {
   render::Rgb background = render::parse_color("white");
   render::Rgb show_front = render::parse_color("#c4ecf2");  // pale cyan: the other shown surfaces' (Scene::shown)
   render::Rgb show_back = render::parse_color("#8cb4c4");
+  Renderer renderer = Renderer::Points;
+  double eps = 1e-9;  // ray casting: the width along the ray to which roots are isolated
   bool operator==(const View&) const = default;
 };
 

@@ -31,7 +31,7 @@ isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runti
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)
 isocloud_test(backend_agreement_tests backend_agreement_test.cpp)
 target_link_libraries(backend_agreement_tests PRIVATE isocloud::runtime)
-isocloud_test(render_tests render_test.cpp render_camera_test.cpp render_contours_test.cpp)
+isocloud_test(render_tests render_test.cpp render_camera_test.cpp render_contours_test.cpp render_raycast_test.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(render_tests PRIVATE isocloud::scene PkgConfig::OIIO)

@@ -1,0 +1,195 @@
+#include "isocloud/render/ray_roots.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+namespace isocloud::render {
+
+double root_resolution(double eps, double length) {
+  const double ulp = std::nextafter(length, std::numeric_limits<double>::infinity()) - length;
+  return std::max(eps, 8 * ulp);
+}
+
+bool vanishes_within(double value, const glm::dvec3& gradient, double rounding, double width) {
+  return std::abs(value) <= glm::length(gradient) * width + rounding;
+}
+
+namespace {
+
+// Children per split: one call of the ray kernel, which is vectorised eight wide.
+constexpr int split_count = 8;
+
+struct Segment {
+  double lo, hi;
+  // f changes sign across it and is monotone on it: it holds exactly one root.
+  bool bracket = false;
+  double f_lo = 0, f_hi = 0;
+};
+
+// TEMPORARY until codegen's ray kernel lands: the natural enclosure of each segment's box, slope unknown.
+void ray_batch(const codegen::Evaluator& f, std::size_t n, const double* ray, const isocloud_interval* t,
+               isocloud_interval* value, isocloud_interval* slope) {
+  std::vector<isocloud_interval> box[3];
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double u = ray[a] + t[i].lo * ray[3 + a], w = ray[a] + t[i].hi * ray[3 + a];
+      box[a].push_back({std::nextafter(std::min(u, w), -1e308), std::nextafter(std::max(u, w), 1e308)});
+    }
+    slope[i] = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  }
+  f.interval_batch(n, box[0].data(), box[1].data(), box[2].data(), value);
+}
+
+bool excludes_zero(isocloud_interval r) { return r.lo > 0 || r.hi < 0; }
+bool same_sign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
+
+class RootFinder {
+ public:
+  RootFinder(const codegen::Evaluator& f, const glm::dvec3& entry, const glm::dvec3& direction, double length,
+             const RootSearch& search, RootWork& work)
+      : f_(f), entry_(entry), direction_(direction), length_(length), search_(search), work_(work),
+        width_(root_resolution(search.eps, length)),
+        ray_{entry.x, entry.y, entry.z, direction.x, direction.y, direction.z} {}
+
+  // Depth first, nearest segment first, so the first root found is the first on the ray.
+  std::optional<Root> run() {
+    if (!(length_ >= 0)) return std::nullopt;
+    stack_.push_back({0, length_});
+    while (!stack_.empty()) {
+      const Segment segment = stack_.back();
+      stack_.pop_back();
+      if (segment.bracket || segment.hi - segment.lo <= width_) {
+        if (std::optional<Root> root = settle(segment)) return root;
+        continue;
+      }
+      if (used_ + split_count > search_.max_segments) {
+        ++work_.at_limit;
+        return std::nullopt;
+      }
+      split(segment);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  glm::dvec3 at(double s) const { return entry_ + s * direction_; }
+
+  double value(double s) const {
+    const glm::dvec3 p = at(s);
+    return f_.point(p.x, p.y, p.z);
+  }
+
+  // Pushes the children of `segment` that may hold a root, the farthest
+  // first. A child on which f is monotone (its slope's enclosure leaves out
+  // zero) holds a root only where f's signs at its ends differ.
+  void split(const Segment& segment) {
+    std::array<isocloud_interval, split_count> t, v, slope;
+    std::array<double, split_count + 1> ends;
+    std::array<double, split_count + 1> f_at;
+    f_at.fill(std::numeric_limits<double>::quiet_NaN());
+    std::array<bool, split_count + 1> known{};
+    for (int j = 0; j <= split_count; ++j)
+      ends[j] = j == split_count ? segment.hi : segment.lo + (segment.hi - segment.lo) * j / split_count;
+    for (int j = 0; j < split_count; ++j) t[j] = {ends[j], ends[j + 1]};
+    ray_batch(f_, split_count, ray_.data(), t.data(), v.data(), slope.data());
+    work_.segments += split_count;
+    used_ += split_count;
+    const auto end_value = [&](int j) {
+      if (!known[j]) f_at[j] = value(ends[j]);
+      known[j] = true;
+      return f_at[j];
+    };
+    for (int j = split_count - 1; j >= 0; --j) {
+      if (!(v[j].lo <= 0 && v[j].hi >= 0)) continue;
+      Segment child{ends[j], ends[j + 1]};
+      if (excludes_zero(slope[j])) {
+        const double a = end_value(j), b = end_value(j + 1);
+        if (same_sign(a, b)) continue;
+        if (!std::isnan(a) && !std::isnan(b)) child = {ends[j], ends[j + 1], true, a, b};
+      }
+      stack_.push_back(child);
+    }
+  }
+
+  // A bracket or a segment too narrow to split: its root, if f vanishes
+  // there within the tolerance and the point is kept.
+  std::optional<Root> settle(const Segment& segment) {
+    double a = segment.f_lo, b = segment.f_hi;
+    if (!segment.bracket) {
+      a = value(segment.lo);
+      b = value(segment.hi);
+    }
+    const bool sign_change = (a <= 0 && b >= 0) || (a >= 0 && b <= 0);
+    const double s = sign_change ? illinois(segment.lo, segment.hi, a, b) : 0.5 * (segment.lo + segment.hi);
+    std::optional<Root> root = accept(s, sign_change);
+    if (!root) ++work_.rejected;
+    return root;
+  }
+
+  std::optional<Root> accept(double s, bool sign_change) {
+    const glm::dvec3 p = at(s);
+    double g[3];
+    const double v = f_.gradient(p.x, p.y, p.z, g);
+    const isocloud_interval point{s, s};
+    isocloud_interval enclosure, slope;
+    ray_batch(f_, 1, ray_.data(), &point, &enclosure, &slope);
+    const double rounding = 0.5 * (enclosure.hi - enclosure.lo);
+    const glm::dvec3 gradient{g[0], g[1], g[2]};
+    if (!(rounding >= 0) || !vanishes_within(v, gradient, rounding, width_)) return std::nullopt;
+    if (search_.keep && !search_.keep(p)) return std::nullopt;
+    return Root{s, v, gradient, sign_change};
+  }
+
+  // The Illinois variant of regula falsi on a bracket [lo, hi] with f(lo) =
+  // a and f(hi) = b of opposite signs (or zero), down to the resolution; it
+  // halves the weight of an end kept twice in a row, and bisects where the
+  // secant step stalls. Returns the end nearer zero.
+  double illinois(double lo, double hi, double a, double b) const {
+    if (a == 0) return lo;
+    if (b == 0) return hi;
+    double wa = a, wb = b;
+    int kept = 0;  // -1: lo was kept last, +1: hi was
+    for (int k = 0; k < 200 && hi - lo > width_; ++k) {
+      double c = k < 100 ? (lo * wb - hi * wa) / (wb - wa) : 0.5 * (lo + hi);
+      if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
+      if (!(c > lo && c < hi)) break;
+      const double fc = value(c);
+      if (fc == 0 || std::isnan(fc)) return c;
+      if (same_sign(fc, a)) {
+        lo = c;
+        a = wa = fc;
+        if (kept == +1) wb *= 0.5;
+        kept = +1;
+      } else {
+        hi = c;
+        b = wb = fc;
+        if (kept == -1) wa *= 0.5;
+        kept = -1;
+      }
+    }
+    return std::abs(a) <= std::abs(b) ? lo : hi;
+  }
+
+  const codegen::Evaluator& f_;
+  glm::dvec3 entry_, direction_;
+  double length_;
+  const RootSearch& search_;
+  RootWork& work_;
+  double width_;
+  std::array<double, 6> ray_;
+  std::vector<Segment> stack_;
+  std::size_t used_ = 0;  // segments this search has evaluated
+};
+
+}  // namespace
+
+std::optional<Root> first_root(const codegen::Evaluator& f, const glm::dvec3& entry, const glm::dvec3& direction,
+                               double length, const RootSearch& search, RootWork& work) {
+  return RootFinder(f, entry, direction, length, search, work).run();
+}
+
+}  // namespace isocloud::render
