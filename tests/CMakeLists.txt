@@ -36,7 +36,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(render_tests PRIVATE isocloud::scene PkgConfig::OIIO)
 isocloud_test(scene_tests scene_session_test.cpp scene_explode_test.cpp scene_contours_test.cpp
-              scene_curvature_test.cpp)
+              scene_curvature_test.cpp scene_raycast_test.cpp)
 target_link_libraries(scene_tests PRIVATE isocloud::scene)
 isocloud_test(emit_tests emit_test.cpp)
 target_link_libraries(emit_tests PRIVATE isocloud::codegen)

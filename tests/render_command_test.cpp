@@ -43,6 +43,10 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
       {"render sphere --clip 'sqr(x)'", "did you mean 'sqrt'"},
       {"render sphere --aa 0", "--aa"},
       {"render nosuchsurface", "nosuchsurface"},
+      {"render sphere --renderer splats", "--renderer"},
+      {"render sphere --renderer raycast --eps 0", "--eps"},
+      {"render sphere --renderer raycast --eps=-1e-9", "--eps"},
+      {"render sphere --renderer raycast --intersect z", "--intersect needs --renderer points"},
   };
   for (const auto& c : cases) {
     CAPTURE(std::string(c.arguments));
@@ -57,6 +61,16 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
   CHECK(format.status != 0);
   CHECK(format.err.find("no image format") != std::string::npos);
   CHECK(std::filesystem::is_empty(dir.path));
+}
+
+TEST_CASE("render --renderer raycast ray casts the surface and says what the rays cost") {
+  TempFolder dir("raycast");
+  const auto r = run_isocloud("render torus --renderer raycast --eps 1e-12 --size 160 --aa 2 --color-by mean -o " + dir / "t.png");
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  CHECK(r.out.find(" of 51200 rays hit, ") != std::string::npos);
+  CHECK(r.out.find(", ray cast in ") != std::string::npos);
+  CHECK(std::filesystem::file_size(dir.path / "t.png") > 1000);
 }
 
 TEST_CASE("the REPL, driven from a script, renders twice with a changed view and reuses the cloud") {
