@@ -39,4 +39,11 @@ std::string format_seconds(double seconds) {
   return buffer;
 }
 
+std::string ray_stats_text(const render::RayStats& rays) {
+  std::string text = std::to_string(rays.hits) + " of " + std::to_string(rays.rays) + " rays hit, " +
+                     std::to_string(rays.work.segments) + " segments";
+  if (rays.work.at_limit > 0) text += ", " + std::to_string(rays.work.at_limit) + " searches stopped at the work limit";
+  return text;
+}
+
 }  // namespace isocloud::cli

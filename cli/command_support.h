@@ -21,5 +21,7 @@ std::string format_value(double value);
 
 // Durations as the commands report them: milliseconds' precision.
 std::string format_seconds(double seconds);
+// "H of R rays hit, S segments[, L searches stopped at the work limit]".
+std::string ray_stats_text(const render::RayStats& rays);
 
 }  // namespace isocloud::cli

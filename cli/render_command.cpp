@@ -2,7 +2,6 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
-#include <string>
 
 #include "command_support.h"
 #include "commands.h"
@@ -14,13 +13,6 @@
 namespace isocloud::cli {
 
 namespace {
-
-std::string ray_stats_text(const render::RayStats& rays) {
-  std::string text = std::to_string(rays.hits) + " of " + std::to_string(rays.rays) + " rays hit, " +
-                     std::to_string(rays.work.segments) + " segments";
-  if (rays.work.at_limit > 0) text += ", " + std::to_string(rays.work.at_limit) + " searches stopped at the work limit";
-  return text;
-}
 
 struct RenderCommandOptions {
   scene::Scene scene = scene::scene_of({});

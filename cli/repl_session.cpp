@@ -187,7 +187,12 @@ void ReplSession::render(const std::string& output) {
       interruptible(session_, "the session goes on", [&](scene::Session& s) { return s.image(scene_, run_, view_); });
   check_intersections(session_, scene_, run_, *session_.kept_cloud(), out_);
   render::write_image(result.image, output);
-  out_ << output << ": " << result.cloud.points.size() << " points ("
+  out_ << output << ": ";
+  if (result.rays) {
+    out_ << ray_stats_text(*result.rays) << ", ray cast in " << format_seconds(result.seconds) << "\n";
+    return;
+  }
+  out_ << result.cloud.points.size() << " points ("
        << (result.cloud_reused ? "reused the point cloud" : "engine " + format_seconds(result.cloud.stats.seconds))
        << "), render " << format_seconds(result.seconds) << "\n";
 }

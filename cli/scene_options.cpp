@@ -260,8 +260,9 @@ void add_view_options(CLI::App& command, scene::View& view) {
   add_parsed(command, "--show-back", view.show_back, parse_color, "back colour of the --show surfaces");
   command.add_option("--splat", view.splat, "splat size over the projected node diagonal")->check(CLI::Range(0.25, 8.0));
   add_choice(command, "--renderer", view.renderer, renderers, "the cloud's points splatted, or interval ray casting");
-  command.add_option("--eps", view.eps, "ray casting: the width along the ray to which roots are isolated (default 1e-9)")
-      ->check(CLI::PositiveNumber);
+  add_parsed(command, "--eps", view.eps, [](const std::string& t) { return positive_constant("--eps", t); },
+             "ray casting: the width along the ray to which roots are isolated (default 1e-9)")
+      ->type_name("E");
 }
 
 std::array<double, 3> parse_point(const std::string& text, const std::string& option) {
