@@ -74,8 +74,34 @@ std::string interval_function_body(const std::string& name, const ir::Tape& tape
   return s + "}\n\n";
 }
 
+// The three sides of the box o + u d, for the ray kernel.
+std::string ray_box(const std::string& u) {
+  std::string s;
+  for (int k = 0; k < 3; ++k)
+    s += std::string(k ? ", " : "") + "isocloud_iv_ray_side(ray[" + std::to_string(k) + "], ray[" +
+         std::to_string(k + 3) + "], " + u + ")";
+  return s;
+}
+
+// The ray kernel's loop (KernelSet::ray), as interpret_ray_segment computes it.
+std::string ray_body(const std::string& p, bool use_ray_form) {
+  if (!use_ray_form)
+    return "  for (size_t i = 0; i < n; ++i) {\n    isocloud_interval c[1];\n    " + p + "_interval_value_(" +
+           ray_box("t[i]") + ", c);\n    value[i] = c[0];\n    slope[i] = isocloud_iv_entire();\n  }\n";
+  std::string s = "  for (size_t i = 0; i < n; ++i) {\n"
+                  "    const isocloud_interval m = isocloud_iv_const(isocloud_iv_mid(t[i]));\n"
+                  "    isocloud_interval g[4], c[1], s = isocloud_iv_const(0.0);\n    " +
+                  p + "_interval_gradient_(" + ray_box("t[i]") + ", g);\n    " + p + "_interval_value_(" +
+                  ray_box("m") + ", c);\n";
+  for (int k = 0; k < 3; ++k)
+    s += "    s = isocloud_iv_directional_term(s, g[" + std::to_string(k + 1) + "], ray[" + std::to_string(k + 3) + "]);\n";
+  return s + "    value[i] = isocloud_iv_mean_value_finish(isocloud_iv_mean_value_term(c[0], s, t[i]), g[0]);\n"
+             "    slope[i] = s;\n  }\n";
+}
+
 // The definition of one kernel, through the static functions above.
-std::string kernel_body(Kernel kernel, const std::string& p, bool use_mean_value) {
+std::string kernel_body(Kernel kernel, const std::string& p, const KernelSources& sources) {
+  const bool use_mean_value = sources.use_mean_value;
   switch (kernel) {
     case Kernel::Point: return "  double v[1];\n  " + p + "_value_(x, y, z, v);\n  return v[0];\n";
     case Kernel::Batch: return "  for (size_t i = 0; i < n; ++i) " + p + "_value_(x[i], y[i], z[i], out + i);\n";
@@ -90,7 +116,7 @@ std::string kernel_body(Kernel kernel, const std::string& p, bool use_mean_value
     case Kernel::IntervalBatch:
       return "  for (size_t i = 0; i < n; ++i) " + p + "_interval_value_(x[i], y[i], z[i], out + i);\n";
     case Kernel::MeanValue:
-      if (!use_mean_value) return kernel_body(Kernel::Interval, p, use_mean_value);
+      if (!use_mean_value) return kernel_body(Kernel::Interval, p, sources);
       return "  isocloud_interval g[4], c[1];\n  " + p + "_interval_gradient_(x, y, z, g);\n  " + p +
              "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)), "
              "isocloud_iv_const(isocloud_iv_mid(z)), c);\n"
@@ -99,6 +125,7 @@ std::string kernel_body(Kernel kernel, const std::string& p, bool use_mean_value
              "  form = isocloud_iv_mean_value_term(form, g[3], z);\n"
              "  return isocloud_iv_mean_value_finish(form, g[0]);\n";
     case Kernel::MeanValueBatch: return "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_mvf(x[i], y[i], z[i]);\n";
+    case Kernel::RayBatch: return ray_body(p, sources.use_ray_form);
   }
   return {};
 }
@@ -120,7 +147,7 @@ std::string c_source(const KernelSources& sources, std::string_view name, std::s
   s += interval_function_body(p + "_interval_value_", sources.value);
   s += interval_function_body(p + "_interval_gradient_", sources.with_gradient);
   for (Kernel k : kernels.kernels())
-    s += kernel_prototype(p, k) + " {\n" + kernel_body(k, p, sources.use_mean_value) + "}\n\n";
+    s += kernel_prototype(p, k) + " {\n" + kernel_body(k, p, sources) + "}\n\n";
   return s;
 }
 

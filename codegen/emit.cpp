@@ -22,7 +22,7 @@ fs::path temporary_beside(const fs::path& path) {
 void write(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format,
            const fs::path& path) {
   switch (format) {
-    case EmitFormat::C: return write_text(path, c_source(sources, name, formula));
+    case EmitFormat::C: return write_text(path, c_source(sources, name, formula, every_kernel));
     case EmitFormat::Header: return write_text(path, c_header(name, formula));
     case EmitFormat::LlvmIr:
     case EmitFormat::Object: return llvm_backend::write_module(sources, name, format == EmitFormat::LlvmIr, path);
@@ -57,7 +57,7 @@ void emit(ir::Graph& graph, ir::NodeId f, std::string_view name, std::string_vie
   if (!is_c_identifier(name)) throw std::runtime_error("'" + std::string(name) + "' is not a C identifier");
   std::string safe_formula(formula);
   for (std::size_t at; (at = safe_formula.find("*/")) != std::string::npos;) safe_formula.replace(at, 2, "* /");
-  const KernelSources sources = kernel_sources(graph, f);
+  const KernelSources sources = kernel_sources(graph, f, every_kernel);
   const fs::path temporary = temporary_beside(path);
   try {
     write(sources, name, safe_formula, format, temporary);

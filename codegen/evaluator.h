@@ -43,6 +43,11 @@ class Evaluator {
   virtual isocloud_interval mean_value(isocloud_interval x, isocloud_interval y, isocloud_interval z) const = 0;
   virtual void mean_value_batch(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
                                 const isocloud_interval* z, isocloud_interval* out) const = 0;
+  // The ray kernel (kernels.h, KernelSet::ray): for each i < n, value[i]
+  // encloses f(o + s d) over s in t[i] and slope[i] its derivative in s
+  // ([-inf, inf] where unknown), with ray = {ox, oy, oz, dx, dy, dz}.
+  virtual void ray_batch(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
+                         isocloud_interval* slope) const = 0;
   // Whether the mean-value methods give the natural enclosure
   // (KernelSources::use_mean_value): calling them adds nothing.
   virtual bool mean_value_is_natural() const = 0;

@@ -394,4 +394,18 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_mean_value_finish(isocloud_interva
   return isocloud_iv_make(use_natural ? natural.lo : both.lo, use_natural ? natural.hi : both.hi);
 }
 
+/* The ray kernel (P_ray_batch, kernels.h) on the ray o + s d: ray_side is one
+   coordinate of the points for s in t, o + t d, a side of the segment's box;
+   directional_term adds one term g d of the slope sum_k G_k d_k, which
+   encloses d/ds f(o + s d) = grad f . d. The value is then
+   mean_value_finish(mean_value_term(F(o + m d), slope, t), F(box)): the
+   mean-value form in s alone. */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_ray_side(double o, double d, isocloud_interval t) {
+  return isocloud_iv_add(isocloud_iv_const(o), isocloud_iv_mul(t, isocloud_iv_const(d)));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_directional_term(isocloud_interval slope, isocloud_interval g, double d) {
+  return isocloud_iv_add(slope, isocloud_iv_mul(g, isocloud_iv_const(d)));
+}
+
 #endif

@@ -73,6 +73,16 @@ class InterpreterEvaluator final : public Evaluator {
     std::vector<isocloud_interval> slots = interval_slots();
     for (std::size_t i = 0; i < n; ++i) out[i] = interpret_mean_value(s_, x[i], y[i], z[i], slots);
   }
+  void ray_batch(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
+                 isocloud_interval* slope) const override {
+    require(Kernel::RayBatch);
+    std::vector<isocloud_interval> slots = interval_slots();
+    for (std::size_t i = 0; i < n; ++i) {
+      const RaySegment r = interpret_ray_segment(s_, ray, t[i], slots);
+      value[i] = r.value;
+      slope[i] = r.slope;
+    }
+  }
   bool mean_value_is_natural() const override { return !s_.use_mean_value; }
 
  private:

@@ -69,4 +69,20 @@ isocloud_interval interpret_mean_value(const KernelSources& s, isocloud_interval
   return isocloud_iv_mean_value_finish(form, g[0]);
 }
 
+RaySegment interpret_ray_segment(const KernelSources& s, const double ray[6], isocloud_interval t,
+                                 std::span<isocloud_interval> slots) {
+  const auto side = [&](int k, isocloud_interval u) { return isocloud_iv_ray_side(ray[k], ray[k + 3], u); };
+  isocloud_interval g[4], c[1];
+  if (!s.use_ray_form) {
+    interpret_intervals(s.value, side(0, t), side(1, t), side(2, t), slots, c);
+    return {c[0], isocloud_iv_entire()};
+  }
+  interpret_intervals(s.with_gradient, side(0, t), side(1, t), side(2, t), slots, g);
+  const isocloud_interval m = isocloud_iv_const(isocloud_iv_mid(t));
+  interpret_intervals(s.value, side(0, m), side(1, m), side(2, m), slots, c);
+  isocloud_interval slope = isocloud_iv_const(0.0);
+  for (int k = 0; k < 3; ++k) slope = isocloud_iv_directional_term(slope, g[k + 1], ray[k + 3]);
+  return {isocloud_iv_mean_value_finish(isocloud_iv_mean_value_term(c[0], slope, t), g[0]), slope};
+}
+
 }  // namespace isocloud::codegen

@@ -27,4 +27,12 @@ void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_int
 isocloud_interval interpret_mean_value(const KernelSources& sources, isocloud_interval x, isocloud_interval y,
                                        isocloud_interval z, std::span<isocloud_interval> slots);
 
+// What the ray kernel gives for the segment t of the ray {ox, oy, oz, dx, dy,
+// dz} (kernels.h, KernelSet::ray). `slots` as above, for sources.with_gradient.
+struct RaySegment {
+  isocloud_interval value, slope;
+};
+RaySegment interpret_ray_segment(const KernelSources& sources, const double ray[6], isocloud_interval t,
+                                 std::span<isocloud_interval> slots);
+
 }  // namespace isocloud::codegen

@@ -18,6 +18,8 @@ using GradientBatchFn = void (*)(std::size_t n, const double* x, const double* y
 using IntervalFn = isocloud_interval (*)(isocloud_interval x, isocloud_interval y, isocloud_interval z);
 using IntervalBatchFn = void (*)(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
                                  const isocloud_interval* z, isocloud_interval* out);
+using RayBatchFn = void (*)(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
+                            isocloud_interval* slope);
 
 // The function pointer type of each signature.
 template <Signature> struct SignatureFunction;
@@ -27,6 +29,7 @@ template <> struct SignatureFunction<Signature::Gradient> { using type = Gradien
 template <> struct SignatureFunction<Signature::GradientBatch> { using type = GradientBatchFn; };
 template <> struct SignatureFunction<Signature::Box> { using type = IntervalFn; };
 template <> struct SignatureFunction<Signature::BoxBatch> { using type = IntervalBatchFn; };
+template <> struct SignatureFunction<Signature::RayBatch> { using type = RayBatchFn; };
 
 template <Kernel K>
 using KernelFunction = typename SignatureFunction<kernel_info(K).signature>::type;
@@ -36,7 +39,8 @@ using KernelFunction = typename SignatureFunction<kernel_info(K).signature>::typ
 // box (the range over the points where f is defined; NaN bounds where it is
 // defined nowhere): sound, since rounding is outward. The mean-value kernels
 // give the mean-value form F(c) + G(X).(X - c) intersected with the natural
-// enclosure: as sound, and much tighter on small boxes.
+// enclosure: as sound, and much tighter on small boxes. The ray kernel is
+// described at KernelSet::ray.
 struct Kernels {
   std::array<void*, kernel_count> address{};  // indexed by Kernel
   // The mean-value kernels give the natural enclosure (kernels.h,
@@ -55,6 +59,7 @@ struct Kernels {
   IntervalBatchFn interval_batch() const { return get<Kernel::IntervalBatch>(); }
   IntervalFn mean_value() const { return get<Kernel::MeanValue>(); }
   IntervalBatchFn mean_value_batch() const { return get<Kernel::MeanValueBatch>(); }
+  RayBatchFn ray_batch() const { return get<Kernel::RayBatch>(); }
 };
 
 }  // namespace isocloud::codegen

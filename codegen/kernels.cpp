@@ -43,6 +43,9 @@ std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
     case Signature::BoxBatch:
       return "void " + name + "(size_t n, const isocloud_interval *x, const isocloud_interval *y, "
                               "const isocloud_interval *z, isocloud_interval *out)";
+    case Signature::RayBatch:
+      return "void " + name + "(size_t n, const double ray[6], const isocloud_interval *t, "
+                              "isocloud_interval *value, isocloud_interval *slope)";
   }
   return name;
 }
@@ -103,9 +106,12 @@ bool has_single_use_variables(const ir::Tape& tape) {
   return true;
 }
 
+bool ray_form_applies(const ir::Tape& value, const ir::Tape& with_gradient) {
+  return is_continuous(value) && with_gradient.instructions().size() <= max_mean_value_instructions;
+}
+
 bool mean_value_pays(const ir::Tape& value, const ir::Tape& with_gradient) {
-  return is_continuous(value) && !has_single_use_variables(value) &&
-         with_gradient.instructions().size() <= max_mean_value_instructions;
+  return ray_form_applies(value, with_gradient) && !has_single_use_variables(value);
 }
 
 }  // namespace
@@ -118,7 +124,7 @@ bool mean_value_form_applies(ir::Graph& graph, ir::NodeId f) {
 
 KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
   std::vector<ir::NodeId> roots = {f};
-  if (kernels.contains(Kernel::Gradient) || kernels.contains(Kernel::MeanValue)) {
+  if (kernels.contains(Kernel::Gradient) || kernels.contains(Kernel::MeanValue) || kernels.contains(Kernel::RayBatch)) {
     const ir::Gradient g = ir::gradient(graph, f);
     roots.insert(roots.end(), g.begin(), g.end());
   }
@@ -127,8 +133,9 @@ KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& ke
   ScalarProgram value_program = lower_to_scalar(value);
   ScalarProgram gradient_program = lower_to_scalar(with_gradient);
   const bool use_mean_value = mean_value_pays(value, with_gradient);
+  const bool use_ray_form = ray_form_applies(value, with_gradient);
   return KernelSources{std::move(value), std::move(with_gradient), std::move(value_program),
-                       std::move(gradient_program), use_mean_value};
+                       std::move(gradient_program), use_mean_value, use_ray_form};
 }
 
 }  // namespace isocloud::codegen

@@ -11,6 +11,11 @@
 //                           const isocloud_interval* z, isocloud_interval* out);
 //   isocloud_interval P_mvf(...);        // the mean-value form, as P_interval
 //   void   P_mvf_batch(...);             // as P_interval_batch
+//   void   P_ray_batch(size_t n, const double ray[6], const isocloud_interval* t,
+//                      isocloud_interval* value, isocloud_interval* slope);
+//
+// P_ray_batch encloses f(o + s d) for s in each t[i], ray = {ox, oy, oz, dx, dy, dz}
+// (KernelSet::ray says how).
 //
 // docs/c-interface.md documents them for users of emitted code.
 #pragma once
@@ -29,11 +34,11 @@ namespace isocloud::codegen {
 
 // The kernels, in the order of kernel_table.
 enum class Kernel : std::uint8_t {
-  Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch
+  Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch, RayBatch
 };
 
 // The C signature of a kernel (the shapes listed above).
-enum class Signature : std::uint8_t { Point, PointBatch, Gradient, GradientBatch, Box, BoxBatch };
+enum class Signature : std::uint8_t { Point, PointBatch, Gradient, GradientBatch, Box, BoxBatch, RayBatch };
 
 // Which kernels to build; the point and batch kernels always are. Leaving out
 // what a caller does not need (the mean-value form, above all, which
@@ -47,11 +52,27 @@ struct KernelSet {
   // for the octree engine's long runs, not for a quick evaluation. It
   // changes how the JIT builds the code, not what it computes.
   bool vectorized_intervals = false;
+  // P_ray_batch, for a ray caster that isolates the first root of f along a
+  // ray by subdividing its parameter: for each i < n, with B_i the box
+  // o + t[i] d and m_i the midpoint of t[i] (both in outward-rounded
+  // intervals), value[i] is the natural enclosure F(B_i) intersected with the
+  // mean-value form in the ray parameter, F(o + m_i d) + S_i (t[i] - m_i),
+  // and slope[i] = S_i = sum_k G_k(B_i) d_k encloses d/ds f(o + s d) over
+  // t[i]. Dotting the gradient with d before multiplying by the width makes it
+  // tighter than the 3-D form near tangency. Where the form does not apply
+  // (KernelSources::use_ray_form), value[i] is F(B_i) and slope[i] is
+  // [-inf, inf]: rely on slope only where it excludes 0. Degenerate t[i] are
+  // allowed; NaN bounds where f is defined nowhere on the segment.
+  bool ray = false;
 
   bool contains(Kernel kernel) const;
   // The kernels it contains, in table order.
   std::vector<Kernel> kernels() const;
 };
+
+// Every kernel, scalar interval loops: what `isocloud compile` emits, so that
+// the code defines every function the header declares.
+inline constexpr KernelSet every_kernel{.ray = true};
 
 struct KernelInfo {
   Kernel kernel;
@@ -71,6 +92,7 @@ inline constexpr KernelInfo kernel_table[] = {
     {Kernel::IntervalBatch, "_interval_batch", Signature::BoxBatch, &KernelSet::interval},
     {Kernel::MeanValue, "_mvf", Signature::Box, &KernelSet::mean_value},
     {Kernel::MeanValueBatch, "_mvf_batch", Signature::BoxBatch, &KernelSet::mean_value},
+    {Kernel::RayBatch, "_ray_batch", Signature::RayBatch, &KernelSet::ray},
 };
 inline constexpr std::size_t kernel_count = std::size(kernel_table);
 
@@ -117,6 +139,12 @@ struct KernelSources {
   // T(n, x) + T(n, y) + T(n, z)), or does not pay (with_gradient longer
   // than max_mean_value_instructions).
   bool use_mean_value;
+  // Whether the ray kernel computes the mean-value form in the ray parameter
+  // and the slope: where f is continuous and with_gradient is no longer than
+  // max_mean_value_instructions. Unlike use_mean_value it does not wait for a
+  // variable to occur twice: along a ray the parameter occurs in all three
+  // coordinates, so even T(n, x) + T(n, y) + T(n, z) gains from it.
+  bool use_ray_form;
 };
 
 // The longest tape of f with its gradient for which the mean-value kernels

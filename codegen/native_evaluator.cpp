@@ -35,6 +35,10 @@ class NativeEvaluator final : public Evaluator {
                         const isocloud_interval* z, isocloud_interval* out) const override {
     at<Kernel::MeanValueBatch>()(n, x, y, z, out);
   }
+  void ray_batch(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
+                 isocloud_interval* slope) const override {
+    at<Kernel::RayBatch>()(n, ray, t, value, slope);
+  }
   bool mean_value_is_natural() const override { return kernels_.mean_value_is_natural; }
 
  private:

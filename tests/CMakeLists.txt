@@ -23,7 +23,7 @@ isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_t
   ir_printer_test.cpp)
 isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser_surface_test.cpp
   library_surfaces_test.cpp parser_named_surface_test.cpp)
-isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp)
+isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp codegen_ray_kernel_test.cpp)
 target_link_libraries(codegen_tests PRIVATE isocloud::codegen)
 isocloud_test(conformance_tests codegen_conformance_test.cpp)
 target_link_libraries(conformance_tests PRIVATE isocloud::codegen)

@@ -20,6 +20,7 @@
 #include "support/finite_difference.h"
 #include "support/library.h"
 #include "support/random_expressions.h"
+#include "support/rays.h"
 
 using namespace isocloud;
 using codegen::Backend;
@@ -248,15 +249,59 @@ TEST_CASE_TEMPLATE("a kernel that was not asked for throws std::logic_error", T,
   const isocloud_interval u = {0, 1};
   CHECK(e->interval(u, u, u).hi >= 2);
   CHECK_THROWS_AS(e->mean_value(u, u, u), std::logic_error);
+  const double ray[6] = {0, 0, 0, 1, 1, 1};
+  isocloud_interval value, slope;
+  CHECK_THROWS_AS(e->ray_batch(1, ray, &u, &value, &slope), std::logic_error);
+}
+
+TEST_CASE_TEMPLATE("the ray kernel of a discontinuous f is the natural enclosure, with an unknown slope", T,
+                   EVERY_BACKEND) {
+  ir::Graph g;
+  const ir::NodeId sphere = g.sub(g.add(g.add(g.pow_int(g.x(), 2), g.pow_int(g.y(), 2)), g.pow_int(g.z(), 2)), g.constant(1));
+  const ir::NodeId f = g.add(sphere, g.mul(g.constant(0.25), g.apply(ir::Op::Sign, g.x())));
+  const auto e = make(T::backend, g, f, {.ray = true});
+  std::mt19937 rng(71);
+  int wrong = 0, finite = 0;
+  for (int r = 0; r < 20; ++r) {
+    const testing::Ray ray = testing::random_ray(rng);
+    const std::vector<isocloud_interval> t = testing::random_segments(rng, 8);
+    std::vector<isocloud_interval> value(t.size()), slope(t.size());
+    e->ray_batch(t.size(), ray.data(), t.data(), value.data(), slope.data());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const auto b = testing::ray_box(ray, t[i]);
+      wrong += !same(value[i], e->interval(b[0], b[1], b[2])) || slope[i].lo != -INFINITY || slope[i].hi != INFINITY;
+      finite += std::isfinite(value[i].lo) && std::isfinite(value[i].hi);
+    }
+  }
+  CHECK(wrong == 0);
+  CHECK(finite == 160);
 }
 
 namespace {
 
 // How many results of each kernel differ from the reference's in any bit.
 struct Disagreements {
-  long long values = 0, gradients = 0, intervals = 0, mean_values = 0;
-  long long total() const { return values + gradients + intervals + mean_values; }
+  long long values = 0, gradients = 0, intervals = 0, mean_values = 0, rays = 0;
+  long long total() const { return values + gradients + intervals + mean_values + rays; }
 };
+
+// Segments of random rays through the cube of the case, 8 per ray as the ray caster asks.
+long long ray_disagreements(const codegen::Evaluator& e, const codegen::Evaluator& reference, const Case& c,
+                            std::mt19937& rng) {
+  long long d = 0;
+  for (int r = 0; r < 12; ++r) {
+    const testing::Ray ray = testing::random_ray(rng, c.spread);
+    const std::vector<isocloud_interval> t = testing::random_segments(rng, 8);
+    std::vector<isocloud_interval> value[2], slope[2];
+    const codegen::Evaluator* both[2] = {&e, &reference};
+    for (int k = 0; k < 2; ++k) {
+      value[k].resize(t.size()), slope[k].resize(t.size());
+      both[k]->ray_batch(t.size(), ray.data(), t.data(), value[k].data(), slope[k].data());
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) d += !same(value[0][i], value[1][i]) || !same(slope[0][i], slope[1][i]);
+  }
+  return d;
+}
 
 Disagreements compare(const codegen::Evaluator& e, const codegen::Evaluator& reference, const Case& c,
                       std::mt19937& rng) {
@@ -289,13 +334,15 @@ Disagreements compare(const codegen::Evaluator& e, const codegen::Evaluator& ref
 }
 
 void check_agreement(Backend backend, ir::Graph& g, const std::vector<Case>& cases, const codegen::KernelSet& set) {
-  std::mt19937 rng(61);
+  std::mt19937 rng(61), ray_rng(62);
   for (const Case& c : cases) {
     const auto e = make(backend, g, c.f, set);
     const auto reference = make(reference_for(backend), g, c.f, set);
-    const Disagreements d = compare(*e, *reference, c, rng);
+    Disagreements d = compare(*e, *reference, c, rng);
+    d.rays = ray_disagreements(*e, *reference, c, ray_rng);
     CHECK_MESSAGE(d.total() == 0, c.name << ": values " << d.values << ", gradients " << d.gradients
-                                         << ", intervals " << d.intervals << ", mean values " << d.mean_values);
+                                         << ", intervals " << d.intervals << ", mean values " << d.mean_values
+                                         << ", rays " << d.rays);
   }
 }
 
@@ -304,13 +351,13 @@ void check_agreement(Backend backend, ir::Graph& g, const std::vector<Case>& cas
 TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on library surfaces", T,
                    EVERY_BACKEND) {
   ir::Graph g;
-  check_agreement(T::backend, g, library_cases(g), {.vectorized_intervals = true});
+  check_agreement(T::backend, g, library_cases(g), {.vectorized_intervals = true, .ray = true});
 }
 
 TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on random expressions", T,
                    EVERY_BACKEND) {
   ir::Graph g;
-  check_agreement(T::backend, g, random_cases(g, 52, 60), {});
+  check_agreement(T::backend, g, random_cases(g, 52, 60), {.ray = true});
 }
 
 TEST_CASE("emitted C without a C compiler fails with a clear error") {

@@ -1,12 +1,14 @@
 #include "kernel_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <vector>
 
 #include <llvm/Bitcode/BitcodeReader.h>
 #include <llvm/IR/IRBuilder.h>
+#include <llvm/IR/InstIterator.h>
 #include <llvm/IR/Intrinsics.h>
 #include <llvm/Linker/Linker.h>
 #include <llvm/Support/MemoryBuffer.h>
@@ -52,6 +54,31 @@ void link_used_evaluator_ops(llvm::Module& module, std::unique_ptr<llvm::Module>
   }
 }
 
+// Calls of pow, as glibc computes it: LLVM would rewrite pow(x, 0.5) with a
+// constant exponent as sqrt(x), correctly rounded where glibc's pow is
+// within an ulp, and the JIT would then differ from the interpreter and
+// emitted C in the last bit (docs/backends.md). A call marked nobuiltin is
+// left alone.
+void keep_pow_calls(llvm::Module& module) {
+  std::vector<llvm::CallInst*> calls;
+  for (llvm::Function& f : module) {
+    for (llvm::Instruction& in : llvm::instructions(f)) {
+      auto* call = llvm::dyn_cast<llvm::CallInst>(&in);
+      if (call != nullptr && call->getIntrinsicID() == llvm::Intrinsic::pow) calls.push_back(call);
+    }
+  }
+  for (llvm::CallInst* call : calls) {
+    llvm::Type* f64 = call->getType();
+    const llvm::FunctionCallee pow = module.getOrInsertFunction("pow", llvm::FunctionType::get(f64, {f64, f64}, false));
+    auto* replacement = llvm::CallInst::Create(pow, {call->getArgOperand(0), call->getArgOperand(1)}, "", call);
+    replacement->addFnAttr(llvm::Attribute::NoBuiltin);
+    replacement->setDoesNotAccessMemory();
+    replacement->setDoesNotThrow();
+    call->replaceAllUsesWith(replacement);
+    call->eraseFromParent();
+  }
+}
+
 struct IntervalValue {
   llvm::Value* lo;
   llvm::Value* hi;
@@ -77,6 +104,8 @@ class KernelBuilder {
     if (set.contains(Kernel::MeanValue))
       interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, set.vectorized_intervals,
                        [&](const std::vector<IntervalValue>& box) { return mean_value(s, box); });
+
+    if (set.contains(Kernel::RayBatch)) ray_batch(s, set.vectorized_intervals);
   }
 
   using IntervalBody = std::function<IntervalValue(const std::vector<IntervalValue>&)>;
@@ -201,8 +230,9 @@ class KernelBuilder {
     return out;
   }
 
-  // for (i = 0; i < n; ++i) body(i), with n the first argument of f.
-  void loop(llvm::Function* f, const std::function<void(llvm::Value*)>& body) {
+  // for (i = 0; i < n; ++i) body(i), with n the first argument of f;
+  // vectorised unless told not to.
+  void loop(llvm::Function* f, const std::function<void(llvm::Value*)>& body, bool vectorize = true) {
     llvm::Value* n = f->getArg(0);
     llvm::BasicBlock* entry = b_.GetInsertBlock();
     auto* header = llvm::BasicBlock::Create(context_, "loop", f);
@@ -215,7 +245,7 @@ class KernelBuilder {
     llvm::Value* next = b_.CreateAdd(i, llvm::ConstantInt::get(i64_, 1), "", true, true);
     i->addIncoming(next, b_.GetInsertBlock());
     llvm::BranchInst* latch = b_.CreateCondBr(b_.CreateICmpULT(next, n), header, exit);
-    latch->setMetadata(llvm::LLVMContext::MD_loop, vectorize_with_masked_tail());
+    latch->setMetadata(llvm::LLVMContext::MD_loop, vectorize ? vectorize_with_masked_tail() : no_vectorization());
     b_.SetInsertPoint(exit);
     b_.CreateRetVoid();
   }
@@ -241,6 +271,16 @@ class KernelBuilder {
   }
 
   static constexpr int vector_width = 8;
+
+  // Loop metadata that keeps the loop scalar.
+  llvm::MDNode* no_vectorization() {
+    llvm::Metadata* const option = llvm::MDNode::get(
+        context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.enable"), llvm::ConstantAsMetadata::get(b_.getFalse())});
+    llvm::SmallVector<llvm::Metadata*, 2> operands = {nullptr, option};
+    llvm::MDNode* loop = llvm::MDNode::getDistinct(context_, operands);
+    loop->replaceOperandWith(0, loop);
+    return loop;
+  }
 
   llvm::Value* load(llvm::Value* array, llvm::Value* i) { return b_.CreateLoad(f64_, b_.CreateGEP(f64_, array, i)); }
   void store(llvm::Value* v, llvm::Value* array, llvm::Value* i) { b_.CreateStore(v, b_.CreateGEP(f64_, array, i)); }
@@ -315,21 +355,61 @@ class KernelBuilder {
     return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
   }
 
+  IntervalValue load_interval(llvm::Value* array, llvm::Value* i) {
+    llvm::Value* element = b_.CreateGEP(interval_, array, i);
+    return {b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 0)),
+            b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 1))};
+  }
+  void store_interval(const IntervalValue& v, llvm::Value* array, llvm::Value* i) {
+    llvm::Value* element = b_.CreateGEP(interval_, array, i);
+    b_.CreateStore(v.lo, b_.CreateStructGEP(interval_, element, 0));
+    b_.CreateStore(v.hi, b_.CreateStructGEP(interval_, element, 1));
+  }
+
   // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval.
   void batch_loop(Kernel kernel, const IntervalBody& body) {
     llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
     loop(f, [&](llvm::Value* i) {
       std::vector<IntervalValue> box;
-      for (unsigned a = 1; a <= 3; ++a) {
-        llvm::Value* element = b_.CreateGEP(interval_, f->getArg(a), i);
-        box.push_back({b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 0)),
-                       b_.CreateLoad(f64_, b_.CreateStructGEP(interval_, element, 1))});
-      }
-      const IntervalValue r = body(box);
-      llvm::Value* out = b_.CreateGEP(interval_, f->getArg(4), i);
-      b_.CreateStore(r.lo, b_.CreateStructGEP(interval_, out, 0));
-      b_.CreateStore(r.hi, b_.CreateStructGEP(interval_, out, 1));
+      for (unsigned a = 1; a <= 3; ++a) box.push_back(load_interval(f->getArg(a), i));
+      store_interval(body(box), f->getArg(4), i);
     });
+  }
+
+  // The box o + u d of the ray {ox, oy, oz, dx, dy, dz}.
+  std::vector<IntervalValue> ray_box(const std::vector<llvm::Value*>& ray, const IntervalValue& u) {
+    std::vector<IntervalValue> box;
+    for (std::size_t k = 0; k < 3; ++k) box.push_back(call_interval("isocloud_iv_ray_side", {ray[k], ray[k + 3], u.lo, u.hi}));
+    return box;
+  }
+
+  struct RaySegment {
+    IntervalValue value, slope;
+  };
+
+  // One segment t of the ray, as interpret_ray_segment computes it.
+  RaySegment ray_segment(const KernelSources& s, const std::vector<llvm::Value*>& ray, const IntervalValue& t) {
+    if (!s.use_ray_form) return {interval_tape(s.value, ray_box(ray, t))[0], {constant(-INFINITY), constant(INFINITY)}};
+    const std::vector<IntervalValue> g = interval_tape(s.with_gradient, ray_box(ray, t));
+    llvm::Value* mid = helper("isocloud_iv_mid", {t.lo, t.hi});
+    const IntervalValue c = interval_tape(s.value, ray_box(ray, {mid, mid}))[0];
+    IntervalValue slope{constant(0.0), constant(0.0)};
+    for (std::size_t k = 0; k < 3; ++k)
+      slope = call_interval("isocloud_iv_directional_term", {slope.lo, slope.hi, g[k + 1].lo, g[k + 1].hi, ray[k + 3]});
+    const IntervalValue form = call_interval("isocloud_iv_mean_value_term", {c.lo, c.hi, slope.lo, slope.hi, t.lo, t.hi});
+    return {call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi}), slope};
+  }
+
+  // P_ray_batch: the ray is loaded once, before the loop over segments.
+  void ray_batch(const KernelSources& s, bool vectorized) {
+    llvm::Function* f = define(Kernel::RayBatch, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+    std::vector<llvm::Value*> ray;
+    for (std::uint64_t k = 0; k < 6; ++k) ray.push_back(load(f->getArg(1), llvm::ConstantInt::get(i64_, k)));
+    loop(f, [&](llvm::Value* i) {
+        const RaySegment r = ray_segment(s, ray, load_interval(f->getArg(2), i));
+        store_interval(r.value, f->getArg(3), i);
+        store_interval(r.slope, f->getArg(4), i);
+      }, vectorized);
   }
 
   llvm::Module& module_;
@@ -350,6 +430,7 @@ void build_kernels(llvm::Module& module, const KernelSources& sources, std::stri
   std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
   KernelBuilder(module, *ops, prefix).build(sources, set);
   link_used_evaluator_ops(module, std::move(ops));
+  keep_pow_calls(module);
 }
 
 }  // namespace isocloud::codegen::llvm_backend

@@ -16,7 +16,7 @@ void write_module(const KernelSources& sources, std::string_view name, bool as_t
   llvm::LLVMContext context;
   llvm::Module module(std::string(name), context);
   prepare_module(module, *machine);
-  build_kernels(module, sources, name);
+  build_kernels(module, sources, name, every_kernel);
   optimize(module, *machine);
   std::error_code error;
   llvm::raw_fd_ostream out(path.string(), error, llvm::sys::fs::OF_None);

@@ -9,7 +9,7 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-// Builds every kernel of `sources`, named from `name`, and writes LLVM IR
+// Builds every kernel (every_kernel) of `sources`, named from `name`, and writes LLVM IR
 // (as_text) or a position-independent object file. Throws std::runtime_error
 // with the reason (the caller names the file).
 void write_module(const KernelSources& sources, std::string_view name, bool as_text, const std::filesystem::path& path);
