@@ -91,6 +91,9 @@ TEST_CASE("every emitted format is written, and bad requests write nothing") {
     CHECK(std::filesystem::file_size(out) > 100);
   }
   CHECK(run_command("nm " + shell_quote(dir / "steiner.obj") + " | grep -q ' T steiner_interval_batch'").status == 0);
+  // isocloud compile emits every kernel the header declares, the ray kernel included
+  CHECK(run_command("nm " + shell_quote(dir / "steiner.obj") + " | grep -q ' T steiner_ray_batch'").status == 0);
+  CHECK(run_command("grep -q '^void steiner_ray_batch(' " + shell_quote(dir / "steiner.c")).status == 0);
   const auto bad_name = run_command(isocloud_command("compile steiner --name 2x --emit c -o " + shell_quote(dir / "bad.c")));
   CHECK(bad_name.status != 0);
   CHECK(bad_name.err.find("not a C identifier") != std::string::npos);
