@@ -406,10 +406,10 @@ class KernelBuilder {
     std::vector<llvm::Value*> ray;
     for (std::uint64_t k = 0; k < 6; ++k) ray.push_back(load(f->getArg(1), llvm::ConstantInt::get(i64_, k)));
     loop(f, [&](llvm::Value* i) {
-        const RaySegment r = ray_segment(s, ray, load_interval(f->getArg(2), i));
-        store_interval(r.value, f->getArg(3), i);
-        store_interval(r.slope, f->getArg(4), i);
-      }, vectorized);
+      const RaySegment r = ray_segment(s, ray, load_interval(f->getArg(2), i));
+      store_interval(r.value, f->getArg(3), i);
+      store_interval(r.slope, f->getArg(4), i);
+    }, vectorized);
   }
 
   llvm::Module& module_;
