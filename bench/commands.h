@@ -15,6 +15,9 @@ int run_render_bench(const parser::SurfaceLibrary& library);
 // `only`: the surfaces to measure (all of the paper's when empty).
 int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only);
 
+// The paper's Table IV: pruning against interval ray casting (`only`: these surfaces).
+int run_raycast_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only);
+
 // Formula to PNG per formula, with the JIT's compile time per kernel group.
 int run_curvature_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& formulas);
 

@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
   CLI::App* tables = app.add_subcommand("tables", "the paper's Tables I-III at depth 9, beside its figures");
   tables->add_option("surfaces", only, "measure only these surfaces");
   tables->callback([&] { status = isocloud::bench::run_tables_bench(library, only); });
+  std::vector<std::string> ray_surfaces;
+  CLI::App* raycast = app.add_subcommand("raycast", "the paper's Table IV: pruning against interval ray casting");
+  raycast->add_option("surfaces", ray_surfaces, "measure only these surfaces");
+  raycast->callback([&] { status = isocloud::bench::run_raycast_bench(library, ray_surfaces); });
   std::vector<std::string> formulas = {"gauss(@boy) + 1", "mean(@torus)", "gauss(gauss(@sphere) - 1) - 1"};
   CLI::App* curvature = app.add_subcommand("curvature", "curvature surfaces: compile time per kernel, engine, render");
   curvature->add_option("formulas", formulas, "the formulas to measure");

@@ -30,34 +30,21 @@ struct Segment {
   double f_lo = 0, f_hi = 0;
 };
 
-// TEMPORARY until codegen's ray kernel lands: the natural enclosure of each segment's box, slope unknown.
-void ray_batch(const codegen::Evaluator& f, std::size_t n, const double* ray, const isocloud_interval* t,
-               isocloud_interval* value, isocloud_interval* slope) {
-  std::vector<isocloud_interval> box[3];
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) {
-      const double u = ray[a] + t[i].lo * ray[3 + a], w = ray[a] + t[i].hi * ray[3 + a];
-      box[a].push_back({std::nextafter(std::min(u, w), -1e308), std::nextafter(std::max(u, w), 1e308)});
-    }
-    slope[i] = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  }
-  f.interval_batch(n, box[0].data(), box[1].data(), box[2].data(), value);
-}
-
 bool excludes_zero(isocloud_interval r) { return r.lo > 0 || r.hi < 0; }
 bool same_sign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
 
 class RootFinder {
  public:
   RootFinder(const codegen::Evaluator& f, const glm::dvec3& entry, const glm::dvec3& direction, double length,
-             const RootSearch& search, RootWork& work)
+             const RootSearch& search, RootWork& work, std::vector<Segment>& stack)
       : f_(f), entry_(entry), direction_(direction), length_(length), search_(search), work_(work),
         width_(root_resolution(search.eps, length)),
-        ray_{entry.x, entry.y, entry.z, direction.x, direction.y, direction.z} {}
+        ray_{entry.x, entry.y, entry.z, direction.x, direction.y, direction.z}, stack_(stack) {}
 
   // Depth first, nearest segment first, so the first root found is the first on the ray.
   std::optional<Root> run() {
     if (!(length_ >= 0)) return std::nullopt;
+    stack_.clear();
     stack_.push_back({0, length_});
     while (!stack_.empty()) {
       const Segment segment = stack_.back();
@@ -95,7 +82,7 @@ class RootFinder {
     for (int j = 0; j <= split_count; ++j)
       ends[j] = j == split_count ? segment.hi : segment.lo + (segment.hi - segment.lo) * j / split_count;
     for (int j = 0; j < split_count; ++j) t[j] = {ends[j], ends[j + 1]};
-    ray_batch(f_, split_count, ray_.data(), t.data(), v.data(), slope.data());
+    f_.ray_batch(split_count, ray_.data(), t.data(), v.data(), slope.data());
     work_.segments += split_count;
     used_ += split_count;
     const auto end_value = [&](int j) {
@@ -136,7 +123,7 @@ class RootFinder {
     const double v = f_.gradient(p.x, p.y, p.z, g);
     const isocloud_interval point{s, s};
     isocloud_interval enclosure, slope;
-    ray_batch(f_, 1, ray_.data(), &point, &enclosure, &slope);
+    f_.ray_batch(1, ray_.data(), &point, &enclosure, &slope);
     const double rounding = 0.5 * (enclosure.hi - enclosure.lo);
     const glm::dvec3 gradient{g[0], g[1], g[2]};
     if (!(rounding >= 0) || !vanishes_within(v, gradient, rounding, width_)) return std::nullopt;
@@ -181,7 +168,7 @@ class RootFinder {
   RootWork& work_;
   double width_;
   std::array<double, 6> ray_;
-  std::vector<Segment> stack_;
+  std::vector<Segment>& stack_;
   std::size_t used_ = 0;  // segments this search has evaluated
 };
 
@@ -189,7 +176,8 @@ class RootFinder {
 
 std::optional<Root> first_root(const codegen::Evaluator& f, const glm::dvec3& entry, const glm::dvec3& direction,
                                double length, const RootSearch& search, RootWork& work) {
-  return RootFinder(f, entry, direction, length, search, work).run();
+  thread_local std::vector<Segment> stack;  // kept from ray to ray: no allocation per search
+  return RootFinder(f, entry, direction, length, search, work, stack).run();
 }
 
 }  // namespace isocloud::render

@@ -335,7 +335,7 @@ runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
 std::shared_ptr<const codegen::Evaluator> Session::ray_evaluator(ir::NodeId f, codegen::Backend backend) {
   auto& kept = state_->ray_evaluators[{f, backend}];
   if (!kept) {
-    const codegen::KernelSet set{.gradient = true, .interval = true, .mean_value = false, .vectorized_intervals = true};
+    const codegen::KernelSet set{.gradient = true, .interval = false, .mean_value = false, .vectorized_intervals = true, .ray = true};
     kept = codegen::make_evaluator(state_->graph, f, set, backend);
   }
   return kept;
@@ -405,12 +405,12 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
     return {kept->image, cloud.cloud, true, 0, kept->field_range, kept->rays};
 
-  const auto start = std::chrono::steady_clock::now();
-  const Drawn& d = drawn(scene, coarse, cloud);
   render::RayCasting casting;
-  casting.box = scene.clip_box ? intersection(cloud.box, *scene.clip_box) : cloud.box;
   const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
   for (std::size_t i = 0; i < shown; ++i) casting.surfaces.push_back(ray_evaluator(load(scene.surfaces[i]).plotted, run.backend));
+  const auto start = std::chrono::steady_clock::now();  // after compiling, as for the engine's time
+  const Drawn& d = drawn(scene, coarse, cloud);
+  casting.box = scene.clip_box ? intersection(cloud.box, *scene.clip_box) : cloud.box;
   casting.search.eps = view.eps;
   casting.hit_depth = run.depth;
   casting.cancel = state_->cancel;

@@ -44,7 +44,7 @@ struct ImageResult {
   const render::Image& image;
   const runtime::PointCloud& cloud;
   bool cloud_reused;
-  double seconds;      // rendering, this call (0 when the image itself was reused)
+  double seconds;      // rendering (ray casting included), this call, compiling not (0 when the image itself was reused)
   double field_range;  // where the scene colours by a field: the value drawn fully saturated
   // Ray cast (View::renderer): the rays' work, summed over the passes. The
   // cloud is then the coarse one the camera was framed on (ray_framing_depth).

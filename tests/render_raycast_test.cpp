@@ -29,7 +29,7 @@ struct RaySurface {
   RaySurface(ir::Graph&& g, ir::NodeId r) : graph(std::move(g)), root(r), f(codegen::make_evaluator(graph, root, kernels(), codegen::Backend::Jit)) {}
 
   static codegen::KernelSet kernels() {
-    return {.gradient = true, .interval = true, .mean_value = false, .vectorized_intervals = true};
+    return {.gradient = true, .interval = false, .mean_value = false, .vectorized_intervals = true, .ray = true};
   }
 };
 
@@ -149,8 +149,9 @@ TEST_CASE("no false hit: every root found has |f| within the tolerance, checked 
 }
 
 TEST_CASE("a ray on which the interval test can decide nothing stops at the work limit and reports no root") {
-  // f = 1e-9 everywhere, but written so that every interval enclosure of it holds 0 and its gradient vanishes.
-  const RaySurface undecided("x * (1 + y) - x - x * y + 1e-9");
+  // f >= 1e-9 everywhere, but written so that the natural enclosure of a segment wider than
+  // about 1e-9 holds 0, and its gradient vanishes; sign() rules out the mean-value form.
+  const RaySurface undecided("x * (1 + y) - x - x * y + 1e-9 * (2 + sign(x))");
   render::RootSearch search;
   search.eps = 1e-6;  // leaves this wide have enclosures far wider than f
   search.max_segments = 4096;
