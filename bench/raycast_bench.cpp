@@ -3,7 +3,9 @@
 // the share of pixels where the two pictures' foregrounds disagree.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,14 +20,18 @@ struct TableFourRow {
   const char* surface;
   int depth;
   double eps;
-  double paper_pruning, paper_raycasting;  // seconds on the paper's GPU
+  double paper_pruning, paper_raycasting;  // seconds on the paper's GPU; NaN: not in the table
 };
+
+constexpr double not_in_paper = std::numeric_limits<double>::quiet_NaN();
 
 const TableFourRow table_four[] = {
     {"mitre", 10, 1e-9, 0.64, 0.19},          {"cyclide", 9, 1e-9, 1.20, 0.76},
     {"supertoroid", 10, 1e-10, 1.57, 0.6},    {"barth", 9, 1e-12, 3.91, 1.78},
     {"boy", 10, 1e-16, 1.87, 4.60},           {"bohemian-star", 10, 1e-16, 101, 74},
     {"chmutov8", 9, 1e-14, 76, 28.49},        {"chmutov14", 9, 1e-16, 104, 473},
+    // Not in Table IV: the rays of Figs. 23c-d, which ray casting cannot see.
+    {"steiner", 9, 1e-9, not_in_paper, not_in_paper},
 };
 
 bool covered(const render::Image& image, std::size_t i) { return image.rgba[4 * i + 3] > 0; }
@@ -53,6 +59,13 @@ Disagreement disagreement(const render::Image& points, const render::Image& rays
   return {share(differ, either), share(differ_regular, either_regular)};
 }
 
+std::string paper(double seconds) {
+  if (std::isnan(seconds)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", seconds);
+  return text;
+}
+
 void measure(const parser::SurfaceLibrary& library, const TableFourRow& row) {
   scene::Session session(library, 2);
   const scene::Scene scene = scene::scene_of({{"formula", row.surface}, {}});
@@ -72,9 +85,10 @@ void measure(const parser::SurfaceLibrary& library, const TableFourRow& row) {
   view.antialias = 4;
   const scene::ImageResult antialiased = session.image(scene, run, view);
   const Disagreement d = disagreement(point_image, ray_image, view.singular);
-  std::printf("%-14s %5d %7.0e %9.2f %7.2f %9.2f %7.2f %9.2f %7.1f%% %7.1f%% %8.1f %6zu\n", row.surface, row.depth, row.eps,
-              point_seconds, row.paper_pruning, ray_seconds, row.paper_raycasting, antialiased.seconds, 100 * d.all,
-              100 * d.regular, static_cast<double>(one.work.segments) / static_cast<double>(one.rays), one.work.at_limit);
+  std::printf("%-14s %5d %7.0e %9.2f %7s %9.2f %7s %9.2f %7.1f%% %7.1f%% %8.1f %6zu\n", row.surface, row.depth, row.eps,
+              point_seconds, paper(row.paper_pruning).c_str(), ray_seconds, paper(row.paper_raycasting).c_str(),
+              antialiased.seconds, 100 * d.all, 100 * d.regular,
+              static_cast<double>(one.work.segments) / static_cast<double>(one.rays), one.work.at_limit);
   std::fflush(stdout);
 }
 

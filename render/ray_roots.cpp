@@ -45,6 +45,7 @@ class RootFinder {
   std::optional<Root> run() {
     if (!(length_ >= 0)) return std::nullopt;
     stack_.clear();
+    if (!may_hold_root(0, length_)) return std::nullopt;
     stack_.push_back({0, length_});
     while (!stack_.empty()) {
       const Segment segment = stack_.back();
@@ -68,6 +69,18 @@ class RootFinder {
   double value(double s) const {
     const glm::dvec3 p = at(s);
     return f_.point(p.x, p.y, p.z);
+  }
+
+  // Whether the enclosure of f over [lo, hi] holds zero: one evaluation,
+  // which passes over most rays that miss the surface at the cost of one
+  // segment rather than a split's eight.
+  bool may_hold_root(double lo, double hi) {
+    const isocloud_interval t{lo, hi};
+    isocloud_interval v, slope;
+    f_.ray_batch(1, ray_.data(), &t, &v, &slope);
+    ++work_.segments;
+    ++used_;
+    return v.lo <= 0 && v.hi >= 0;
   }
 
   // Pushes the children of `segment` that may hold a root, the farthest
