@@ -31,6 +31,9 @@ struct Segment {
 };
 
 bool excludes_zero(isocloud_interval r) { return r.lo > 0 || r.hi < 0; }
+bool holds_zero(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
+// The middle of an enclosure of a point's value: the value, to within rounding.
+double midpoint(isocloud_interval r) { return r.lo + 0.5 * (r.hi - r.lo); }
 bool same_sign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
 
 class RootFinder {
@@ -77,42 +80,62 @@ class RootFinder {
   bool may_hold_root(double lo, double hi) {
     const isocloud_interval t{lo, hi};
     isocloud_interval v, slope;
-    f_.ray_batch(1, ray_.data(), &t, &v, &slope);
-    ++work_.segments;
-    ++used_;
-    return v.lo <= 0 && v.hi >= 0;
+    enclose(1, &t, &v, &slope);
+    return holds_zero(v);
   }
 
   // Pushes the children of `segment` that may hold a root, the farthest
   // first. A child on which f is monotone (its slope's enclosure leaves out
-  // zero) holds a root only where f's signs at its ends differ.
+  // zero) holds a root only where f's signs at its ends differ, and those
+  // signs come from enclosures of f at the ends, so that rounding cannot
+  // hide a root that lies next to one.
   void split(const Segment& segment) {
     std::array<isocloud_interval, split_count> t, v, slope;
     std::array<double, split_count + 1> ends;
-    std::array<double, split_count + 1> f_at;
-    f_at.fill(std::numeric_limits<double>::quiet_NaN());
-    std::array<bool, split_count + 1> known{};
     for (int j = 0; j <= split_count; ++j)
       ends[j] = j == split_count ? segment.hi : segment.lo + (segment.hi - segment.lo) * j / split_count;
     for (int j = 0; j < split_count; ++j) t[j] = {ends[j], ends[j + 1]};
-    f_.ray_batch(split_count, ray_.data(), t.data(), v.data(), slope.data());
-    work_.segments += split_count;
-    used_ += split_count;
-    const auto end_value = [&](int j) {
-      if (!known[j]) f_at[j] = value(ends[j]);
-      known[j] = true;
-      return f_at[j];
-    };
+    enclose(split_count, t.data(), v.data(), slope.data());
+    std::array<bool, split_count> monotone{};
+    std::array<bool, split_count + 1> end_wanted{};
+    for (int j = 0; j < split_count; ++j) {
+      monotone[j] = holds_zero(v[j]) && excludes_zero(slope[j]);
+      end_wanted[j] = end_wanted[j] || monotone[j];
+      end_wanted[j + 1] = monotone[j];
+    }
+    const std::array<isocloud_interval, split_count + 1> at_end = end_enclosures(ends, end_wanted);
     for (int j = split_count - 1; j >= 0; --j) {
-      if (!(v[j].lo <= 0 && v[j].hi >= 0)) continue;
+      if (!holds_zero(v[j])) continue;
       Segment child{ends[j], ends[j + 1]};
-      if (excludes_zero(slope[j])) {
-        const double a = end_value(j), b = end_value(j + 1);
-        if (same_sign(a, b)) continue;
-        if (!std::isnan(a) && !std::isnan(b)) child = {ends[j], ends[j + 1], true, a, b};
+      if (monotone[j]) {
+        const isocloud_interval a = at_end[j], b = at_end[j + 1];
+        if ((a.lo > 0 && b.lo > 0) || (a.hi < 0 && b.hi < 0)) continue;
+        const double fa = midpoint(a), fb = midpoint(b);
+        if (std::isfinite(fa) && std::isfinite(fb) && !same_sign(fa, fb)) child = {ends[j], ends[j + 1], true, fa, fb};
       }
       stack_.push_back(child);
     }
+  }
+
+  void enclose(std::size_t n, const isocloud_interval* t, isocloud_interval* value, isocloud_interval* slope) {
+    f_.ray_batch(n, ray_.data(), t, value, slope);
+    work_.segments += n;
+    used_ += n;
+  }
+
+  // Enclosures of f at the wanted ends (the others left empty), in one call.
+  std::array<isocloud_interval, split_count + 1> end_enclosures(const std::array<double, split_count + 1>& ends,
+                                                                 const std::array<bool, split_count + 1>& wanted) {
+    std::array<isocloud_interval, split_count + 1> points, values, slopes, at{};
+    std::size_t n = 0;
+    for (int j = 0; j <= split_count; ++j) {
+      if (wanted[j]) points[n++] = {ends[j], ends[j]};
+    }
+    enclose(n, points.data(), values.data(), slopes.data());
+    for (int j = 0, k = 0; j <= split_count; ++j) {
+      if (wanted[j]) at[j] = values[static_cast<std::size_t>(k++)];
+    }
+    return at;
   }
 
   // A bracket or a segment too narrow to split: its root, if f vanishes

@@ -400,6 +400,7 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   if (!(view.eps > 0) || !std::isfinite(view.eps)) throw std::invalid_argument("eps must be a positive number");
   Run coarse = run;
   coarse.depth = std::min(run.depth, ray_framing_depth);
+  coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse
   const CloudResult cloud = this->cloud(scene, coarse);
   std::optional<State::KeptImage>& kept = state_->image;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
@@ -431,7 +432,7 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   fields.field_range = d.field_range;
   fields.contours = d.contours;
   for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
-  fields.surface = functions(surface.plotted, run.test, run.backend).batch;
+  fields.surface = functions(surface.plotted, coarse.test, run.backend).batch;
   fields.threads = state_->threads;
   const runtime::Box framed = render::framed_box(render::drawing_of(cloud.cloud.points, cloud.box), render::Framing::Points);
   RayFrames frames(std::move(casting), framed, std::move(fields), view.antialias);

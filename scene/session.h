@@ -52,7 +52,8 @@ struct ImageResult {
 };
 
 // The depth of the cloud a ray-cast image frames (Framing::Points), at most
-// the run's: coarse, since it only places the camera.
+// the run's: coarse, since it only places the camera (and the interval test
+// makes it, whatever the run's).
 inline constexpr int ray_framing_depth = 7;
 
 class Session {

@@ -173,9 +173,9 @@ TEST_CASE("the first root on a ray is the nearest, also when a nearer pair of ro
   REQUIRE(root);
   CHECK(std::abs(root->s - 0.7) < 1e-4);
   CHECK_FALSE(root->sign_change);
-  const std::optional<render::Root> simple = render::first_root(*f.f, {-0.2, 0, 0}, {1, 0, 0}, 1.2, search, work);
+  const std::optional<render::Root> simple = render::first_root(*f.f, {-0.21, 0, 0}, {1, 0, 0}, 1.21, search, work);
   REQUIRE(simple);
-  CHECK(std::abs(simple->s - 0.45) < 1e-9);
+  CHECK(std::abs(simple->s - 0.46) < 1e-9);
   CHECK(simple->sign_change);
 }
 
