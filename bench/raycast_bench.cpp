@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "isocloud/render/ray_roots.h"
 #include "isocloud/scene/session.h"
 
 namespace isocloud::bench {
@@ -76,6 +77,9 @@ void measure(const parser::SurfaceLibrary& library, const TableFourRow& row) {
   const scene::ImageResult points = session.image(scene, run, view);
   const double point_seconds = points.cloud.stats.seconds + points.seconds;
   const render::Image point_image = points.image;
+  view.antialias = 4;
+  const double point_aa_seconds = points.cloud.stats.seconds + session.image(scene, run, view).seconds;  // the kept cloud re-splatted
+  view.antialias = 1;
   view.renderer = scene::Renderer::Raycast;
   view.eps = row.eps;
   const scene::ImageResult rays = session.image(scene, run, view);
@@ -85,8 +89,11 @@ void measure(const parser::SurfaceLibrary& library, const TableFourRow& row) {
   view.antialias = 4;
   const scene::ImageResult antialiased = session.image(scene, run, view);
   const Disagreement d = disagreement(point_image, ray_image, view.singular);
-  std::printf("%-14s %5d %7.0e %9.2f %7s %9.2f %7s %9.2f %7.1f%% %7.1f%% %8.1f %6zu\n", row.surface, row.depth, row.eps,
-              point_seconds, paper(row.paper_pruning).c_str(), ray_seconds, paper(row.paper_raycasting).c_str(),
+  const runtime::Box box = session.box_of(scene, run);
+  const double diagonal = std::hypot(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]);
+  std::printf("%-14s %5d %7.0e %8.1e %9.2f %7s %9.2f %9.2f %7s %9.2f %7.1f%% %7.1f%% %8.1f %6zu\n", row.surface, row.depth,
+              row.eps, render::root_resolution(row.eps, diagonal), point_seconds, paper(row.paper_pruning).c_str(),
+              point_aa_seconds, ray_seconds, paper(row.paper_raycasting).c_str(),
               antialiased.seconds, 100 * d.all, 100 * d.regular,
               static_cast<double>(one.work.segments) / static_cast<double>(one.rays), one.work.at_limit);
   std::fflush(stdout);
@@ -97,12 +104,14 @@ void measure(const parser::SurfaceLibrary& library, const TableFourRow& row) {
 int run_raycast_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only) {
   std::printf("Table IV: point subdivision with pruning (engine + render) against interval ray casting, seconds,\n"
               "1200x1200, 2 threads, --frame box, beside the paper's GPU figures; compiling excluded from both\n");
-  std::printf("%-14s %5s %7s %9s %7s %9s %7s %9s %8s %8s %8s %6s\n", "surface", "depth", "eps", "points", "paper", "rays",
-              "paper", "rays aa4", "differ", "differ*", "seg/ray", "limit");
+  std::printf("%-14s %5s %7s %8s %9s %7s %9s %9s %7s %9s %8s %8s %8s %6s\n", "surface", "depth", "eps", "eps used", "points",
+              "paper", "pts aa4", "rays", "paper", "rays aa4", "differ", "differ*", "seg/ray", "limit");
   for (const TableFourRow& row : table_four) {
     if (!only.empty() && std::find(only.begin(), only.end(), row.surface) == only.end()) continue;
     measure(library, row);
   }
+  std::printf("eps used: the width roots are isolated to on the longest ray in the box, eps raised to 8 units in the\n"
+              "last place of the ray's length where eps is finer (render/ray_roots.h, root_resolution).\n");
   std::printf("differ: pixels where one picture's foreground is and the other's is not, over their union; differ*: the\n"
               "same without the points' singular pixels (rays, cusps, isolated points: ray casting cannot see them).\n"
               "seg/ray: enclosures evaluated per ray (one ray per pixel); limit: rays stopped at the work limit.\n");
