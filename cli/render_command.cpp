@@ -41,7 +41,7 @@ void run_render(const RenderCommandOptions& o) {
               << format_seconds(result.seconds + writing);
   }
   if (o.scene.color_by) std::cout << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
-  if (cloud.stats.stopped != runtime::StopReason::Finished)
+  if (!result.rays && cloud.stats.stopped != runtime::StopReason::Finished)
     std::cout << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";
   std::cout << "\n";
 }

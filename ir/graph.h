@@ -53,7 +53,7 @@ class Graph {
   NodeId div(NodeId a, NodeId b);
   NodeId neg(NodeId a);
   NodeId pow_int(NodeId a, int n);
-  NodeId pow(NodeId a, NodeId b);     // an integer constant exponent becomes pow_int
+  NodeId pow(NodeId a, NodeId b);     // an integer constant exponent becomes pow_int, 0.5 sqrt
   NodeId chebyshev(int n, NodeId a);  // n >= 0
   // Any operation by kind: unary (b ignored) or binary. Not for Const, Var,
   // PowInt and Cheb, which have their own constructors.

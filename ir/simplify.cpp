@@ -140,6 +140,11 @@ NodeId Graph::pow_int(NodeId a, int n) {
 NodeId Graph::pow(NodeId a, NodeId b) {
   if (is_const(b) && is_integer_exponent(nodes_[b].value))
     return pow_int(a, static_cast<int>(nodes_[b].value));
+  // a^0.5 is sqrt(a) on the same domain (a >= 0). LLVM makes this rewrite in
+  // the JIT's code on its own, and sqrt is correctly rounded where the C
+  // library's pow is not, so making it here keeps the back ends' results
+  // the same to the bit.
+  if (is_const(b, 0.5)) return apply(Op::Sqrt, a);
   return fold_or_intern(Node{Op::Pow, a, b, 0, 0.0});
 }
 

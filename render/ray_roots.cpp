@@ -53,15 +53,17 @@ class RootFinder {
     while (!stack_.empty()) {
       const Segment segment = stack_.back();
       stack_.pop_back();
-      if (segment.bracket || segment.hi - segment.lo <= width_) {
-        if (std::optional<Root> root = settle(segment)) return root;
-        continue;
-      }
-      if (used_ + split_count > search_.max_segments) {
+      const bool leaf = segment.bracket || segment.hi - segment.lo <= width_;
+      // A split encloses its children and at most all their ends; settling, a point and a bracket.
+      if (used_ + (leaf ? 2 : 2 * split_count + 1) > search_.max_segments) {
         ++work_.at_limit;
         return std::nullopt;
       }
-      split(segment);
+      if (!leaf) {
+        split(segment);
+      } else if (std::optional<Root> root = settle(segment)) {
+        return root;
+      }
     }
     return std::nullopt;
   }
@@ -131,6 +133,7 @@ class RootFinder {
     for (int j = 0; j <= split_count; ++j) {
       if (wanted[j]) points[n++] = {ends[j], ends[j]};
     }
+    if (n == 0) return at;
     enclose(n, points.data(), values.data(), slopes.data());
     for (int j = 0, k = 0; j <= split_count; ++j) {
       if (wanted[j]) at[j] = values[static_cast<std::size_t>(k++)];
@@ -147,33 +150,43 @@ class RootFinder {
       b = value(segment.hi);
     }
     const bool sign_change = (a <= 0 && b >= 0) || (a >= 0 && b <= 0);
-    const double s = sign_change ? illinois(segment.lo, segment.hi, a, b) : 0.5 * (segment.lo + segment.hi);
-    std::optional<Root> root = accept(s, sign_change);
+    const Bracket found = sign_change ? illinois(segment.lo, segment.hi, a, b)
+                                      : Bracket{0.5 * (segment.lo + segment.hi), segment.lo, segment.hi};
+    std::optional<Root> root = accept(found, sign_change);
     if (!root) ++work_.rejected;
     return root;
   }
 
-  std::optional<Root> accept(double s, bool sign_change) {
-    const glm::dvec3 p = at(s);
+  // A candidate s and the segment [lo, hi] around it where the root lies.
+  struct Bracket {
+    double s, lo, hi;
+  };
+
+  // The candidate is a root where f vanishes at it within the tolerance and
+  // f is bounded around it: a pole, across which f changes sign too, has
+  // |f| / |grad f| as small as a root's, but no bounded enclosure.
+  std::optional<Root> accept(const Bracket& candidate, bool sign_change) {
+    const glm::dvec3 p = at(candidate.s);
     double g[3];
     const double v = f_.gradient(p.x, p.y, p.z, g);
-    const isocloud_interval point{s, s};
-    isocloud_interval enclosure, slope;
-    f_.ray_batch(1, ray_.data(), &point, &enclosure, &slope);
-    const double rounding = 0.5 * (enclosure.hi - enclosure.lo);
+    const std::array<isocloud_interval, 2> t{{{candidate.s, candidate.s}, {candidate.lo, candidate.hi}}};
+    std::array<isocloud_interval, 2> enclosure, slope;
+    enclose(2, t.data(), enclosure.data(), slope.data());
+    const double rounding = 0.5 * (enclosure[0].hi - enclosure[0].lo);
+    const bool bounded = std::isfinite(enclosure[1].lo) && std::isfinite(enclosure[1].hi);
     const glm::dvec3 gradient{g[0], g[1], g[2]};
-    if (!(rounding >= 0) || !vanishes_within(v, gradient, rounding, width_)) return std::nullopt;
+    if (!std::isfinite(rounding) || !bounded || !vanishes_within(v, gradient, rounding, width_)) return std::nullopt;
     if (search_.keep && !search_.keep(p)) return std::nullopt;
-    return Root{s, v, gradient, sign_change};
+    return Root{candidate.s, v, gradient, sign_change};
   }
 
   // The Illinois variant of regula falsi on a bracket [lo, hi] with f(lo) =
   // a and f(hi) = b of opposite signs (or zero), down to the resolution; it
   // halves the weight of an end kept twice in a row, and bisects where the
-  // secant step stalls. Returns the end nearer zero.
-  double illinois(double lo, double hi, double a, double b) const {
-    if (a == 0) return lo;
-    if (b == 0) return hi;
+  // secant step stalls. The candidate is the end nearer zero.
+  Bracket illinois(double lo, double hi, double a, double b) const {
+    if (a == 0) return {lo, lo, lo};
+    if (b == 0) return {hi, hi, hi};
     double wa = a, wb = b;
     int kept = 0;  // -1: lo was kept last, +1: hi was
     for (int k = 0; k < 200 && hi - lo > width_; ++k) {
@@ -181,7 +194,7 @@ class RootFinder {
       if (!(c > lo && c < hi)) c = 0.5 * (lo + hi);
       if (!(c > lo && c < hi)) break;
       const double fc = value(c);
-      if (fc == 0 || std::isnan(fc)) return c;
+      if (fc == 0 || std::isnan(fc)) return {c, c, c};
       if (same_sign(fc, a)) {
         lo = c;
         a = wa = fc;
@@ -194,7 +207,7 @@ class RootFinder {
         kept = -1;
       }
     }
-    return std::abs(a) <= std::abs(b) ? lo : hi;
+    return {std::abs(a) <= std::abs(b) ? lo : hi, lo, hi};
   }
 
   const codegen::Evaluator& f_;

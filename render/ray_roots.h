@@ -28,6 +28,13 @@ struct RootWork {
   std::size_t segments = 0;  // enclosures evaluated
   std::size_t at_limit = 0;  // searches given up at max_segments
   std::size_t rejected = 0;  // candidates where f did not vanish within the tolerance (or not kept)
+
+  RootWork& operator+=(const RootWork& other) {
+    segments += other.segments;
+    at_limit += other.at_limit;
+    rejected += other.rejected;
+    return *this;
+  }
 };
 
 struct Root {
@@ -50,9 +57,11 @@ bool vanishes_within(double value, const glm::dvec3& gradient, double rounding, 
 // The first root of f along the ray from `entry` in the unit `direction`,
 // s in [0, length], as the interval test sees it: no segment holding a
 // sign change is passed over, and a root is reported only where f vanishes
-// within the tolerance (vanishes_within at root_resolution). f's evaluator
-// must have the point, gradient and ray kernels. Empty where there is none,
-// or where the search reached its work limit (counted in `work`).
+// within the tolerance (vanishes_within at root_resolution) and is bounded
+// around it (not a pole). f's evaluator must have the point, gradient and
+// ray kernels. Empty where there is none, or where the search reached its
+// work limit (counted in `work`). Thread-safe, with a scratch stack per
+// thread: `search.keep` must not itself cast rays on the same thread.
 std::optional<Root> first_root(const codegen::Evaluator& f, const glm::dvec3& entry, const glm::dvec3& direction,
                                double length, const RootSearch& search, RootWork& work);
 

@@ -13,6 +13,9 @@ namespace isocloud::render {
 
 std::array<double, 2> ray_in_box(const Ray& ray, const runtime::Box& box) {
   double near = 0, far = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!(box.lo[k] <= box.hi[k])) return {1, 0};  // an empty box (a clip box beside the engine's)
+  }
   for (int a = 0; a < 3; ++a) {
     const double o = ray.origin[a], d = ray.direction[a];
     if (d == 0) {
@@ -73,7 +76,7 @@ RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer&
   const int tiles_x = (camera.width() + tile_side - 1) / tile_side, tiles_y = (camera.height() + tile_side - 1) / tile_side;
   const int tiles = tiles_x * tiles_y;
   tbb::enumerable_thread_specific<RootWork> work;
-  std::atomic<int> done{0};
+  int done = 0;  // tiles finished, counted under `reporting`
   std::atomic<bool> cancelled{false};
   std::mutex reporting;
   tbb::parallel_for(0, tiles, [&](int tile) {
@@ -91,20 +94,15 @@ RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer&
         if (hit) frame.set(i, hit->point, static_cast<std::uint32_t>(i), hit->depth);
       }
     }
-    const int finished = ++done;
     if (casting.progress) {
-      std::lock_guard lock(reporting);
-      casting.progress(static_cast<double>(finished) / tiles);
+      std::lock_guard lock(reporting);  // the count read under the lock, so progress never steps back
+      casting.progress(static_cast<double>(++done) / tiles);
     }
   });
   RayStats stats;
   stats.rays = frame.depth.size();
   stats.cancelled = cancelled;
-  for (const RootWork& w : work) {
-    stats.work.segments += w.segments;
-    stats.work.at_limit += w.at_limit;
-    stats.work.rejected += w.rejected;
-  }
+  for (const RootWork& w : work) stats.work += w;
   // The hits in pixel order, each pixel's source renumbered to its hit.
   hits.clear();
   for (std::size_t i = 0; i < frame.depth.size(); ++i) {

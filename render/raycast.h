@@ -4,6 +4,7 @@
 // contours and antialiasing apply (renderer.h's FrameSource).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -31,6 +32,14 @@ struct RayStats {
   std::size_t rays = 0, hits = 0;
   RootWork work;  // summed over every ray and surface
   bool cancelled = false;
+
+  RayStats& operator+=(const RayStats& other) {
+    rays += other.rays;
+    hits += other.hits;
+    work += other.work;
+    cancelled = cancelled || other.cancelled;
+    return *this;
+  }
 };
 
 // Casts the ray through the centre of every pixel of `camera` and fills
@@ -39,8 +48,8 @@ struct RayStats {
 // order): kind Surface, object the surface's index, depth hit_depth, the
 // unit gradient as normal (flagged Singular where it vanishes), SignChange
 // or Quandary as the root was bracketed or not. Tiles of pixels run in
-// parallel on the calling task arena's threads. When cancelled, the frame
-// is partial and RayStats::cancelled is set.
+// parallel on the calling task arena's threads. When cancelled,
+// RayStats::cancelled is set and the frame and hits are not to be used.
 RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer& frame, runtime::PointList& hits);
 
 // The part [near, far] of the ray inside the box with near >= 0; empty

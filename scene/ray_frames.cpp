@@ -23,11 +23,7 @@ render::Pass RayFrames::fill(const render::Camera& camera, render::FrameBuffer& 
   const render::RayStats pass = render::cast_rays(casting_, camera, frame, hits_);
   ++pass_;
   if (pass.cancelled) throw Cancelled();
-  stats_.rays += pass.rays;
-  stats_.hits += pass.hits;
-  stats_.work.segments += pass.work.segments;
-  stats_.work.at_limit += pass.work.at_limit;
-  stats_.work.rejected += pass.work.rejected;
+  stats_ += pass;
 
   drawing_.reset();
   render::Drawing& d = drawing_.emplace(render::drawing_of(hits_, casting_.box));

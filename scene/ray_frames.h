@@ -32,6 +32,8 @@ class RayFrames final : public render::FrameSource {
   // `framed`: the box the camera frames for Framing::Points (that of a
   // coarse cloud); `passes`: how many fill() calls the image takes, for progress.
   RayFrames(render::RayCasting casting, const runtime::Box& framed, HitFields fields, int passes);
+  RayFrames(const RayFrames&) = delete;  // its progress callback points at it
+  RayFrames& operator=(const RayFrames&) = delete;
 
   runtime::Box framed(render::Framing framing) const override;
   // Throws Cancelled when the casting's cancel flag stops it.

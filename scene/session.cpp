@@ -401,6 +401,7 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   Run coarse = run;
   coarse.depth = std::min(run.depth, ray_framing_depth);
   coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse
+  coarse.max_points = runtime::default_point_budget;  // whole, or the camera would frame a fragment
   const CloudResult cloud = this->cloud(scene, coarse);
   std::optional<State::KeptImage>& kept = state_->image;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)

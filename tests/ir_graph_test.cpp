@@ -66,7 +66,8 @@ TEST_CASE("integer powers stay integer powers") {
   ir::Graph g;
   CHECK(g.node(g.pow(g.x(), g.constant(2))).op == Op::PowInt);
   CHECK(g.node(g.pow(g.x(), g.constant(-3))).n == -3);
-  CHECK(g.node(g.pow(g.x(), g.constant(0.5))).op == Op::Pow);
+  CHECK(g.node(g.pow(g.x(), g.constant(1.5))).op == Op::Pow);
+  CHECK(g.pow(g.x(), g.constant(0.5)) == g.apply(Op::Sqrt, g.x()));  // the same value, the same domain
   CHECK(g.mul(g.x(), g.x()) == g.pow_int(g.x(), 2));
   CHECK(g.pow_int(g.pow_int(g.x(), 2), 3) == g.pow_int(g.x(), 6));
   CHECK(g.mul(g.pow_int(g.y(), 2), g.y()) == g.pow_int(g.y(), 3));

@@ -26,7 +26,7 @@ TEST_CASE("printing uses the usual precedence with the fewest parentheses") {
   CHECK(ir::to_formula(g, g.sub(x, g.sub(y, z))) == "x - (y - z)");
   CHECK(ir::to_formula(g, g.neg(g.pow_int(x, 2))) == "-x^2");
   CHECK(ir::to_formula(g, g.pow_int(x, -2)) == "x^(-2)");
-  CHECK(ir::to_formula(g, g.pow(g.add(x, y), g.constant(0.5))) == "(x + y)^0.5");
+  CHECK(ir::to_formula(g, g.pow(g.add(x, y), g.constant(1.5))) == "(x + y)^1.5");
   CHECK(ir::to_formula(g, g.chebyshev(8, x)) == "T(8, x)");
   CHECK(ir::to_formula(g, g.apply(ir::Op::Atan2, y, x)) == "atan2(y, x)");
   CHECK(ir::to_formula(g, g.constant(1e-5)) == "1e-05");

@@ -148,6 +148,61 @@ TEST_CASE("no false hit: every root found has |f| within the tolerance, checked 
   }
 }
 
+TEST_CASE("never a missed root: no sign change of f sampled along a ray comes before the root found") {
+  std::mt19937 rng(11);
+  ir::Graph graph;
+  for (const std::string name : {"sphere", "torus", "cyclide", "steiner", "chmutov8", "barth", "boy", "bohemian-star"}) {
+    CAPTURE(name);
+    const testing::LoadedSurface loaded = testing::load_surface(graph, name);
+    const auto f = codegen::make_evaluator(graph, loaded.root, RaySurface::kernels(), codegen::Backend::Jit);
+    const runtime::Box box{loaded.surface.box.lo, loaded.surface.box.hi};
+    const render::Camera camera(box, view(false, 300));
+    std::uniform_real_distribution<double> pixel(0, 300);
+    render::RootSearch search;
+    render::RootWork work;
+    int crossing = 0, missed = 0, late = 0;
+    for (int k = 0; k < 400; ++k) {
+      const render::Ray ray = camera.ray(pixel(rng), pixel(rng));
+      const auto [near, far] = render::ray_in_box(ray, box);
+      if (!(near <= far)) continue;
+      const glm::dvec3 entry = ray.origin + near * ray.direction;
+      const double length = far - near;
+      // The oracle: the first change of sign among 5000 samples of f along the ray.
+      std::optional<double> first_change;
+      double previous = f->point(entry.x, entry.y, entry.z);
+      for (int i = 1; i <= 5000 && !first_change; ++i) {
+        const double s = length * i / 5000;
+        const glm::dvec3 p = entry + s * ray.direction;
+        const double v = f->point(p.x, p.y, p.z);
+        if ((previous < 0 && v > 0) || (previous > 0 && v < 0)) first_change = s;
+        previous = v;
+      }
+      if (!first_change) continue;
+      ++crossing;
+      const std::optional<render::Root> root = render::first_root(*f, entry, ray.direction, length, search, work);
+      missed += !root;
+      late += root && root->s > *first_change + 1e-9;
+    }
+    CHECK(crossing > 20);
+    CHECK(missed == 0);
+    CHECK(late == 0);
+    CHECK(work.at_limit == 0);
+  }
+}
+
+TEST_CASE("a pole, across which f changes sign, is not reported as a root") {
+  render::RootSearch search;
+  render::RootWork work;
+  const RaySurface pole("1 / (x - 0.1)");
+  CHECK_FALSE(render::first_root(*pole.f, {-1, 0.2, 0.3}, glm::normalize(glm::dvec3{1, 0.1, -0.2}), 1.8, search, work));
+  CHECK(work.rejected > 0);
+  // x / (r^2 - 1/4): the plane x = 0 is its zero set; the sphere r = 1/2 is a pole.
+  const RaySurface plane_and_pole("x / (x*x + y*y + z*z - 0.25)");
+  const std::optional<render::Root> root = render::first_root(*plane_and_pole.f, {-1, 0.05, 0}, {1, 0, 0}, 2, search, work);
+  REQUIRE(root);
+  CHECK(std::abs(root->s - 1) < 1e-9);
+}
+
 TEST_CASE("a ray on which the interval test can decide nothing stops at the work limit and reports no root") {
   // f >= 1e-9 everywhere, but written so that the natural enclosure of a segment wider than
   // about 1e-9 holds 0, and its gradient vanishes; sign() rules out the mean-value form.

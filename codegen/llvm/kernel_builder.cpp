@@ -54,31 +54,6 @@ void link_used_evaluator_ops(llvm::Module& module, std::unique_ptr<llvm::Module>
   }
 }
 
-// Calls of pow, as glibc computes it: LLVM would rewrite pow(x, 0.5) with a
-// constant exponent as sqrt(x), correctly rounded where glibc's pow is
-// within an ulp, and the JIT would then differ from the interpreter and
-// emitted C in the last bit (docs/backends.md). A call marked nobuiltin is
-// left alone.
-void keep_pow_calls(llvm::Module& module) {
-  std::vector<llvm::CallInst*> calls;
-  for (llvm::Function& f : module) {
-    for (llvm::Instruction& in : llvm::instructions(f)) {
-      auto* call = llvm::dyn_cast<llvm::CallInst>(&in);
-      if (call != nullptr && call->getIntrinsicID() == llvm::Intrinsic::pow) calls.push_back(call);
-    }
-  }
-  for (llvm::CallInst* call : calls) {
-    llvm::Type* f64 = call->getType();
-    const llvm::FunctionCallee pow = module.getOrInsertFunction("pow", llvm::FunctionType::get(f64, {f64, f64}, false));
-    auto* replacement = llvm::CallInst::Create(pow, {call->getArgOperand(0), call->getArgOperand(1)}, "", call);
-    replacement->addFnAttr(llvm::Attribute::NoBuiltin);
-    replacement->setDoesNotAccessMemory();
-    replacement->setDoesNotThrow();
-    call->replaceAllUsesWith(replacement);
-    call->eraseFromParent();
-  }
-}
-
 struct IntervalValue {
   llvm::Value* lo;
   llvm::Value* hi;
@@ -430,7 +405,6 @@ void build_kernels(llvm::Module& module, const KernelSources& sources, std::stri
   std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
   KernelBuilder(module, *ops, prefix).build(sources, set);
   link_used_evaluator_ops(module, std::move(ops));
-  keep_pow_calls(module);
 }
 
 }  // namespace isocloud::codegen::llvm_backend
