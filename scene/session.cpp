@@ -391,6 +391,30 @@ runtime::Box intersection(const runtime::Box& a, const runtime::Box& b) {
 
 }  // namespace
 
+// The clip, colour field and contours of a ray-cast scene, as its hits need
+// them: compiled, with the range and levels `coarse` chose on the coarse cloud.
+HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud, const Drawn& coarse) {
+  const LoadedSurface& surface = load(scene.surfaces.front());
+  const codegen::KernelSet values{.gradient = false, .interval = false, .mean_value = false};
+  HitFields fields;
+  if (scene.clip) {
+    const ir::NodeId clip = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
+    fields.clip = codegen::make_evaluator(state_->graph, clip, {.gradient = true, .interval = false, .mean_value = false}, run.backend);
+  }
+  fields.clip_box = scene.clip_box;
+  fields.band = std::ldexp(largest_side(cloud.box), -run.depth);
+  if (scene.color_by) {
+    const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
+    fields.color = codegen::make_evaluator(state_->graph, field, values, run.backend);
+  }
+  fields.field_range = coarse.field_range;
+  fields.contours = coarse.contours;
+  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
+  fields.surface = functions(surface.plotted, coarse.run.test, run.backend).batch;
+  fields.threads = state_->threads;
+  return fields;
+}
+
 // The shown surfaces ray cast in the scene's box. A coarse cloud places the
 // camera, and gives the colour field's range and the contours' levels.
 ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const View& view) {
@@ -417,24 +441,8 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   casting.hit_depth = run.depth;
   casting.cancel = state_->cancel;
   if (state_->progress) casting.progress = [this](double fraction) { state_->progress(Stage::Raycast, fraction); };
-  const LoadedSurface& surface = load(scene.surfaces.front());
-  HitFields fields;
-  if (scene.clip) {
-    const ir::NodeId clip = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
-    fields.clip = codegen::make_evaluator(state_->graph, clip, {.gradient = true, .interval = false, .mean_value = false}, run.backend);
-    casting.search.keep = [c = fields.clip](const glm::dvec3& p) { return c->point(p.x, p.y, p.z) <= 0; };
-  }
-  fields.clip_box = scene.clip_box;
-  fields.band = std::ldexp(largest_side(cloud.box), -run.depth);
-  if (scene.color_by) {
-    const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
-    fields.color = codegen::make_evaluator(state_->graph, field, {.gradient = false, .interval = false, .mean_value = false}, run.backend);
-  }
-  fields.field_range = d.field_range;
-  fields.contours = d.contours;
-  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
-  fields.surface = functions(surface.plotted, coarse.test, run.backend).batch;
-  fields.threads = state_->threads;
+  HitFields fields = hit_fields(scene, run, cloud, d);
+  if (fields.clip) casting.search.keep = [c = fields.clip](const glm::dvec3& p) { return c->point(p.x, p.y, p.z) <= 0; };
   const runtime::Box framed = render::framed_box(render::drawing_of(cloud.cloud.points, cloud.box), render::Framing::Points);
   RayFrames frames(std::move(casting), framed, std::move(fields), view.antialias);
   render::Image image = render::render(frames, render_options(scene, view, d));
