@@ -32,8 +32,6 @@ struct Segment {
 
 bool excludes_zero(isocloud_interval r) { return r.lo > 0 || r.hi < 0; }
 bool holds_zero(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
-// The middle of an enclosure of a point's value: the value, to within rounding.
-double midpoint(isocloud_interval r) { return r.lo + 0.5 * (r.hi - r.lo); }
 bool same_sign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
 
 class RootFinder {
@@ -88,9 +86,11 @@ class RootFinder {
 
   // Pushes the children of `segment` that may hold a root, the farthest
   // first. A child on which f is monotone (its slope's enclosure leaves out
-  // zero) holds a root only where f's signs at its ends differ, and those
-  // signs come from enclosures of f at the ends, so that rounding cannot
-  // hide a root that lies next to one.
+  // zero) holds one root where f's values at its ends differ in sign, and
+  // none where they agree. It is dropped only when enclosures of f at its
+  // ends agree too, so that rounding cannot hide a root that lies next to
+  // an end; a bracket needs no such proof, as the acceptance test judges
+  // whatever Illinois finds in it.
   void split(const Segment& segment) {
     std::array<isocloud_interval, split_count> t, v, slope;
     std::array<double, split_count + 1> ends;
@@ -98,22 +98,29 @@ class RootFinder {
       ends[j] = j == split_count ? segment.hi : segment.lo + (segment.hi - segment.lo) * j / split_count;
     for (int j = 0; j < split_count; ++j) t[j] = {ends[j], ends[j + 1]};
     enclose(split_count, t.data(), v.data(), slope.data());
-    std::array<bool, split_count> monotone{};
-    std::array<bool, split_count + 1> end_wanted{};
+    std::array<double, split_count + 1> f_at;
+    f_at.fill(std::numeric_limits<double>::quiet_NaN());
+    std::array<bool, split_count> monotone{}, agree{};
+    std::array<bool, split_count + 1> proof_wanted{};
     for (int j = 0; j < split_count; ++j) {
       monotone[j] = holds_zero(v[j]) && excludes_zero(slope[j]);
-      end_wanted[j] = end_wanted[j] || monotone[j];
-      end_wanted[j + 1] = monotone[j];
+      if (!monotone[j]) continue;
+      for (const int e : {j, j + 1}) {
+        if (std::isnan(f_at[e])) f_at[e] = value(ends[e]);
+      }
+      agree[j] = same_sign(f_at[j], f_at[j + 1]);
+      proof_wanted[j] = proof_wanted[j] || agree[j];
+      proof_wanted[j + 1] = agree[j];
     }
-    const std::array<isocloud_interval, split_count + 1> at_end = end_enclosures(ends, end_wanted);
+    const std::array<isocloud_interval, split_count + 1> at_end = end_enclosures(ends, proof_wanted);
     for (int j = split_count - 1; j >= 0; --j) {
       if (!holds_zero(v[j])) continue;
       Segment child{ends[j], ends[j + 1]};
-      if (monotone[j]) {
+      if (agree[j]) {
         const isocloud_interval a = at_end[j], b = at_end[j + 1];
         if ((a.lo > 0 && b.lo > 0) || (a.hi < 0 && b.hi < 0)) continue;
-        const double fa = midpoint(a), fb = midpoint(b);
-        if (std::isfinite(fa) && std::isfinite(fb) && !same_sign(fa, fb)) child = {ends[j], ends[j + 1], true, fa, fb};
+      } else if (monotone[j] && std::isfinite(f_at[j]) && std::isfinite(f_at[j + 1])) {
+        child = {ends[j], ends[j + 1], true, f_at[j], f_at[j + 1]};
       }
       stack_.push_back(child);
     }
