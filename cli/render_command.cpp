@@ -27,7 +27,7 @@ void run_render(const RenderCommandOptions& o) {
   scene::Session session = make_session(o.threads);
   const scene::ImageResult result =
       interruptible(session, "nothing written", [&](scene::Session& s) { return s.image(o.scene, o.run, o.view); });
-  check_intersections(session, o.scene, o.run, *session.kept_cloud(), std::cerr);
+  if (!result.rays) check_intersections(session, o.scene, o.run, *session.kept_cloud(), std::cerr);
   const runtime::PointCloud& cloud = result.cloud;
   if (cloud.points.empty()) std::cerr << "isocloud: warning: no points: the surface does not meet the box\n";
   const auto start = std::chrono::steady_clock::now();

@@ -185,7 +185,7 @@ void ReplSession::render(const std::string& output) {
   check_scene(scene_);
   const scene::ImageResult result =
       interruptible(session_, "the session goes on", [&](scene::Session& s) { return s.image(scene_, run_, view_); });
-  check_intersections(session_, scene_, run_, *session_.kept_cloud(), out_);
+  if (!result.rays) check_intersections(session_, scene_, run_, *session_.kept_cloud(), out_);
   render::write_image(result.image, output);
   out_ << output << ": ";
   if (result.rays) {

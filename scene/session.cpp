@@ -81,6 +81,7 @@ struct Session::State {
   std::map<FunctionsKey, runtime::SurfaceFunctions> compiled;
   std::map<std::pair<ir::NodeId, codegen::Backend>, std::shared_ptr<const codegen::Evaluator>> ray_evaluators;
   std::optional<KeptCloud> cloud;  // one: clouds are large
+  std::optional<KeptCloud> framing_cloud;  // the coarse cloud a ray-cast image was framed on
   std::optional<KeptImage> image;
 };
 
@@ -176,9 +177,11 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
   return cloud;
 }
 
-CloudResult Session::cloud(const Scene& scene, const Run& run) {
+CloudResult Session::cloud(const Scene& scene, const Run& run) { return memoised_cloud(false, scene, run); }
+
+CloudResult Session::memoised_cloud(bool framing, const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
-  std::optional<State::KeptCloud>& kept = state_->cloud;
+  std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene, run);
   runtime::PointCloud computed = generate_cloud(scene, run, box);
@@ -426,7 +429,7 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   coarse.depth = std::min(run.depth, ray_framing_depth);
   coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse
   coarse.max_points = runtime::default_point_budget;  // whole, or the camera would frame a fragment
-  const CloudResult cloud = this->cloud(scene, coarse);
+  const CloudResult cloud = memoised_cloud(true, scene, coarse);
   std::optional<State::KeptImage>& kept = state_->image;
   if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
     return {kept->image, cloud.cloud, true, 0, kept->field_range, kept->rays};

@@ -49,7 +49,8 @@ struct ImageResult {
   double seconds;      // rendering (ray casting included), this call, compiling not (0 when the image itself was reused)
   double field_range;  // where the scene colours by a field: the value drawn fully saturated
   // Ray cast (View::renderer): the rays' work, summed over the passes. The
-  // cloud is then the coarse one the camera was framed on (ray_framing_depth).
+  // cloud is then the coarse one the camera was framed on (ray_framing_depth),
+  // kept apart from the cloud that cloud() keeps.
   std::optional<render::RayStats> rays;
 };
 
@@ -97,7 +98,7 @@ class Session {
   // kind Contour with object the contour's index, in the scene's order; the
   // cloud is computed (or reused) as cloud() does.
   runtime::PointList contour_points(const Scene& scene, const Run& run);
-  // The last cloud computed, if any.
+  // The last cloud cloud() computed, if any (not a ray-cast image's coarse one).
   std::optional<CloudResult> kept_cloud() const;
 
  private:
@@ -115,6 +116,9 @@ class Session {
   std::vector<render::ContourLines> contour_lines(const Scene& scene, const Run& run, const CloudResult& cloud);
   const Drawn& drawn(const Scene& scene, const Run& run, const CloudResult& cloud);
   ImageResult ray_cast_image(const Scene& scene, const Run& run, const View& view);
+  // cloud(), memoised in its own slot for ray-cast images' coarse clouds
+  // (`framing`), so that they do not take the place of the kept cloud.
+  CloudResult memoised_cloud(bool framing, const Scene& scene, const Run& run);
   // f's evaluator for ray casting (point, gradient and ray kernels), compiled once per back end.
   std::shared_ptr<const codegen::Evaluator> ray_evaluator(ir::NodeId f, codegen::Backend backend);
   render::RenderOptions render_options(const Scene& scene, const View& view, const Drawn& drawn);

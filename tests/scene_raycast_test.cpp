@@ -136,6 +136,22 @@ TEST_CASE("a ray-cast colour field and contours follow the field") {
   CHECK(red > 100);
 }
 
+TEST_CASE("a ray-cast image keeps its coarse cloud apart: the points' kept cloud is reused after it") {
+  scene::Session session(testing::source_library(), 2);
+  scene::Run run;
+  run.depth = 8;
+  const scene::ImageResult first = session.image(named("torus"), run, view_of(scene::Renderer::Points, 100));
+  CHECK_FALSE(first.cloud_reused);
+  const std::size_t points = first.cloud.points.size();
+  const scene::ImageResult rays = session.image(named("torus"), run, view_of(scene::Renderer::Raycast, 100));
+  CHECK(rays.cloud.points.size() < points);  // the coarse cloud, depth 7
+  REQUIRE(session.kept_cloud());
+  CHECK(session.kept_cloud()->cloud.points.size() == points);
+  scene::View other = view_of(scene::Renderer::Points, 100);
+  other.direction = std::array<double, 2>{10, 10};
+  CHECK(session.image(named("torus"), run, other).cloud_reused);
+}
+
 TEST_CASE("ray casting refuses what it cannot draw") {
   scene::Session session(testing::source_library(), 2);
   scene::Scene s = named("sphere");
