@@ -23,7 +23,7 @@
 #include "isocloud/scene/point_fields.h"
 
 #include "exploded.h"
-#include "ray_frames.h"
+#include "session_state.h"
 
 namespace isocloud::scene {
 
@@ -40,6 +40,8 @@ Scene geometry_of(const Scene& scene) {
   return g;
 }
 
+}  // namespace
+
 double largest_side(const runtime::Box& box) {
   return std::max({box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]});
 }
@@ -47,43 +49,6 @@ double largest_side(const runtime::Box& box) {
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
-}  // namespace
-
-struct Session::State {
-  State(parser::SurfaceLibrary l, int t) : library(std::move(l)), threads(pool_size(t)) {}
-
-  static int pool_size(int t) { return t > 0 ? t : tbb::this_task_arena::max_concurrency(); }
-
-  struct KeptCloud {
-    Scene geometry;
-    Run run;
-    runtime::Box box;
-    runtime::PointCloud cloud;
-  };
-  std::optional<Drawn> drawn;
-  struct KeptImage {
-    Scene scene;
-    Run run;
-    View view;
-    render::Image image;
-    double field_range;
-    std::optional<render::RayStats> rays;
-  };
-  using FunctionsKey = std::tuple<ir::NodeId, runtime::ExclusionTest, codegen::Backend>;
-
-  parser::SurfaceLibrary library;
-  int threads;
-  ir::Graph graph;
-  std::function<void(Stage, double)> progress;
-  const std::atomic<bool>* cancel = nullptr;
-  std::unordered_map<SurfaceSource, LoadedSurface> loaded;
-  std::map<FunctionsKey, runtime::SurfaceFunctions> compiled;
-  std::map<std::pair<ir::NodeId, codegen::Backend>, std::shared_ptr<const codegen::Evaluator>> ray_evaluators;
-  std::optional<KeptCloud> cloud;  // one: clouds are large
-  std::optional<KeptCloud> framing_cloud;  // the coarse cloud a ray-cast image was framed on
-  std::optional<KeptImage> image;
-};
 
 Session::Session(parser::SurfaceLibrary library, int threads)
     : state_(std::make_unique<State>(std::move(library), threads)) {}
@@ -192,10 +157,6 @@ CloudResult Session::memoised_cloud(bool framing, const Scene& scene, const Run&
   return {kept->cloud, kept->box, false};
 }
 
-namespace {
-
-// gauss, mean (of the surface f), or a formula in x, y and z, which may name
-// library surfaces (@name).
 ir::NodeId field_expression(ir::Graph& graph, const parser::SurfaceLibrary& library, ir::NodeId f, const Expression& field) {
   ir::Differentiator d(graph);
   if (field.text == "gauss") return ir::gaussian_curvature(d, f);
@@ -204,6 +165,8 @@ ir::NodeId field_expression(ir::Graph& graph, const parser::SurfaceLibrary& libr
   environment.library = &library;
   return parser::parse_formula(graph, parser::make_source(field.origin, field.text), environment);
 }
+
+namespace {
 
 // A contour's field: a library surface or .surf file's formula, or else
 // what field_expression makes of it.
@@ -335,15 +298,6 @@ runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
   return points;
 }
 
-std::shared_ptr<const codegen::Evaluator> Session::ray_evaluator(ir::NodeId f, codegen::Backend backend) {
-  auto& kept = state_->ray_evaluators[{f, backend}];
-  if (!kept) {
-    const codegen::KernelSet set{.gradient = true, .interval = false, .mean_value = false, .vectorized_intervals = true, .ray = true};
-    kept = codegen::make_evaluator(state_->graph, f, set, backend);
-  }
-  return kept;
-}
-
 render::RenderOptions Session::render_options(const Scene& scene, const View& view, const Drawn& drawn) {
   render::RenderOptions options;
   options.view = camera_of(view, load(scene.surfaces.front()).surface.view);
@@ -379,79 +333,6 @@ ImageResult Session::image(const Scene& scene, const Run& run, const View& view)
   kept.reset();
   kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range, {}});
   return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range, {}};
-}
-
-namespace {
-
-runtime::Box intersection(const runtime::Box& a, const runtime::Box& b) {
-  runtime::Box r;
-  for (std::size_t k = 0; k < 3; ++k) {
-    r.lo[k] = std::max(a.lo[k], b.lo[k]);
-    r.hi[k] = std::min(a.hi[k], b.hi[k]);
-  }
-  return r;
-}
-
-}  // namespace
-
-// The clip, colour field and contours of a ray-cast scene, as its hits need
-// them: compiled, with the range and levels `coarse` chose on the coarse cloud.
-HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud, const Drawn& coarse) {
-  const LoadedSurface& surface = load(scene.surfaces.front());
-  const codegen::KernelSet values{.gradient = false, .interval = false, .mean_value = false};
-  HitFields fields;
-  if (scene.clip) {
-    const ir::NodeId clip = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
-    fields.clip = codegen::make_evaluator(state_->graph, clip, {.gradient = true, .interval = false, .mean_value = false}, run.backend);
-  }
-  fields.clip_box = scene.clip_box;
-  fields.band = std::ldexp(largest_side(cloud.box), -run.depth);
-  if (scene.color_by) {
-    const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
-    fields.color = codegen::make_evaluator(state_->graph, field, values, run.backend);
-  }
-  fields.field_range = coarse.field_range;
-  fields.contours = coarse.contours;
-  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
-  fields.surface = functions(surface.plotted, coarse.run.test, run.backend).batch;
-  fields.threads = state_->threads;
-  return fields;
-}
-
-// The shown surfaces ray cast in the scene's box. A coarse cloud places the
-// camera, and gives the colour field's range and the contours' levels.
-ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const View& view) {
-  if (!scene.curves.empty())
-    throw std::invalid_argument("ray casting draws surfaces, not the curves where they meet: --intersect needs --renderer points");
-  if (scene.explode) throw std::invalid_argument("an exploded view needs --renderer points");
-  if (!(view.eps > 0) || !std::isfinite(view.eps)) throw std::invalid_argument("eps must be a positive number");
-  Run coarse = run;
-  coarse.depth = std::min(run.depth, ray_framing_depth);
-  coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse
-  coarse.max_points = runtime::default_point_budget;  // whole, or the camera would frame a fragment
-  const CloudResult cloud = memoised_cloud(true, scene, coarse);
-  std::optional<State::KeptImage>& kept = state_->image;
-  if (kept && cloud.reused && kept->scene == scene && kept->run == run && kept->view == view)
-    return {kept->image, cloud.cloud, true, 0, kept->field_range, kept->rays};
-
-  render::RayCasting casting;
-  const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
-  for (std::size_t i = 0; i < shown; ++i) casting.surfaces.push_back(ray_evaluator(load(scene.surfaces[i]).plotted, run.backend));
-  const auto start = std::chrono::steady_clock::now();  // after compiling, as for the engine's time
-  const Drawn& d = drawn(scene, coarse, cloud);
-  casting.box = scene.clip_box ? intersection(cloud.box, *scene.clip_box) : cloud.box;
-  casting.search.eps = view.eps;
-  casting.hit_depth = run.depth;
-  casting.cancel = state_->cancel;
-  if (state_->progress) casting.progress = [this](double fraction) { state_->progress(Stage::Raycast, fraction); };
-  HitFields fields = hit_fields(scene, run, cloud, d);
-  if (fields.clip) casting.search.keep = [c = fields.clip](const glm::dvec3& p) { return c->point(p.x, p.y, p.z) <= 0; };
-  const runtime::Box framed = render::framed_box(render::drawing_of(cloud.cloud.points, cloud.box), render::Framing::Points);
-  RayFrames frames(std::move(casting), framed, std::move(fields), view.antialias);
-  render::Image image = render::render(frames, render_options(scene, view, d));
-  kept.reset();
-  kept.emplace(State::KeptImage{scene, run, view, std::move(image), d.field_range, frames.stats()});
-  return {kept->image, cloud.cloud, cloud.reused, seconds_since(start), d.field_range, frames.stats()};
 }
 
 }  // namespace isocloud::scene
