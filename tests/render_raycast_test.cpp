@@ -86,6 +86,26 @@ TEST_CASE("a ray-cast sphere's silhouette is its analytic circle to within a pix
   }
 }
 
+TEST_CASE("every back end's ray kernel gives the same picture, hit for hit") {
+  const render::Camera camera(testing::unit_box, view(false, 64));
+  std::vector<runtime::PointList> pictures;
+  for (const codegen::Backend backend : codegen::all_backends) {
+    CAPTURE(codegen::backend_name(backend));
+    const RaySurface torus("(x^2 + y^2 + z^2 + 0.45)^2 - 2.25 * (x^2 + y^2)", backend);
+    render::FrameBuffer frame;
+    runtime::PointList hits;
+    const render::RayStats stats = render::cast_rays(casting_of(torus, testing::unit_box), camera, frame, hits);
+    CHECK(stats.hits > 500);
+    pictures.push_back(hits);
+  }
+  for (std::size_t b = 1; b < pictures.size(); ++b) {
+    REQUIRE(pictures[b].size() == pictures[0].size());
+    for (std::size_t i = 0; i < pictures[0].size(); ++i) {
+      for (int a = 0; a < 3; ++a) CHECK(pictures[b][i].position[a] == pictures[0][i].position[a]);
+    }
+  }
+}
+
 TEST_CASE("a sheet far thinner than a pixel is found wherever a ray crosses it") {
   // f < 0 only between the planes z = 0.1 and z = 0.1 + 1e-6: no sign change at any coarse subdivision.
   const RaySurface slab("(z - 0.1) * (z - 0.1 - 1e-6)");
