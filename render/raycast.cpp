@@ -103,8 +103,9 @@ RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer&
   stats.rays = frame.depth.size();
   stats.cancelled = cancelled;
   for (const RootWork& w : work) stats.work += w;
-  // The hits in pixel order, each pixel's source renumbered to its hit.
   hits.clear();
+  if (stats.cancelled) return stats;  // the tiles not cast hold nothing to collect
+  // The hits in pixel order, each pixel's source renumbered to its hit.
   for (std::size_t i = 0; i < frame.depth.size(); ++i) {
     if (frame.source[i] == FrameBuffer::no_source) continue;
     runtime::CloudPoint& point = hits.emplace_back();

@@ -49,7 +49,7 @@ struct RayStats {
 // unit gradient as normal (flagged Singular where it vanishes), SignChange
 // or Quandary as the root was bracketed or not. Tiles of pixels run in
 // parallel on the calling task arena's threads. When cancelled,
-// RayStats::cancelled is set and the frame and hits are not to be used.
+// RayStats::cancelled is set, `hits` is empty and the frame is not to be used.
 RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer& frame, runtime::PointList& hits);
 
 // The part [near, far] of the ray inside the box with near >= 0; empty

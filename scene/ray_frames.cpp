@@ -16,7 +16,7 @@ RayFrames::RayFrames(render::RayCasting casting, const runtime::Box& framed, Hit
 }
 
 runtime::Box RayFrames::framed(render::Framing framing) const {
-  return framing == render::Framing::Points ? framed_ : casting_.box;
+  return framing == render::Framing::Points ? framed_ : fields_.box;
 }
 
 render::Pass RayFrames::fill(const render::Camera& camera, render::FrameBuffer& frame) {
@@ -26,7 +26,7 @@ render::Pass RayFrames::fill(const render::Camera& camera, render::FrameBuffer& 
   stats_ += pass;
 
   drawing_.reset();
-  render::Drawing& d = drawing_.emplace(render::drawing_of(hits_, casting_.box));
+  render::Drawing& d = drawing_.emplace(render::drawing_of(hits_, fields_.box));
   if (fields_.clip || fields_.clip_box) d.marks = clip_marks(fields_.clip.get(), fields_.clip_box, hits_, fields_.band, fields_.threads);
   if (fields_.color) {
     d.field = evaluate_at_points(*fields_.color, hits_, fields_.threads);
@@ -38,7 +38,7 @@ render::Pass RayFrames::fill(const render::Camera& camera, render::FrameBuffer& 
   lines_ = fields_.contours;
   for (render::ContourLines& lines : lines_) {
     if (lines.space == render::ContourSpace::Object)
-      lines.nodes = node_fields(hits_, {casting_.box, fields_.surface, lines.field, fields_.threads});
+      lines.nodes = node_fields(hits_, {fields_.box, fields_.surface, lines.field, fields_.threads});
   }
   return {d, lines_};
 }

@@ -16,6 +16,7 @@ namespace isocloud::scene {
 
 // The fields of the hits, compiled once for every pass.
 struct HitFields {
+  runtime::Box box;  // the engine box: the lattice of the hits' nodes, and what Framing::Box frames
   std::shared_ptr<const codegen::Evaluator> clip;  // with its gradient; null: no clipping surface
   std::optional<runtime::Box> clip_box;
   double band = 0;  // hits this near the clipping surface are Cut

@@ -38,6 +38,7 @@ HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudRes
   const LoadedSurface& surface = load(scene.surfaces.front());
   const codegen::KernelSet values{.gradient = false, .interval = false, .mean_value = false};
   HitFields fields;
+  fields.box = cloud.box;
   if (scene.clip) {
     const ir::NodeId clip = field_expression(state_->graph, state_->library, surface.root, *scene.clip);
     fields.clip = codegen::make_evaluator(state_->graph, clip, {.gradient = true, .interval = false, .mean_value = false}, run.backend);
