@@ -46,4 +46,14 @@ std::string ray_stats_text(const render::RayStats& rays) {
   return text;
 }
 
+void refuse_same_output(const std::string& first_option, const std::string& first, const std::string& second_option,
+                        const std::string& second) {
+  std::error_code error;
+  const std::filesystem::path a = std::filesystem::weakly_canonical(std::filesystem::absolute(first), error);
+  const std::filesystem::path b = std::filesystem::weakly_canonical(std::filesystem::absolute(second), error);
+  if (!error && a == b)
+    throw std::runtime_error(first_option + " and " + second_option + " name the same file '" + second +
+                             "': the second would replace the first");
+}
+
 }  // namespace isocloud::cli

@@ -21,6 +21,11 @@ std::string format_value(double value);
 
 // Durations as the commands report them: milliseconds' precision.
 std::string format_seconds(double seconds);
+// Throws, naming both options, where two outputs of one command would be
+// the same file (the second would replace the first).
+void refuse_same_output(const std::string& first_option, const std::string& first, const std::string& second_option,
+                        const std::string& second);
+
 // "H of R rays hit, S segments[, L searches stopped at the work limit]".
 std::string ray_stats_text(const render::RayStats& rays);
 

@@ -21,18 +21,20 @@ struct CompileOptions {
   bool header = false;
 };
 
+std::filesystem::path header_beside(const std::string& output) {
+  std::filesystem::path header = output;
+  return header.replace_extension(".h");
+}
+
 void run_compile(const CompileOptions& options) {
+  if (options.header) refuse_same_output("-o", options.output, "--header", header_beside(options.output).string());
   scene::Session session = make_session();
   const scene::LoadedSurface& f = session.load(options.formula);
   ir::Graph& graph = session.graph();
   const std::string text = ir::to_formula(graph, f.root, " ");
   const auto format = *codegen::parse_emit_format(options.format);
   codegen::emit(graph, f.root, options.name, text, format, options.output);
-  if (options.header) {
-    std::filesystem::path header = options.output;
-    header.replace_extension(".h");
-    codegen::emit(graph, f.root, options.name, text, codegen::EmitFormat::Header, header);
-  }
+  if (options.header) codegen::emit(graph, f.root, options.name, text, codegen::EmitFormat::Header, header_beside(options.output));
 }
 
 }  // namespace

@@ -68,6 +68,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
 }
 
 void run_points(const PointsOptions& o) {
+  if (!o.stats.empty()) refuse_same_output("-o", o.output, "--stats", o.stats);
   scene::Session session = make_session(o.threads);
   // The contours first: their fields are parsed before the engine runs, and the cloud is kept for cloud().
   runtime::PointList contours;

@@ -246,8 +246,9 @@ void add_view_options(CLI::App& command, scene::View& view) {
       ->type_name("X,Y,Z");
   command.add_flag("--orthographic", view.orthographic, "orthographic instead of perspective projection");
   command.add_option("--fov", view.fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
-  command.add_option("--distance", view.distance, "the eye's distance from the framed centre, instead of --fov")
-      ->check(CLI::PositiveNumber);
+  add_parsed(command, "--distance", view.distance, [](const std::string& t) { return positive_constant("--distance", t); },
+             "the eye's distance from the framed centre, instead of --fov")
+      ->type_name("D");
   add_parsed(command, "--frame", view.framing, render::parse_framing, "what fills the picture: the drawn points, or the whole box")
       ->type_name("points|box");
   command.add_option("--aa", view.antialias, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, render::max_antialias));

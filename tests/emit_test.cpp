@@ -100,5 +100,8 @@ TEST_CASE("every emitted format is written, and bad requests write nothing") {
   const auto bad_path = run_command(isocloud_command("compile steiner --name s --emit so -o /nonexistent/s.so"));
   CHECK(bad_path.status != 0);
   CHECK(bad_path.err.find("cannot write '/nonexistent/s.so'") != std::string::npos);
+  const auto same = run_command(isocloud_command("compile steiner --name s --emit c --header -o " + shell_quote(dir / "same.h")));
+  CHECK(same.status != 0);
+  CHECK(same.err.find("-o and --header name the same file") != std::string::npos);
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path), {}) == 5);  // nothing half-written
 }

@@ -57,6 +57,9 @@ TEST_CASE("points refuses bad requests and writes nothing") {
     CHECK(r.status != 0);
     CHECK(!r.err.empty());
   }
+  const auto same = run_isocloud("points sphere --depth 4 -o " + dir / "x.ply" + " --stats " + (dir.path / "." / "x.ply").string());
+  CHECK(same.status != 0);
+  CHECK(same.err.find("-o and --stats name the same file") != std::string::npos);
   CHECK(std::filesystem::is_empty(dir.path));
   const auto r = run_isocloud("points sphere --depth 4 -o /nonexistent/x.ply");
   CHECK(r.status != 0);

@@ -44,6 +44,7 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
       {"render sphere --aa 0", "--aa"},
       {"render nosuchsurface", "nosuchsurface"},
       {"render sphere --renderer splats", "--renderer"},
+      {"render sphere --distance 0", "--distance '0': must be a positive number"},
       {"render sphere --renderer raycast --eps 0", "--eps"},
       {"render sphere --renderer raycast --eps=-1e-9", "--eps"},
       {"render sphere --renderer raycast --intersect z", "--intersect needs --renderer points"},
