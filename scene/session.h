@@ -122,7 +122,7 @@ class Session {
   // f's evaluator for ray casting (point, gradient and ray kernels), compiled once per back end.
   std::shared_ptr<const codegen::Evaluator> ray_evaluator(ir::NodeId f, codegen::Backend backend);
   render::RenderOptions render_options(const Scene& scene, const View& view, const Drawn& drawn);
-  HitFields hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud, const Drawn& coarse);
+  HitFields hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud);
   // The scene's cloud in `box` (box_of's, fitted once by the caller).
   runtime::PointCloud generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box);
 

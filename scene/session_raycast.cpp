@@ -32,9 +32,10 @@ runtime::Box intersection(const runtime::Box& a, const runtime::Box& b) {
 
 }  // namespace
 
-// The clip, colour field and contours of a ray-cast scene, as its hits need
-// them: compiled, with the range and levels `coarse` chose on the coarse cloud.
-HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud, const Drawn& coarse) {
+// The clip and colour field of a ray-cast scene, compiled for its hits. Made
+// before drawn() works on the coarse cloud, so that the evaluators it asks
+// for are these, kept alive, not compiled a second time.
+HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud) {
   const LoadedSurface& surface = load(scene.surfaces.front());
   const codegen::KernelSet values{.gradient = false, .interval = false, .mean_value = false};
   HitFields fields;
@@ -49,10 +50,7 @@ HitFields Session::hit_fields(const Scene& scene, const Run& run, const CloudRes
     const ir::NodeId field = field_expression(state_->graph, state_->library, surface.root, *scene.color_by);
     fields.color = codegen::make_evaluator(state_->graph, field, values, run.backend);
   }
-  fields.field_range = coarse.field_range;
-  fields.contours = coarse.contours;
-  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
-  fields.surface = functions(surface.plotted, coarse.run.test, run.backend).batch;
+  fields.surface = functions(surface.plotted, runtime::ExclusionTest::Interval, run.backend).batch;
   fields.threads = state_->threads;
   return fields;
 }
@@ -66,7 +64,7 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   if (!(view.eps > 0) || !std::isfinite(view.eps)) throw std::invalid_argument("eps must be a positive number");
   Run coarse = run;
   coarse.depth = std::min(run.depth, ray_framing_depth);
-  coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse
+  coarse.test = runtime::ExclusionTest::Interval;  // no mean-value kernels to compile for a cloud this coarse (hit_fields too)
   coarse.max_points = runtime::default_point_budget;  // whole, or the camera would frame a fragment
   const CloudResult cloud = memoised_cloud(true, scene, coarse);
   std::optional<State::KeptImage>& kept = state_->image;
@@ -76,16 +74,22 @@ ImageResult Session::ray_cast_image(const Scene& scene, const Run& run, const Vi
   render::RayCasting casting;
   const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
   for (std::size_t i = 0; i < shown; ++i) casting.surfaces.push_back(ray_evaluator(load(scene.surfaces[i]).plotted, run.backend));
+  HitFields fields = hit_fields(scene, run, cloud);
   const auto start = std::chrono::steady_clock::now();  // after compiling, as for the engine's time
   const Drawn& d = drawn(scene, coarse, cloud);
+  fields.field_range = d.field_range;
+  fields.contours = d.contours;
+  for (render::ContourLines& lines : fields.contours) lines.nodes.clear();
   casting.box = scene.clip_box ? intersection(cloud.box, *scene.clip_box) : cloud.box;
   casting.search.eps = view.eps;
   casting.hit_depth = run.depth;
   casting.cancel = state_->cancel;
   if (state_->progress) casting.progress = [this](double fraction) { state_->progress(Stage::Raycast, fraction); };
-  HitFields fields = hit_fields(scene, run, cloud, d);
   if (fields.clip) casting.search.keep = [c = fields.clip](const glm::dvec3& p) { return c->point(p.x, p.y, p.z) <= 0; };
-  const runtime::Box framed = render::framed_box(render::drawing_of(cloud.cloud.points, cloud.box), render::Framing::Points);
+  // Framed on the coarse points the clipping keeps, as the point renderer frames its shown points.
+  render::Drawing coarse_drawing = render::drawing_of(cloud.cloud.points, cloud.box);
+  coarse_drawing.marks = d.marks;
+  const runtime::Box framed = render::framed_box(coarse_drawing, render::Framing::Points);
   RayFrames frames(std::move(casting), framed, std::move(fields), view.antialias);
   render::Image image = render::render(frames, render_options(scene, view, d));
   kept.reset();
