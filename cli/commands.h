@@ -16,6 +16,7 @@ void add_compile_command(CLI::App& app);
 void add_points_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_repl_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 // The named surfaces with their titles (and descriptions), as `list` prints them.
 void list_surfaces(std::ostream& out, bool verbose);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   isocloud::cli::add_points_command(app);
   isocloud::cli::add_render_command(app);
   isocloud::cli::add_repl_command(app);
+  isocloud::cli::add_view_command(app);
   try {
     // CLI11 takes a vector of arguments in reverse order.
     std::vector<std::string> words = isocloud::cli::protect_formulas(argc, argv);

@@ -14,11 +14,7 @@ namespace isocloud::cli {
 
 namespace {
 
-struct RenderCommandOptions {
-  scene::Scene scene = scene::scene_of({});
-  scene::Run run;
-  scene::View view;
-  int threads = 0;
+struct RenderCommandOptions : ImageRequest {
   std::string output;
 };
 
@@ -51,13 +47,7 @@ void run_render(const RenderCommandOptions& o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* command = app.add_subcommand("render", "Render the surface's point cloud to an image (PNG, EXR, ...)");
-  add_surface_options(*command, o->scene.surfaces.front());
-  add_curve_options(*command, o->scene);
-  add_box_option(*command, o->scene);
-  add_run_options(*command, o->run, o->threads);
-  add_drawing_options(*command, o->scene);
-  add_contour_options(*command, o->scene);
-  add_view_options(*command, o->view);
+  add_image_request_options(*command, *o);
   command->add_option("-o,--output", o->output, "the image to write; its extension names the format")->required();
   command->callback([o] { run_render(*o); });
 }

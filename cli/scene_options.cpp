@@ -151,6 +151,18 @@ void add_box_option(CLI::App& command, scene::Scene& scene) {
       ->type_name("BOX");
 }
 
+void add_region_option(CLI::App& command, scene::Run& run) {
+  add_parsed(command, "--region", run.region, [](const std::string& t) { return parse_box("--region", t); },
+             "compute only the nodes meeting this box, on the lattice of the whole box (the same points there)")
+      ->type_name("BOX");
+}
+
+void add_color_by_option(CLI::App& command, scene::Scene& scene) {
+  add_parsed(command, "--color-by", scene.color_by, [](const std::string& t) { return scene::Expression{"--color-by", t}; },
+             "colour by gauss, mean or any formula, on a diverging map")
+      ->type_name("FIELD");
+}
+
 void add_curve_options(CLI::App& command, scene::Scene& scene) {
   command
       .add_option_function<std::vector<std::string>>(
@@ -171,8 +183,7 @@ void add_drawing_options(CLI::App& command, scene::Scene& scene) {
   const auto expression = [](std::string origin) {
     return [origin](const std::string& text) { return scene::Expression{origin, text}; };
   };
-  add_parsed(command, "--color-by", scene.color_by, expression("--color-by"), "colour by gauss, mean or any formula, on a diverging map")
-      ->type_name("FIELD");
+  add_color_by_option(command, scene);
   add_parsed(command, "--color-range", scene.color_range,
              [](const std::string& t) {
                return positive_constant("--color-range", t);
@@ -243,6 +254,9 @@ void add_view_options(CLI::App& command, scene::View& view) {
       ->type_name("AZ,EL");
   add_parsed(command, "--look-from", view.look_from, [](const std::string& t) { return parse_point(t, "--look-from"); },
              "the eye's position, instead of --view")
+      ->type_name("X,Y,Z");
+  add_parsed(command, "--look-at", view.look_at, [](const std::string& t) { return parse_point(t, "--look-at"); },
+             "the point looked at, instead of the framed centre; the view is not fitted: --fov spans the image's height")
       ->type_name("X,Y,Z");
   command.add_flag("--orthographic", view.orthographic, "orthographic instead of perspective projection");
   command.add_option("--fov", view.fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
@@ -317,6 +331,16 @@ std::string describe(const scene::Scene& s, const scene::Run& r, const scene::Vi
         << c.color.r << "," << c.color.g << "," << c.color.b << "\n";
   }
   return out.str();
+}
+
+void add_image_request_options(CLI::App& command, ImageRequest& request) {
+  add_surface_options(command, request.scene.surfaces.front());
+  add_curve_options(command, request.scene);
+  add_box_option(command, request.scene);
+  add_run_options(command, request.run, request.threads);
+  add_drawing_options(command, request.scene);
+  add_contour_options(command, request.scene);
+  add_view_options(command, request.view);
 }
 
 }  // namespace isocloud::cli

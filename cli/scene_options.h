@@ -16,6 +16,10 @@ namespace isocloud::cli {
 void add_surface_options(CLI::App& command, scene::SurfaceSource& surface);
 // --box.
 void add_box_option(CLI::App& command, scene::Scene& scene);
+// --region BOX: only the nodes meeting it (scene::Run::region).
+void add_region_option(CLI::App& command, scene::Run& run);
+// --color-by FIELD alone (add_drawing_options has it with the rest).
+void add_color_by_option(CLI::App& command, scene::Scene& scene);
 // --intersect G (repeatable: each a new surface and its curve with the first;
 // no -D applies to G) and --show (draw those surfaces too). Add them after
 // add_surface_options: they append to scene.surfaces, moving the first
@@ -44,6 +48,17 @@ std::array<double, 3> parse_point(const std::string& text, const std::string& op
 
 // Refuses a scene the options cannot describe alone (--explode without --clip).
 void check_scene(const scene::Scene& scene);
+
+// What `isocloud render` draws, apart from where it writes it, parsed
+// from the same options by the command and by the viewer's server (GET /render.png).
+struct ImageRequest {
+  scene::Scene scene = scene::scene_of({});
+  scene::Run run;
+  scene::View view;
+  int threads = 0;
+};
+// The surface, curve, box, run, drawing, contour and view options.
+void add_image_request_options(CLI::App& command, ImageRequest& request);
 
 // The option values as `set NAME VALUE` would take them back, for the REPL's `show`.
 std::string describe(const scene::Scene& scene, const scene::Run& run, const scene::View& view);

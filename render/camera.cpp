@@ -27,7 +27,7 @@ Camera::Camera(const runtime::Box& framed, const ViewOptions& view, int right_ma
   if (view.width < 1 || view.height < 1) throw std::invalid_argument("the image size must be at least 1x1");
   if (right_margin < 0 || right_margin >= view.width) throw std::invalid_argument("the margin must leave some of the image");
   const glm::dvec3 lo(framed.lo[0], framed.lo[1], framed.lo[2]), hi(framed.hi[0], framed.hi[1], framed.hi[2]);
-  const glm::dvec3 target = 0.5 * (lo + hi);
+  const glm::dvec3 target = view.look_at ? glm::dvec3((*view.look_at)[0], (*view.look_at)[1], (*view.look_at)[2]) : 0.5 * (lo + hi);
   const double radius = 0.5 * glm::length(hi - lo);  // of the box's bounding sphere
   const double half_fov = radians(view.fov) / 2;
   if (!(half_fov > 0 && half_fov < std::numbers::pi / 2)) throw std::invalid_argument("the field of view must be in (0, 180) degrees");
@@ -43,15 +43,24 @@ Camera::Camera(const runtime::Box& framed, const ViewOptions& view, int right_ma
     direction = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
     distance = view.distance > 0 ? view.distance : radius / std::sin(half_fov);
   }
+  const double looked_at_height = 2 * distance * std::tan(half_fov);
   // In parallel projection only the direction counts: the eye stays clear of the box.
-  if (view.orthographic) distance = radius / std::sin(half_fov);
+  if (view.orthographic)
+    distance = view.look_at ? std::max(distance, radius / std::sin(half_fov) + glm::length(target - 0.5 * (lo + hi)))
+                            : radius / std::sin(half_fov);
   eye_ = target + distance * direction;
   forward_ = -direction;
   // z is up, unless the view looks along it.
   const glm::dvec3 world_up = std::abs(forward_.z) > 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
   right_ = glm::normalize(glm::cross(forward_, world_up));
   up_ = glm::cross(right_, forward_);
-  fit(lo, hi, half_fov);
+  if (!view.look_at) {
+    fit(lo, hi, half_fov);
+  } else if (orthographic_) {
+    scale_ = 2 * centre_y_ / looked_at_height;
+  } else {
+    focal_ = centre_y_ / std::tan(half_fov);
+  }
 }
 
 // The scale at which the box's eight corners fill the image left of the

@@ -27,6 +27,11 @@ struct ViewOptions {
   double fov = 30;                                // perspective: sets the eye's distance (degrees)
   double distance = 0;                            // perspective: eye to the framed box's centre; 0: fit the box
   std::optional<std::array<double, 3>> look_from;  // the eye, instead of azimuth, elevation and distance
+  // The point looked at, instead of the framed box's centre; the view is
+  // then not fitted to the box: the field of view spans the image's height
+  // (orthographic: the height 2 d tan(fov/2) at the eye's distance d), as
+  // an interactive viewer's camera does.
+  std::optional<std::array<double, 3>> look_at;
   Framing framing = Framing::Points;
   int width = 1200, height = 1200;
 };

@@ -1,9 +1,10 @@
 // Point clouds as PLY files (binary little-endian or ASCII) with float x, y,
-// z, nx, ny, nz and a uchar flags property, as MeshLab, CloudCompare and
-// Open3D read them.
+// z, nx, ny, nz and uchar flags, depth, kind and object, as MeshLab,
+// CloudCompare and Open3D read them; with a colour field, a float field too.
 #pragma once
 
 #include <filesystem>
+#include <iosfwd>
 #include <span>
 
 #include "isocloud/runtime/engine.h"
@@ -12,6 +13,10 @@ namespace isocloud::runtime {
 
 // Writes the file whole or not at all (a temporary beside it is renamed).
 // Throws std::runtime_error naming the path.
-void write_ply(std::span<const CloudPoint> points, const std::filesystem::path& path, bool ascii);
+// `field`: empty, or one value per point.
+void write_ply(std::span<const CloudPoint> points, const std::filesystem::path& path, bool ascii,
+               std::span<const float> field = {});
+// The same PLY to a stream (the viewer's HTTP answers).
+void write_ply(std::ostream& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field = {});
 
 }  // namespace isocloud::runtime

@@ -64,11 +64,11 @@ std::size_t hash_value(const Scene& s) {
 }
 
 std::size_t hash_value(const Run& r) {
-  return (Hasher() << r.depth << r.test << r.prune << r.render_point << r.closeness << r.max_points << r.backend).value();
+  return (Hasher() << r.depth << r.test << r.prune << r.render_point << r.closeness << r.max_points << r.backend << r.region).value();
 }
 
 std::size_t hash_value(const View& v) {
-  return (Hasher() << v.width << v.height << v.direction << v.look_from << v.orthographic << v.fov << v.distance
+  return (Hasher() << v.width << v.height << v.direction << v.look_from << v.look_at << v.orthographic << v.fov << v.distance
                    << v.framing << v.antialias << v.splat << v.front << v.back << v.singular << v.curve << v.background << v.show_front << v.show_back
                    << v.renderer << v.eps)
       .value();

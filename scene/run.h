@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 
 #include "isocloud/codegen/evaluator.h"
 #include "isocloud/runtime/engine.h"
@@ -18,6 +19,9 @@ struct Run {
   runtime::Closeness closeness = runtime::Closeness::Value;
   std::size_t max_points = runtime::default_point_budget;
   codegen::Backend backend = codegen::Backend::Jit;
+  // Only the plotting nodes meeting this region are computed: the lattice
+  // stays the box's, so the points are the whole box's there (EngineOptions::region).
+  std::optional<runtime::Box> region;
   bool operator==(const Run&) const = default;
 };
 

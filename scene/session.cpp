@@ -102,9 +102,26 @@ runtime::Box Session::box_of(const Scene& scene, const Run& run) {
 
 runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) { return generate_cloud(scene, run, box_of(scene, run)); }
 
+// The octree of the kept whole-box cloud, where a region's cloud can resume
+// it (runtime::resume): the same geometry (one surface) and box, a run alike
+// but for a depth at least two below the region's, finished.
+const runtime::KeptOctree* Session::resumable_octree(const Scene& scene, const Run& run, const runtime::Box& box) const {
+  const std::optional<State::KeptCloud>& kept = state_->cloud;
+  if (!run.region || !kept || kept->run.region || !(kept->box == box) || kept->geometry != geometry_of(scene)) return nullptr;
+  if (scene.surfaces.size() != 1 || !scene.curves.empty()) return nullptr;
+  const Run& k = kept->run;
+  const bool alike = k.test == run.test && k.prune == run.prune && k.render_point == run.render_point &&
+                     k.closeness == run.closeness && k.backend == run.backend;
+  const runtime::PointCloud& c = kept->cloud;
+  if (!alike || c.stats.stopped != runtime::StopReason::Finished || run.depth < c.octree.depth + 2) return nullptr;
+  return &c.octree;
+}
+
 runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box) {
+  const runtime::KeptOctree* resumed = resumable_octree(scene, run, box);
   runtime::EngineOptions options;
   options.box = box;
+  options.region = run.region;
   options.depth = run.depth;
   options.prune = run.prune;
   options.render_point = run.render_point;
@@ -121,7 +138,7 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
   // Every surface compiled first, so that a bad one fails before any engine runs.
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) surface(static_cast<int>(i));
   const auto generate = [&](const runtime::ImplicitSet& set) {
-    runtime::PointCloud part = runtime::generate(set, options);
+    runtime::PointCloud part = resumed ? runtime::resume(set, *resumed, options) : runtime::generate(set, options);
     if (part.stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
     return part;
   };
@@ -146,7 +163,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) { return memoised
 
 CloudResult Session::memoised_cloud(bool framing, const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
-  std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : state_->cloud;
+  std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : run.region ? state_->region_cloud : state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene, run);
   runtime::PointCloud computed = generate_cloud(scene, run, box);
@@ -186,6 +203,7 @@ render::ViewOptions camera_of(const View& v, const parser::View& surface_view) {
   c.azimuth = v.direction ? (*v.direction)[0] : surface_view.azimuth;
   c.elevation = v.direction ? (*v.direction)[1] : surface_view.elevation;
   c.look_from = v.look_from;
+  c.look_at = v.look_at;
   c.orthographic = v.orthographic;
   c.fov = v.fov;
   c.distance = v.distance;
@@ -250,6 +268,12 @@ const Session::Drawn& Session::drawn(const Scene& scene, const Run& run, const C
   }
   kept.reset();
   return kept.emplace(std::move(d));
+}
+
+FieldResult Session::color_field(const Scene& scene, const Run& run) {
+  if (!scene.color_by) throw std::invalid_argument("the scene colours by no field");
+  const Drawn& d = drawn(scene, run, cloud(scene, run));
+  return {d.field, d.field_range};
 }
 
 std::vector<ir::NodeId> Session::contour_fields(const Scene& scene) {

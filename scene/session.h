@@ -42,6 +42,13 @@ struct CloudResult {
   bool reused;       // memoised: no engine ran
 };
 
+// A colour field's value at each point of a cloud (NaN off the first
+// surface), with the value drawn fully saturated.
+struct FieldResult {
+  const std::vector<float>& values;
+  double range;
+};
+
 struct ImageResult {
   const render::Image& image;
   const runtime::PointCloud& cloud;
@@ -90,6 +97,10 @@ class Session {
   // of a surface the formula names (@name), widened so that the formula's
   // zero set is not cut off (box_fitting.h), with the run's functions.
   runtime::Box box_of(const Scene& scene, const Run& run = {});
+  // A run on a region (Run::region) resumes the octree of the kept
+  // whole-box cloud where it can (a deeper run of the same one-surface
+  // geometry and box), and is kept apart from it, so that the next region
+  // can resume it too.
   CloudResult cloud(const Scene& scene, const Run& run);
   // The cloud computed again, neither taken from nor kept in the memo (for benchmarks).
   runtime::PointCloud fresh_cloud(const Scene& scene, const Run& run);
@@ -98,7 +109,9 @@ class Session {
   // kind Contour with object the contour's index, in the scene's order; the
   // cloud is computed (or reused) as cloud() does.
   runtime::PointList contour_points(const Scene& scene, const Run& run);
-  // The last cloud cloud() computed, if any (not a ray-cast image's coarse one).
+  // The scene's colour field (Scene::color_by) at each point of cloud(scene, run).
+  FieldResult color_field(const Scene& scene, const Run& run);
+  // The last whole-box cloud cloud() computed, if any (not a region's, nor a ray-cast image's coarse one).
   std::optional<CloudResult> kept_cloud() const;
 
  private:
@@ -123,6 +136,7 @@ class Session {
   std::shared_ptr<const codegen::Evaluator> ray_evaluator(ir::NodeId f, codegen::Backend backend);
   render::RenderOptions render_options(const Scene& scene, const View& view, const Drawn& drawn);
   HitFields hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud);
+  const runtime::KeptOctree* resumable_octree(const Scene& scene, const Run& run, const runtime::Box& box) const;
   // The scene's cloud in `box` (box_of's, fitted once by the caller).
   runtime::PointCloud generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box);
 

@@ -50,6 +50,7 @@ struct Session::State {
   std::map<std::pair<ir::NodeId, codegen::Backend>, std::shared_ptr<const codegen::Evaluator>> ray_evaluators;
   std::optional<KeptCloud> cloud;  // one: clouds are large
   std::optional<KeptCloud> framing_cloud;  // the coarse cloud a ray-cast image was framed on
+  std::optional<KeptCloud> region_cloud;   // the last cloud of a run on a region (Run::region)
   std::optional<KeptImage> image;
 };
 

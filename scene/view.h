@@ -18,6 +18,7 @@ struct View {
   int width = 1200, height = 1200;  // from render::min_image_side to render::max_image_side
   std::optional<std::array<double, 2>> direction;  // azimuth and elevation in degrees; empty: the surface's
   std::optional<std::array<double, 3>> look_from;  // the eye, instead of the direction
+  std::optional<std::array<double, 3>> look_at;    // the point looked at, unfitted (render::ViewOptions::look_at)
   bool orthographic = false;
   double fov = 30;      // degrees
   double distance = 0;  // eye to the framed centre; 0: from the field of view
