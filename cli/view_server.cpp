@@ -124,7 +124,7 @@ std::string read_file(const std::filesystem::path& path) {
 struct ViewServer::State {
   explicit State(ViewerSettings s) : settings(std::move(s)), pool(settings.sessions, std::chrono::seconds(30)) {}
 
-  void check_limits(const QueryPairs& pairs, scene::Run& run) const;
+  void check_limits(scene::Run& run) const;
   void serve_surfaces(httplib::Response& res) const;
   void serve_surface(const httplib::Request& req, httplib::Response& res);
   void serve_cloud(const httplib::Request& req, httplib::Response& res);
@@ -140,12 +140,7 @@ struct ViewServer::State {
   std::atomic<std::uint64_t> images = 0;  // names the temporary files of rendered images
 };
 
-void ViewServer::State::check_limits(const QueryPairs& pairs, scene::Run& run) const {
-  for (const auto& [name, value] : pairs) {
-    if (value.size() > settings.max_formula)
-      throw BadRequest(name + ": " + std::to_string(value.size()) + " bytes, more than the server takes (" +
-                       std::to_string(settings.max_formula) + ")");
-  }
+void ViewServer::State::check_limits(scene::Run& run) const {
   if (run.depth > settings.max_depth)
     throw BadRequest("depth " + std::to_string(run.depth) + " is more than the server allows (" +
                      std::to_string(settings.max_depth) + ")");
@@ -191,7 +186,7 @@ void ViewServer::State::serve_surface(const httplib::Request& req, httplib::Resp
   }
   if (source.formula.text.empty()) throw BadRequest("the query names no surface (surface=NAME or a formula)");
   scene::Run run;
-  check_limits(pairs, run);
+  check_limits(run);
   const scene::Scene scene = scene::scene_of(source);
   json answer = on_session(pairs, scene, [&](scene::Session& session) {
     const parser::Surface& s = session.load(source).surface;
@@ -206,7 +201,7 @@ void ViewServer::State::serve_surface(const httplib::Request& req, httplib::Resp
 void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Response& res) {
   const QueryPairs pairs = query_pairs(req.target);
   PointsRequest request = parsed_request<PointsRequest>(pairs, cloud_query_names(), add_points_request_options);
-  check_limits(pairs, request.run);
+  check_limits(request.run);
   on_session(pairs, request.scene, [&](scene::Session& session) {
     std::ostringstream notes;
     const PointsAnswer answer = compute_points(session, request, notes);
@@ -231,7 +226,7 @@ void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Respon
 void ViewServer::State::serve_image(const httplib::Request& req, httplib::Response& res) {
   const QueryPairs pairs = query_pairs(req.target);
   ImageRequest request = parsed_request<ImageRequest>(pairs, image_query_names(), add_image_request_options);
-  check_limits(pairs, request.run);
+  check_limits(request.run);
   check_scene(request.scene);
   // The image library writes files; the PNG is written to a temporary one and read back.
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
@@ -252,6 +247,12 @@ ViewServer::ViewServer(ViewerSettings settings) : state_(std::make_unique<State>
   State& s = *state_;
   s.http.new_task_queue = [] { return new httplib::ThreadPool(8); };
   s.http.set_payload_max_length(64 * 1024);
+  // What the HTTP layer refuses itself (a target longer than 8 KB: 414) is answered in JSON too.
+  s.http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const std::string why = res.status == 414 ? "the request's target is longer than 8 KB" : "the server cannot answer this request";
+    answer_json(res, res.status, {{"error", "HTTP " + std::to_string(res.status) + ": " + why}});
+  });
   s.http.Get("/api/surfaces", answered([&s](const httplib::Request&, httplib::Response& res) { s.serve_surfaces(res); }));
   s.http.Get("/api/surface", answered([&s](const httplib::Request& req, httplib::Response& res) { s.serve_surface(req, res); }));
   s.http.Get("/cloud.ply", answered([&s](const httplib::Request& req, httplib::Response& res) { s.serve_cloud(req, res); }));

@@ -20,7 +20,6 @@ struct ViewerSettings {
   // the point budget (partial, X-Isocloud-Stopped: point budget).
   int max_depth = runtime::max_plot_depth;
   std::size_t max_points = 8'000'000;
-  std::size_t max_formula = 64 * 1024;  // bytes of a formula or field in a query
   std::size_t sessions = 4;             // requests computing at once
   std::string surface = "steiner";      // what the page shows first
   int depth = 8;

@@ -3,7 +3,7 @@ include(doctest)
 
 add_library(isocloud_test_support STATIC
   support/main.cpp support/random_expressions.cpp support/finite_difference.cpp support/library.cpp
-  support/run_command.cpp)
+  support/run_command.cpp support/view_server.cpp)
 target_include_directories(isocloud_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isocloud_test_support PUBLIC isocloud::parser isocloud::ir doctest::doctest)
 target_compile_definitions(isocloud_test_support PUBLIC
@@ -45,6 +45,12 @@ add_dependencies(emit_tests isocloud)
 isocloud_test(cli_tests cli_test.cpp points_command_test.cpp render_command_test.cpp curves_command_test.cpp
               contour_command_test.cpp)
 add_dependencies(cli_tests isocloud)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+target_link_libraries(isocloud_test_support PUBLIC PkgConfig::HTTPLIB)
+isocloud_test(viewer_tests view_server_test.cpp)
+target_link_libraries(viewer_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(viewer_tests isocloud)
 add_subdirectory(layering)
 # Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
 if(NOT ISOCLOUD_SANITIZE)
