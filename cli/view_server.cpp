@@ -205,9 +205,7 @@ void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Respon
   on_session(pairs, request.scene, [&](scene::Session& session) {
     std::ostringstream notes;
     const PointsAnswer answer = compute_points(session, request, notes);
-    std::ostringstream ply;
-    runtime::write_ply(ply, answer.points, false, answer.field);
-    res.body = std::move(ply).str();
+    res.body = runtime::ply_bytes(answer.points, answer.field);
     res.set_header("Content-Type", "application/octet-stream");
     res.set_header("X-Isocloud-Points", std::to_string(answer.points.size()));
     res.set_header("X-Isocloud-Engine-Ms", std::to_string(1000 * answer.cloud.stats.seconds));

@@ -2,13 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace isocloud::runtime {
 
@@ -31,34 +34,69 @@ void write_header(std::ostream& out, std::size_t count, bool ascii, bool with_fi
       << (with_field ? "property float field\n" : "") << "end_header\n";
 }
 
-}  // namespace
-
-void write_ply(std::ostream& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field) {
-  if (!field.empty() && field.size() != points.size()) throw std::invalid_argument("a field value is needed for every point");
-  write_header(out, points.size(), ascii, !field.empty());
+void write_ascii_records(std::ostream& out, std::span<const CloudPoint> points, std::span<const float> field) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     const CloudPoint& p = points[i];
-    if (ascii) {
-      out << p.position[0] << ' ' << p.position[1] << ' ' << p.position[2] << ' ' << p.normal[0] << ' '
-          << p.normal[1] << ' ' << p.normal[2] << ' ' << static_cast<int>(p.flags) << ' ' << static_cast<int>(p.depth) << ' '
-          << static_cast<int>(p.kind) << ' ' << static_cast<int>(p.object);
-      if (!field.empty()) out << ' ' << field[i];
-      out << '\n';
-    } else {
-      out.write(reinterpret_cast<const char*>(p.position), sizeof p.position);
-      out.write(reinterpret_cast<const char*>(p.normal), sizeof p.normal);
-      out.write(reinterpret_cast<const char*>(&p.flags), 4);  // flags, depth, kind, object
-      if (!field.empty()) out.write(reinterpret_cast<const char*>(&field[i]), sizeof(float));
-    }
+    out << p.position[0] << ' ' << p.position[1] << ' ' << p.position[2] << ' ' << p.normal[0] << ' ' << p.normal[1]
+        << ' ' << p.normal[2] << ' ' << static_cast<int>(p.flags) << ' ' << static_cast<int>(p.depth) << ' '
+        << static_cast<int>(p.kind) << ' ' << static_cast<int>(p.object);
+    if (!field.empty()) out << ' ' << field[i];
+    out << '\n';
   }
 }
 
+std::size_t record_size(std::span<const float> field) { return 28 + (field.empty() ? 0 : sizeof(float)); }
+
+// Points [first, first + n) as binary records at `at`.
+void pack_records(char* at, std::span<const CloudPoint> points, std::span<const float> field, std::size_t first, std::size_t n) {
+  const std::size_t record = record_size(field);
+  for (std::size_t i = first; i < first + n; ++i, at += record) {
+    const CloudPoint& p = points[i];
+    std::memcpy(at, p.position, 12);
+    std::memcpy(at + 12, p.normal, 12);
+    std::memcpy(at + 24, &p.flags, 4);  // flags, depth, kind, object
+    if (!field.empty()) std::memcpy(at + 28, &field[i], sizeof(float));
+  }
+}
+
+void check_field(std::span<const CloudPoint> points, std::span<const float> field) {
+  if (!field.empty() && field.size() != points.size()) throw std::invalid_argument("a field value is needed for every point");
+}
+
+// The whole PLY to a stream; binary records are packed a block at a time,
+// one write per block rather than per value (most of a large cloud's time).
+void write_to(std::ostream& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field) {
+  write_header(out, points.size(), ascii, !field.empty());
+  if (ascii) return write_ascii_records(out, points, field);
+  constexpr std::size_t block = 16384;
+  std::vector<char> bytes(block * record_size(field));
+  for (std::size_t first = 0; first < points.size(); first += block) {
+    const std::size_t n = std::min(block, points.size() - first);
+    pack_records(bytes.data(), points, field, first, n);
+    out.write(bytes.data(), static_cast<std::streamsize>(n * record_size(field)));
+  }
+}
+
+}  // namespace
+
+std::string ply_bytes(std::span<const CloudPoint> points, std::span<const float> field) {
+  check_field(points, field);
+  std::ostringstream header;
+  write_header(header, points.size(), false, !field.empty());
+  std::string bytes = std::move(header).str();
+  const std::size_t body = bytes.size();
+  bytes.resize(body + points.size() * record_size(field));
+  pack_records(bytes.data() + body, points, field, 0, points.size());
+  return bytes;
+}
+
 void write_ply(std::span<const CloudPoint> points, const fs::path& path, bool ascii, std::span<const float> field) {
+  check_field(points, field);
   const fs::path temporary = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
   std::ofstream out(temporary, std::ios::binary);
   if (out) {
     out.precision(9);
-    write_ply(out, points, ascii, field);
+    write_to(out, points, ascii, field);
     out.close();
   }
   std::error_code error;

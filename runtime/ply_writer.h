@@ -4,7 +4,7 @@
 #pragma once
 
 #include <filesystem>
-#include <iosfwd>
+#include <string>
 #include <span>
 
 #include "isocloud/runtime/engine.h"
@@ -16,7 +16,7 @@ namespace isocloud::runtime {
 // `field`: empty, or one value per point.
 void write_ply(std::span<const CloudPoint> points, const std::filesystem::path& path, bool ascii,
                std::span<const float> field = {});
-// The same PLY to a stream (the viewer's HTTP answers).
-void write_ply(std::ostream& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field = {});
+// The same binary PLY in memory, as the viewer's server answers it.
+std::string ply_bytes(std::span<const CloudPoint> points, std::span<const float> field = {});
 
 }  // namespace isocloud::runtime

@@ -51,6 +51,14 @@ target_link_libraries(isocloud_test_support PUBLIC PkgConfig::HTTPLIB)
 isocloud_test(viewer_tests view_server_test.cpp)
 target_link_libraries(viewer_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(viewer_tests isocloud)
+# The viewer page in Debian's Chromium, headless, driven by playwright-core
+# (web/node_modules) from node's test runner.
+find_program(ISOCLOUD_NODE node REQUIRED)
+add_test(NAME "browser: the viewer page in headless Chromium"
+  COMMAND ${ISOCLOUD_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("browser: the viewer page in headless Chromium" PROPERTIES TIMEOUT 600
+  ENVIRONMENT "ISOCLOUD=$<TARGET_FILE:isocloud>;CHROMIUM=/usr/bin/chromium;NODE_PATH=${PROJECT_SOURCE_DIR}/web/node_modules")
 add_subdirectory(layering)
 # Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
 if(NOT ISOCLOUD_SANITIZE)
