@@ -1,0 +1,71 @@
+// Schedules refinement: ~120 ms after the camera stops, plans what the view
+// needs (refine.js), drops the layers finer than it needs, and asks for
+// the visible region at the needed depth; a newer request cancels the
+// older one on the server (its seq) and here (its fetch).
+
+import { getCloud } from './api.js';
+import { frontPoints, plan } from './refine.js';
+import { inside } from './layers.js';
+
+const SETTLE_MS = 120;
+
+export class Refinement {
+  constructor(viewer) {
+    this.viewer = viewer;
+    Object.assign(this, { timer: null, inFlight: null, stoppedAt: 0, count: 0, lastMs: null, lastResult: null,
+      paused: false });
+  }
+
+  get pending() { return this.timer !== null || this.inFlight !== null; }
+
+  cameraMoved() {
+    this.stoppedAt = performance.now();
+    clearTimeout(this.timer);
+    this.timer = this.paused ? null : setTimeout(() => this.check(), SETTLE_MS);
+  }
+
+  cancel() {
+    clearTimeout(this.timer);
+    this.timer = null;
+    this.inFlight?.abort();
+    this.inFlight = null;
+  }
+
+  check() {
+    this.timer = null;
+    const v = this.viewer, s = v.stage, layers = v.layers;
+    if (!layers.base || v.base.inFlight) return;
+    const p = plan({ front: frontPoints(layers, s.camera, v.keeps), camera: s.camera, heightPx: s.heightPx,
+      box: s.box, boxSide: layers.boxSide, maxDepth: v.limits.max_depth,
+      targetDistance: s.camera.position.distanceTo(s.controls.target),
+      cameraInside: inside(s.box, ...s.camera.position.toArray(), 0) });
+    if (!p) return;
+    const before = layers.list.length;
+    layers.drop((layer) => layer.depth > p.need + 1);
+    if (layers.list.length !== before) { s.dirty = true; v.showFigures(); }
+    this.inFlight?.abort();
+    this.inFlight = null;
+    if (p.region) this.fetch(p.region, p.depth, this.stoppedAt);
+  }
+
+  async fetch(region, depth, stoppedAt) {
+    const v = this.viewer, abort = new AbortController();
+    this.inFlight = abort;
+    let result;
+    try {
+      result = await getCloud(v.request({ region, depth, client: `${v.client}-refine`, seq: v.nextSeq() }), abort.signal);
+    } catch (error) {
+      if (this.inFlight === abort) this.inFlight = null;
+      if (!error.cancelled) v.fail(error);
+      return;
+    }
+    if (this.inFlight !== abort) return;
+    v.layers.add(result, region);
+    this.lastResult = result;
+    ++this.count;
+    v.showFigures();
+    await v.stage.drawn();
+    this.lastMs = performance.now() - stoppedAt;
+    if (this.inFlight === abort) this.inFlight = null;
+  }
+}

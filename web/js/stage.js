@@ -1,0 +1,92 @@
+// The WebGL stage: renderer, cameras (perspective and orthographic), orbit
+// controls with mouse and touch, and a render loop that draws only when
+// something changed (or continuously while `spinning`).
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { fitClipRange } from './views.js';
+
+export const FOV = 30;  // render's default --fov
+
+export class Stage {
+  constructor(canvas, onCameraChange) {
+    this.canvas = canvas;
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio);
+    this.renderer.setClearColor(0xffffff, 1);
+    this.scene = new THREE.Scene();
+    this.perspective = new THREE.PerspectiveCamera(FOV, 1, 0.01, 100);
+    this.orthographicCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.01, 100);
+    for (const c of [this.perspective, this.orthographicCamera]) c.up.set(0, 0, 1);
+    this.camera = this.perspective;
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.zoomToCursor = true;
+    this.controls.addEventListener('change', () => { this.dirty = true; onCameraChange(); });
+    this.box = [-1, 1, -1, 1, -1, 1];
+    this.dirty = true;
+    this.spinning = null;  // a function called before each frame while set
+    this.afterDraw = [];   // called once after the next drawn frame
+    this.frames = 0;
+    new ResizeObserver(() => this.resize()).observe(canvas);
+    this.resize();
+    this.renderer.setAnimationLoop(() => this.frame());
+  }
+
+  // The drawing buffer's height in pixels (what gl_PointSize counts in).
+  get heightPx() { return this.renderer.getDrawingBufferSize(new THREE.Vector2()).y; }
+  get widthPx() { return this.renderer.getDrawingBufferSize(new THREE.Vector2()).x; }
+
+  resize() {
+    const w = Math.max(1, this.canvas.clientWidth), h = Math.max(1, this.canvas.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.perspective.aspect = w / h;
+    this.fitOrthographic();
+    this.perspective.updateProjectionMatrix();
+    this.dirty = true;
+  }
+
+  // The orthographic frustum as wide at the target as the perspective view.
+  fitOrthographic() {
+    const o = this.orthographicCamera, aspect = this.perspective.aspect;
+    const half = this.perspective.position.distanceTo(this.controls.target) * Math.tan(THREE.MathUtils.degToRad(FOV) / 2);
+    Object.assign(o, { top: half, bottom: -half, left: -half * aspect, right: half * aspect });
+    o.updateProjectionMatrix();
+  }
+
+  // Switches between perspective and orthographic projection, keeping the view.
+  toggleOrthographic() {
+    const from = this.camera;
+    if (from === this.perspective) {
+      this.fitOrthographic();
+      this.orthographicCamera.zoom = 1;
+      this.camera = this.orthographicCamera;
+    } else {
+      const d = this.perspective.position.distanceTo(this.controls.target) / from.zoom;
+      const direction = from.position.clone().sub(this.controls.target).normalize();
+      this.camera = this.perspective;
+      from.position.copy(this.controls.target).addScaledVector(direction, d);
+    }
+    this.camera.position.copy(from.position);
+    this.camera.quaternion.copy(from.quaternion);
+    this.controls.object = this.camera;
+    this.controls.update();
+  }
+
+  frame() {
+    if (this.spinning) this.spinning();
+    if (!this.dirty && !this.spinning) return;
+    fitClipRange(this.camera, this.controls, this.box);
+    this.renderer.render(this.scene, this.camera);
+    this.dirty = false;
+    ++this.frames;
+    const callbacks = this.afterDraw;
+    this.afterDraw = [];
+    for (const f of callbacks) f();
+  }
+
+  // A promise resolved once the next frame is drawn.
+  drawn() {
+    this.dirty = true;
+    return new Promise((resolve) => this.afterDraw.push(resolve));
+  }
+}
