@@ -10,7 +10,7 @@ export const MAX_NODE_PIXELS = 1.5;
 // buffer `heightPx` pixels high.
 export function pixelSize(camera, distance, heightPx) {
   if (camera.isOrthographicCamera) return (camera.top - camera.bottom) / camera.zoom / heightPx;
-  return (2 * distance * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2)) / heightPx;
+  return (2 * distance * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2)) / camera.zoom / heightPx;
 }
 
 // The nearest drawn point in each cell of a grid×grid grid over the view:

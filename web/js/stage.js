@@ -48,7 +48,8 @@ export class Stage {
   // The orthographic frustum as wide at the target as the perspective view.
   fitOrthographic() {
     const o = this.orthographicCamera, aspect = this.perspective.aspect;
-    const half = this.perspective.position.distanceTo(this.controls.target) * Math.tan(THREE.MathUtils.degToRad(FOV) / 2);
+    const p = this.perspective;
+    const half = (p.position.distanceTo(this.controls.target) * Math.tan(THREE.MathUtils.degToRad(FOV) / 2)) / p.zoom;
     Object.assign(o, { top: half, bottom: -half, left: -half * aspect, right: half * aspect });
     o.updateProjectionMatrix();
   }
@@ -61,7 +62,8 @@ export class Stage {
       this.orthographicCamera.zoom = 1;
       this.camera = this.orthographicCamera;
     } else {
-      const d = this.perspective.position.distanceTo(this.controls.target) / from.zoom;
+      const half = (from.top - from.bottom) / 2 / from.zoom;
+      const d = (half * this.perspective.zoom) / Math.tan(THREE.MathUtils.degToRad(FOV) / 2);
       const direction = from.position.clone().sub(this.controls.target).normalize();
       this.camera = this.perspective;
       from.position.copy(this.controls.target).addScaledVector(direction, d);

@@ -34,7 +34,8 @@ export function pointsBox(cloud, side) {
 }
 
 // Places `camera` (and the orbit `controls`' target) to look at `box`'s
-// centre from (azimuth, elevation); a view straight down z keeps y up on screen.
+// centre from (azimuth, elevation), and zooms so that its corners fill the
+// view with a small margin; a view straight down z keeps y up on screen.
 export function frame(camera, controls, box, azimuth, elevation, fov) {
   const center = boxCenter(box);
   const distance = boxRadius(box) / Math.sin(radians(fov) / 2);
@@ -44,7 +45,22 @@ export function frame(camera, controls, box, azimuth, elevation, fov) {
   controls.target.copy(center);
   camera.position.copy(center).addScaledVector(direction, distance);
   camera.lookAt(center);
+  camera.zoom = 1;
+  camera.updateMatrixWorld();
+  camera.updateProjectionMatrix();
+  camera.zoom = 0.95 / projectedExtent(camera, box);
+  camera.updateProjectionMatrix();
   controls.update();
+}
+
+// The largest |x| or |y| of `box`'s corners in normalised device coordinates.
+function projectedExtent(camera, box) {
+  let extent = 1e-9;
+  for (let i = 0; i < 8; ++i) {
+    const corner = new THREE.Vector3(box[i & 1], box[2 + ((i >> 1) & 1)], box[4 + ((i >> 2) & 1)]).project(camera);
+    extent = Math.max(extent, Math.abs(corner.x), Math.abs(corner.y));
+  }
+  return extent;
 }
 
 // Keeps the near and far planes about what the camera can see of `box`,
