@@ -19,6 +19,7 @@ export function installHook(viewer) {
       firstPictureMs: viewer.firstPictureMs,
       depth: viewer.base.result?.depth ?? null,
       engineMs: viewer.base.result?.engineMs ?? null,
+      plan: viewer.refinement.lastPlan,
     }),
     setFormula: (text) => viewer.setFormula(text),
     setSurface: (name) => viewer.setFormula(name),

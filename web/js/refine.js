@@ -39,18 +39,18 @@ function quantile(values, q) {
 }
 
 // What the view needs, from its front points: {need (the depth at which a
-// node covers a pixel at the reference distance: the orbit target's, or the
+// node covers about a pixel at the reference distance: the orbit target's, or the
 // nearest visible surface's when the camera is inside the box), region
-// (the box of the visible nodes larger than MAX_NODE_PIXELS within twice
+// (the box of the visible nodes larger than MAX_NODE_PIXELS within 1.5 times
 // that distance, clipped to `box`; null when none is), depth (need clamped
 // to maxDepth)}. Null when nothing is in view.
 export function plan({ front, camera, heightPx, box, boxSide, maxDepth, targetDistance, cameraInside }) {
   if (front.length === 0) return null;
   const reference = cameraInside ? quantile(front.map((p) => p.distance), 0.1) : targetDistance;
   const pixel = pixelSize(camera, reference, heightPx);
-  const need = Math.max(2, Math.ceil(Math.log2(boxSide / pixel)));
+  const need = Math.max(2, Math.round(Math.log2(boxSide / pixel)));  // a node of 0.7 to 1.4 px
   const depth = Math.min(need, maxDepth);
-  const coarse = front.filter((p) => p.side > MAX_NODE_PIXELS * pixel * 1.0001 && p.distance <= 2 * reference &&
+  const coarse = front.filter((p) => p.side > MAX_NODE_PIXELS * pixel * 1.0001 && p.distance <= 1.5 * reference &&
     p.side > boxSide * 2 ** -depth);
   if (coarse.length === 0) return { need, depth, region: null };
   const r = [Infinity, -Infinity, Infinity, -Infinity, Infinity, -Infinity];

@@ -13,7 +13,7 @@ export class Refinement {
   constructor(viewer) {
     this.viewer = viewer;
     Object.assign(this, { timer: null, inFlight: null, stoppedAt: 0, count: 0, lastMs: null, lastResult: null,
-      paused: false });
+      paused: false, lastPlan: null });
   }
 
   get pending() { return this.timer !== null || this.inFlight !== null; }
@@ -39,6 +39,7 @@ export class Refinement {
       box: s.box, boxSide: layers.boxSide, maxDepth: v.limits.max_depth,
       targetDistance: s.camera.position.distanceTo(s.controls.target),
       cameraInside: inside(s.box, ...s.camera.position.toArray(), 0) });
+    this.lastPlan = p;
     if (!p) return;
     const before = layers.list.length;
     layers.drop((layer) => layer.depth > p.need + 1);

@@ -9,8 +9,11 @@ import { fitClipRange } from './views.js';
 export const FOV = 30;  // render's default --fov
 
 export class Stage {
-  constructor(canvas, onCameraChange) {
+  // `uniforms`: splats.js's shared uniforms, whose viewport height and
+  // projection the stage keeps.
+  constructor(canvas, uniforms, onCameraChange) {
     this.canvas = canvas;
+    this.uniforms = uniforms;
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.renderer.setClearColor(0xffffff, 1);
@@ -42,6 +45,7 @@ export class Stage {
     this.perspective.aspect = w / h;
     this.fitOrthographic();
     this.perspective.updateProjectionMatrix();
+    this.uniforms.viewportHeight.value = this.heightPx;
     this.dirty = true;
   }
 
@@ -71,6 +75,7 @@ export class Stage {
     this.camera.position.copy(from.position);
     this.camera.quaternion.copy(from.quaternion);
     this.controls.object = this.camera;
+    this.uniforms.orthographic.value = this.camera.isOrthographicCamera;
     this.controls.update();
   }
 

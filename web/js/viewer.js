@@ -17,8 +17,8 @@ const POINT_BUDGET = 6_000_000;
 export class Viewer {
   constructor() {
     this.client = Math.random().toString(36).slice(2, 10);
-    this.stage = new Stage(document.getElementById('canvas'), () => this.refinement.cameraMoved());
     this.shared = sharedUniforms();
+    this.stage = new Stage(document.getElementById('canvas'), this.shared, () => this.refinement.cameraMoved());
     this.layers = new Layers(this.stage.scene, this.shared, POINT_BUDGET);
     this.refinement = new Refinement(this);
     this.panel = new Panel({
