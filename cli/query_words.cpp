@@ -66,7 +66,7 @@ QueryPairs query_pairs(std::string_view target) {
 
 const QueryNames& cloud_query_names() {
   static const QueryNames names = {
-      {"box", {"--box"}},          {"region", {"--region"}},       {"depth", {"--depth"}},
+      {"box", {"--box"}},          {"region", {"--region"}}, {"half_space", {"--half-space"}},       {"depth", {"--depth"}},
       {"test", {"--test"}},        {"prune", {"--no-prune", true, "0", "1"}},
       {"render_point", {"--render-point"}}, {"closeness", {"--closeness"}}, {"max_points", {"--max-points"}},
       {"intersect", {"--intersect"}}, {"show", {"--show", true}},   {"contour", {"--contour"}},
@@ -81,6 +81,7 @@ const QueryNames& image_query_names() {
     QueryNames n = with_view_names(cloud_query_names());
     n.erase("only");
     n.erase("region");
+    n.erase("half_space");
     return n;
   }();
   return names;

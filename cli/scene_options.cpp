@@ -77,6 +77,19 @@ runtime::Box parse_box(const std::string& option, const std::string& text) {
   return runtime::Box{box.lo, box.hi};
 }
 
+runtime::HalfSpace parse_half_space(const std::string& text) {
+  const parser::SourcePtr source = parser::make_source("--half-space", text);
+  std::array<double, 4> v{};
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t comma = k < 3 ? text.find(',', start) : text.size();
+    if (comma == std::string::npos) throw parser::FormulaError(source, {0, text.size()}, "expected NX,NY,NZ,OFFSET");
+    v[k] = parser::parse_constant(source, start, comma, {});
+    start = comma + 1;
+  }
+  return {{v[0], v[1], v[2]}, v[3]};
+}
+
 render::Rgb parse_color(const std::string& text) {
   try {
     return render::parse_color(text);
@@ -155,6 +168,14 @@ void add_region_option(CLI::App& command, scene::Run& run) {
   add_parsed(command, "--region", run.region, [](const std::string& t) { return parse_box("--region", t); },
              "compute only the nodes meeting this box, on the lattice of the whole box (the same points there)")
       ->type_name("BOX");
+  command
+      .add_option_function<std::vector<std::string>>(
+          "--half-space",
+          [&run](const std::vector<std::string>& texts) {
+            for (const std::string& t : texts) run.half_spaces.push_back(parse_half_space(t));
+          },
+          "compute only the nodes meeting the half-space NX x + NY y + NZ z + OFFSET >= 0 (repeatable: a view's frustum)")
+      ->type_name("NX,NY,NZ,OFFSET");
 }
 
 void add_color_by_option(CLI::App& command, scene::Scene& scene) {

@@ -16,7 +16,7 @@ namespace isocloud::cli {
 void add_surface_options(CLI::App& command, scene::SurfaceSource& surface);
 // --box.
 void add_box_option(CLI::App& command, scene::Scene& scene);
-// --region BOX: only the nodes meeting it (scene::Run::region).
+// --region BOX and --half-space (repeatable): only the nodes meeting them (scene::Run).
 void add_region_option(CLI::App& command, scene::Run& run);
 // --color-by FIELD alone (add_drawing_options has it with the rest).
 void add_color_by_option(CLI::App& command, scene::Scene& scene);

@@ -123,6 +123,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+bool meets_region(const EngineOptions& options, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  if (options.region && !rules::meets(*options.region, lo, hi)) return false;
+  for (const HalfSpace& h : options.half_spaces) {
+    double farthest = h.offset;
+    for (std::size_t a = 0; a < 3; ++a) farthest += h.normal[a] * (h.normal[a] >= 0 ? hi[a] : lo[a]);
+    if (!(farthest >= 0)) return false;
+  }
+  return true;
+}
+
 PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
   check(set, options);
   const auto start = std::chrono::steady_clock::now();

@@ -36,6 +36,10 @@ struct EngineOptions {
   // region as in a run over the whole box, so the points are exactly that
   // run's points in the plotting nodes meeting the region.
   std::optional<Box> region;
+  // Further, only nodes meeting every one of these half-spaces: a view's
+  // frustum, so that a viewer computes just what it can see; the points
+  // there are again exactly the whole box's.
+  std::vector<HalfSpace> half_spaces;
   bool prune = true;
   RenderPoint render_point = RenderPoint::Centroid;
   Closeness closeness = Closeness::Value;
@@ -100,6 +104,10 @@ struct PointCloud {
   EngineStats stats;
   KeptOctree octree;
 };
+
+// Whether the closed box [lo, hi] meets the run's region and half-spaces
+// (each tested at the box's corner farthest along its normal).
+bool meets_region(const EngineOptions& options, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 // Throws std::invalid_argument for an invalid set or options.
 PointCloud generate(const ImplicitSet& set, const EngineOptions& options);

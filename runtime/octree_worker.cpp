@@ -64,14 +64,14 @@ std::vector<Cell> OctreeWorker::surviving_children(const Cell& cell, int depth, 
 }
 
 bool OctreeWorker::in_region(const Cell& cell, int depth) const {
-  if (!options_.region) return true;
+  if (!options_.region && options_.half_spaces.empty()) return true;
   std::array<double, 3> lo{}, hi{};
   for (std::size_t a = 0; a < 3; ++a) {
     const isocloud_interval s = side(cell[a], depth, static_cast<int>(a));
     lo[a] = s.lo;
     hi[a] = s.hi;
   }
-  return rules::meets(*options_.region, lo, hi);
+  return meets_region(options_, lo, hi);
 }
 
 // The pending points become cloud points: a surface's with normals from one

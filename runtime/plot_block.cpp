@@ -32,7 +32,7 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
     for (int c = 0; c < 8; ++c) {
       const auto [u, v, w] = plotting_node(p, c);
       if (presence_[at(u, v, w)] != Presence::Present) continue;
-      if (options_.region && !rules::meets(*options_.region, lo(u, v, w), hi(u, v, w))) continue;
+      if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
       emit(u, v, w, out, stats);
     }
   }

@@ -42,4 +42,12 @@ struct Box {
   bool operator==(const Box&) const = default;
 };
 
+// A closed half-space: the points p with normal . p + offset >= 0 (one
+// plane of a view's frustum, say).
+struct HalfSpace {
+  std::array<double, 3> normal;
+  double offset;
+  bool operator==(const HalfSpace&) const = default;
+};
+
 }  // namespace isocloud::runtime

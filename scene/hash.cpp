@@ -43,6 +43,7 @@ class Hasher {
   Hasher& operator<<(const Expression& e) { return *this << e.origin << e.text; }
   Hasher& operator<<(const SurfaceSource& s) { return *this << s.formula << s.defines; }
   Hasher& operator<<(const runtime::Box& b) { return *this << b.lo << b.hi; }
+  Hasher& operator<<(const runtime::HalfSpace& h) { return *this << h.normal << h.offset; }
   Hasher& operator<<(const render::Rgb& c) { return *this << c.r << c.g << c.b; }
   Hasher& operator<<(const Contour& c) { return *this << c.field << c.levels << c.every << c.space << c.width << c.color; }
 
@@ -64,7 +65,7 @@ std::size_t hash_value(const Scene& s) {
 }
 
 std::size_t hash_value(const Run& r) {
-  return (Hasher() << r.depth << r.test << r.prune << r.render_point << r.closeness << r.max_points << r.backend << r.region).value();
+  return (Hasher() << r.depth << r.test << r.prune << r.render_point << r.closeness << r.max_points << r.backend << r.region << r.half_spaces).value();
 }
 
 std::size_t hash_value(const View& v) {

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "isocloud/codegen/evaluator.h"
 #include "isocloud/runtime/engine.h"
@@ -22,6 +23,7 @@ struct Run {
   // Only the plotting nodes meeting this region are computed: the lattice
   // stays the box's, so the points are the whole box's there (EngineOptions::region).
   std::optional<runtime::Box> region;
+  std::vector<runtime::HalfSpace> half_spaces;  // and meeting each of these (EngineOptions::half_spaces)
   bool operator==(const Run&) const = default;
 };
 

@@ -107,7 +107,7 @@ runtime::PointCloud Session::fresh_cloud(const Scene& scene, const Run& run) { r
 // but for a depth at least two below the region's, finished.
 const runtime::KeptOctree* Session::resumable_octree(const Scene& scene, const Run& run, const runtime::Box& box) const {
   const std::optional<State::KeptCloud>& kept = state_->cloud;
-  if (!run.region || !kept || kept->run.region || !(kept->box == box) || kept->geometry != geometry_of(scene)) return nullptr;
+  if ((!run.region && run.half_spaces.empty()) || !kept || kept->run.region || !kept->run.half_spaces.empty() || !(kept->box == box) || kept->geometry != geometry_of(scene)) return nullptr;
   if (scene.surfaces.size() != 1 || !scene.curves.empty()) return nullptr;
   const Run& k = kept->run;
   const bool alike = k.test == run.test && k.prune == run.prune && k.render_point == run.render_point &&
@@ -122,6 +122,7 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
   runtime::EngineOptions options;
   options.box = box;
   options.region = run.region;
+  options.half_spaces = run.half_spaces;
   options.depth = run.depth;
   options.prune = run.prune;
   options.render_point = run.render_point;
@@ -163,7 +164,8 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) { return memoised
 
 CloudResult Session::memoised_cloud(bool framing, const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
-  std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : run.region ? state_->region_cloud : state_->cloud;
+    const bool part = run.region || !run.half_spaces.empty();
+  std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : part ? state_->region_cloud : state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene, run);
   runtime::PointCloud computed = generate_cloud(scene, run, box);

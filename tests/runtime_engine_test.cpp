@@ -340,6 +340,40 @@ TEST_CASE("a region gives exactly the whole box's points in the nodes meeting it
   CHECK(same_points(part, expected));
 }
 
+TEST_CASE("half-spaces (a view's frustum) give exactly the whole box's points in the nodes meeting them") {
+  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const runtime::SurfaceFunctions f = runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue);
+  runtime::EngineOptions options;
+  options.depth = 6;
+  options.render_point = runtime::RenderPoint::Center;  // so that a point names its node
+  const runtime::PointCloud whole = runtime::generate(f, options);
+  // A wedge through the box: two oblique planes.
+  options.half_spaces = {{{1, 1, 0.5}, 0.2}, {{-0.3, 1, -1}, 0.4}};
+  const runtime::PointCloud part = runtime::generate(f, options);
+  const double h = cell_width(6, 1.0);
+  runtime::PointCloud expected;
+  for (const auto& p : whole.points) {
+    bool meets = true;
+    for (const runtime::HalfSpace& half : options.half_spaces) {
+      // The node's corners, each checked: the node meets the half-space if one lies in it.
+      bool some_corner = false;
+      for (int c = 0; c < 8; ++c) {
+        double v = half.offset;
+        for (std::size_t a = 0; a < 3; ++a) {
+          const double lo = std::floor((p.position[a] + 1.0) / h) * h - 1.0;
+          v += half.normal[a] * (((c >> a) & 1) != 0 ? lo + h : lo);
+        }
+        some_corner = some_corner || v >= 0;
+      }
+      meets = meets && some_corner;
+    }
+    if (meets) expected.points.push_back(p);
+  }
+  CHECK(part.points.size() > 100);
+  CHECK(part.points.size() < whole.points.size() * 3 / 4);
+  CHECK(same_points(part, expected));
+}
+
 TEST_CASE("resuming a kept octree on a sub-box two levels deeper gives a fresh run's points there") {
   Surface steiner("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
   Surface ring("(x^2 + y^2 + z^2 + 0.25 - 0.04)^2 - 4*0.25*(x^2 + y^2)");

@@ -9,7 +9,7 @@ import { fileURLToPath } from 'node:url';
 import path from 'node:path';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const require = createRequire(path.join(process.env.NODE_PATH?.split(':')[0] || path.join(root, 'web/node_modules'), 'x'));
+const require = createRequire(path.resolve(process.env.NODE_PATH?.split(':')[0] || path.join(root, 'web/node_modules'), 'x'));
 const { chromium } = require('playwright-core');
 
 // Starts `$ISOCLOUD view SURFACE --port 0 ...args`; resolves to {url, stop()}
