@@ -22,16 +22,23 @@ static_assert(std::endian::native == std::endian::little, "binary PLY output ass
 
 namespace {
 
+// The header is padded (in its first comment) to a multiple of 4 bytes, so
+// that the float records start aligned: a reader can then use them in place
+// (the viewer hands them to the GPU without copying).
 void write_header(std::ostream& out, std::size_t count, bool ascii, bool with_field) {
-  out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
-      << "comment isocloud point cloud; flags: 1 sign change, 2 quandary node kept, 4 singular\n"
-      << "comment depth: the plot depth of the point's node; kind: 0 surface, 1 curve, 2 contour; object: its index\n"
-      << (with_field ? "comment field: the colour field's value at the point (nan where it has none)\n" : "")
-      << "element vertex " << count << "\n"
-      << "property float x\nproperty float y\nproperty float z\n"
-      << "property float nx\nproperty float ny\nproperty float nz\n"
-      << "property uchar flags\nproperty uchar depth\nproperty uchar kind\nproperty uchar object\n"
-      << (with_field ? "property float field\n" : "") << "end_header\n";
+  std::ostringstream rest;
+  rest << "comment depth: the plot depth of the point's node; kind: 0 surface, 1 curve, 2 contour; object: its index\n"
+       << (with_field ? "comment field: the colour field's value at the point (nan where it has none)\n" : "")
+       << "element vertex " << count << "\n"
+       << "property float x\nproperty float y\nproperty float z\n"
+       << "property float nx\nproperty float ny\nproperty float nz\n"
+       << "property uchar flags\nproperty uchar depth\nproperty uchar kind\nproperty uchar object\n"
+       << (with_field ? "property float field\n" : "") << "end_header\n";
+  const std::string start = std::string("ply\nformat ") + (ascii ? "ascii" : "binary_little_endian") + " 1.0\n" +
+                            "comment isocloud point cloud; flags: 1 sign change, 2 quandary node kept, 4 singular";
+  const std::string tail = std::move(rest).str();
+  const std::size_t length = start.size() + 1 + tail.size();
+  out << start << std::string((4 - length % 4) % 4, ' ') << '\n' << tail;
 }
 
 void write_ascii_records(std::ostream& out, std::span<const CloudPoint> points, std::span<const float> field) {

@@ -33,8 +33,9 @@ try {
     await page.evaluate(() => window.isocloud.zoom(16));
     await idle(page);
     const s = await stats(page);
-    const ms = await page.evaluate(() => window.isocloud.lastRefinementMs);
-    rows.push([`zoom stop to refined points, steiner 16x (depth ${s.plan?.depth}, ${s.points} points)`, `${ms?.toFixed(0)} ms`]);
+    const [first, last] = await page.evaluate(() => [window.isocloud.firstRefinementMs, window.isocloud.lastRefinementMs]);
+    rows.push([`zoom stop to refined points, steiner 16x, first stage (depth ${s.plan?.depth - 1})`, `${first?.toFixed(0)} ms`]);
+    rows.push([`zoom stop to refined points, steiner 16x, full (depth ${s.plan?.depth}, ${s.points} points)`, `${last?.toFixed(0)} ms`]);
     await page.screenshot({ path: process.env.SCREENSHOT || '/tmp/isocloud-zoom.png' });
     await page.close();
   }

@@ -50,7 +50,8 @@ const joined = (numbers) => numbers.map((v) => Number(v.toPrecision(9))).join(',
 
 // The query string of a cloud (and of a render: it takes the same keys)
 // from a request description: {surface, parameters, box, depth, test,
-// prune, region, intersect[], colorBy, contour, levels, client, seq}.
+// prune, region, halfSpaces[] ([nx,ny,nz,offset] each), intersect[],
+// colorBy, contour, levels, client, seq}.
 export function cloudQuery(r) {
   const q = new URLSearchParams({ surface: r.surface });
   for (const [name, value] of Object.entries(r.parameters ?? {})) q.append(`p.${name}`, String(value));
@@ -59,6 +60,7 @@ export function cloudQuery(r) {
   if (r.test) q.set('test', r.test);
   if (r.prune === false) q.set('prune', '0');
   if (r.region) q.set('region', joined(r.region));
+  for (const h of r.halfSpaces ?? []) q.append('half_space', joined(h));
   for (const g of r.intersect ?? []) q.append('intersect', g);
   if (r.colorBy) q.set('color_by', r.colorBy);
   if (r.contour) { q.set('contour', r.contour); if (r.levels) q.set('levels', r.levels); }

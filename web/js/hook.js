@@ -57,6 +57,8 @@ export function installHook(viewer) {
         };
       });
     },
+    // Camera stop to the last refinement's points drawn, in full and at its first (coarser) stage.
     get lastRefinementMs() { return viewer.refinement.lastMs; },
+    get firstRefinementMs() { return viewer.refinement.firstMs; },
   };
 }

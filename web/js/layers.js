@@ -1,15 +1,23 @@
 // The cloud's layers: the base cloud of the whole box and the refinements,
-// each a finer cloud of one region. A finer layer's region hides the coarser
+// each a finer cloud of one part of it (a region box and the half-spaces of
+// the view it was asked for). A finer layer's part hides the coarser
 // layers' points there (splats.js), nested zooms stack layers, and the
 // refinements' points stay within a budget, the oldest dropped first.
 
 import * as THREE from 'three';
-import { splatMaterial, splatPoints, setHideBoxes, MAX_HIDE_BOXES } from './splats.js';
+import { splatMaterial, splatPoints, setHideParts, MAX_HIDE_BOXES } from './splats.js';
 
 // True when `p` (x, y, z) lies inside `box` shrunk by `margin`.
 export function inside(box, x, y, z, margin) {
   return x >= box[0] + margin && x <= box[1] - margin && y >= box[2] + margin && y <= box[3] - margin &&
     z >= box[4] + margin && z <= box[5] - margin;
+}
+
+// True when the node of side `side` around (x, y, z) lies wholly inside
+// `part` ({region, halfSpaces}), as splats.js's shader decides it.
+export function covers(part, x, y, z, side) {
+  if (!inside(part.region, x, y, z, side)) return false;
+  return (part.halfSpaces ?? []).every(([a, b, c, d]) => a * x + b * y + c * z + d >= side * (Math.abs(a) + Math.abs(b) + Math.abs(c)));
 }
 
 export class Layers {
@@ -36,11 +44,12 @@ export class Layers {
     this.add(result, null);
   }
 
-  // Adds the refinement `result` of `region` (null: the whole box), then
-  // drops the oldest refinements beyond the budget or the hide boxes' count.
-  add(result, region) {
+  // Adds the refinement `result` of `part` ({region, halfSpaces}; null: the
+  // whole box), then drops the oldest refinements beyond the budget or the
+  // hide parts' count.
+  add(result, part) {
     const material = splatMaterial(this.shared);
-    const layer = { cloud: result.cloud, depth: result.depth, region, material, hides: [],
+    const layer = { cloud: result.cloud, depth: result.depth, part, material, hides: [],
       points: splatPoints(result.cloud, material), born: performance.now() };
     this.list.push(layer);
     this.scene.add(layer.points);
@@ -68,11 +77,11 @@ export class Layers {
     layer.material.dispose();
   }
 
-  // Each layer hides its points inside the regions of the finer layers.
+  // Each layer hides its points inside the parts of the finer layers.
   updateHides() {
     for (const layer of this.list) {
-      layer.hides = this.list.filter((l) => l.region && l.depth > layer.depth).map((l) => l.region);
-      setHideBoxes(layer.material, layer.hides);
+      layer.hides = this.list.filter((l) => l.part && l.depth > layer.depth).map((l) => l.part);
+      setHideParts(layer.material, layer.hides);
     }
   }
 
@@ -80,12 +89,14 @@ export class Layers {
   // finer layer nor removed by `keeps` (the clip plane; null keeps all).
   forEachDrawn(keeps, visit) {
     for (const layer of this.list) {
-      const { position, depth, count } = layer.cloud;
+      const { floats, bytes, stride, at, count } = layer.cloud;
+      const step = stride / 4, depthAt = at.info + 1;
       for (let i = 0; i < count; ++i) {
-        const x = position[3 * i], y = position[3 * i + 1], z = position[3 * i + 2];
-        const side = this.boxSide * 2 ** -depth[i];
+        const p = i * step + at.position;
+        const x = floats[p], y = floats[p + 1], z = floats[p + 2];
+        const side = this.boxSide * 2 ** -bytes[i * stride + depthAt];
         if (keeps && !keeps(x, y, z)) continue;
-        if (layer.hides.some((h) => inside(h, x, y, z, side))) continue;
+        if (layer.hides.some((h) => covers(h, x, y, z, side))) continue;
         visit(x, y, z, side, layer);
       }
     }

@@ -1,17 +1,11 @@
 // Parses the binary little-endian PLY of `isocloud points` (and /cloud.ply).
 // The header is read generically: each vertex property's type gives its
-// offset in the record, so an extra property (the `field` of color_by) or a
-// reordering needs no change here.
+// offset in the record, so an extra property (the `field` of color_by) needs
+// no change here. The records stay interleaved, as the GPU takes them: no
+// per-value copying, which was most of the time of a large cloud.
 
 const sizes = { char: 1, uchar: 1, int8: 1, uint8: 1, short: 2, ushort: 2, int16: 2, uint16: 2,
   int: 4, uint: 4, int32: 4, uint32: 4, float: 4, float32: 4, double: 8, float64: 8 };
-
-const readers = {
-  1: (view, at, signed) => (signed ? view.getInt8(at) : view.getUint8(at)),
-  2: (view, at, signed) => (signed ? view.getInt16(at, true) : view.getUint16(at, true)),
-  4: (view, at, signed, float) => (float ? view.getFloat32(at, true) : signed ? view.getInt32(at, true) : view.getUint32(at, true)),
-  8: (view, at) => view.getFloat64(at, true),
-};
 
 // The header's text up to and including "end_header\n", and where the records start.
 function headerOf(bytes) {
@@ -36,8 +30,7 @@ function layoutOf(text) {
     } else if (words[0] === 'property' && inVertex) {
       const size = sizes[words[1]];
       if (!size) throw new Error(`unsupported PLY property type ${words[1]}`);
-      properties[words[2]] = { offset: stride, size, signed: !words[1].startsWith('u') && words[1] !== 'float',
-        float: words[1].startsWith('float') };
+      properties[words[2]] = { offset: stride, type: words[1] };
       stride += size;
     }
   }
@@ -45,42 +38,51 @@ function layoutOf(text) {
   return { count, stride, properties };
 }
 
-// Copies property `name` of every record into a new array of type `Type`
-// (all zeros when the file has no such property).
-function column(view, start, layout, name, Type) {
-  const out = new Type(layout.count);
-  const p = layout.properties[name];
-  if (!p) return out;
-  const read = readers[p.size];
-  for (let i = 0, at = start + p.offset; i < layout.count; ++i, at += layout.stride) out[i] = read(view, at, p.signed, p.float);
-  return out;
+// The offset of property `name`, checked to be of `type` and followed by
+// the `more` properties of the same type (x then y, z; flags then depth, ...).
+function offsetOf(layout, type, names) {
+  const first = layout.properties[names[0]];
+  if (!first) throw new Error(`PLY file without property ${names[0]}`);
+  names.forEach((name, k) => {
+    const p = layout.properties[name];
+    if (!p || p.type !== type || p.offset !== first.offset + k * sizes[type])
+      throw new Error(`PLY properties ${names.join(', ')} must be consecutive ${type}s`);
+  });
+  return first.offset;
 }
 
-// Interleaves three columns into one array of triples.
-function triples(a, b, c) {
-  const out = new Float32Array(a.length * 3);
-  for (let i = 0; i < a.length; ++i) { out[3 * i] = a[i]; out[3 * i + 1] = b[i]; out[3 * i + 2] = c[i]; }
-  return out;
-}
-
-// Returns {count, position, normal (Float32Array triples), flags, depth,
-// kind, object (Uint8Array), field (Float32Array or null)}. Throws on a
+// Returns the cloud with its records as they came, copied once to a
+// 4-byte aligned buffer that both the GPU (interleaved attributes) and the
+// page read: {count, stride (bytes), floats (Float32Array) and bytes
+// (Uint8Array) over the records, at: {position, normal, field (-1: none)}
+// in floats and {info} in bytes (flags, depth, kind, object)}. The points
+// are in isocloud's layout (float x, y, z, nx, ny, nz, uchar flags, depth,
+// kind, object, then an optional float field); throws otherwise, or on a
 // malformed or truncated file.
 export function parsePly(buffer) {
   const bytes = new Uint8Array(buffer);
   const { text, start } = headerOf(bytes);
   const layout = layoutOf(text);
   if (start + layout.count * layout.stride > bytes.length) throw new Error('PLY file shorter than its header says');
-  const view = new DataView(buffer);
-  const get = (name, Type = Float32Array) => column(view, start, layout, name, Type);
+  if (layout.stride % 4 !== 0) throw new Error('PLY records must be a whole number of floats');
+  // isocloud pads its header to a multiple of 4 bytes: its records are used in place.
+  const records = start % 4 === 0 ? buffer : bytes.slice(start, start + layout.count * layout.stride).buffer;
+  const first = start % 4 === 0 ? start : 0, floats = layout.count * layout.stride / 4;
+  const field = layout.properties.field;
   return {
     count: layout.count,
-    position: triples(get('x'), get('y'), get('z')),
-    normal: triples(get('nx'), get('ny'), get('nz')),
-    flags: get('flags', Uint8Array),
-    depth: get('depth', Uint8Array),
-    kind: get('kind', Uint8Array),
-    object: get('object', Uint8Array),
-    field: layout.properties.field ? get('field') : null,
+    stride: layout.stride,
+    floats: new Float32Array(records, first, floats),
+    bytes: new Uint8Array(records, first, layout.count * layout.stride),
+    at: {
+      position: offsetOf(layout, 'float', ['x', 'y', 'z']) / 4,
+      normal: offsetOf(layout, 'float', ['nx', 'ny', 'nz']) / 4,
+      field: field ? offsetOf(layout, 'float', ['field']) / 4 : -1,
+      info: offsetOf(layout, 'uchar', ['flags', 'depth', 'kind', 'object']),
+    },
   };
 }
+
+// Point i's coordinate k (0: x, 1: y, 2: z) and plot depth.
+export const coordinate = (cloud, i, k) => cloud.floats[i * cloud.stride / 4 + cloud.at.position + k];
+export const depthOf = (cloud, i) => cloud.bytes[i * cloud.stride + cloud.at.info + 1];

@@ -39,16 +39,19 @@ function quantile(values, q) {
 }
 
 // What the view needs, from its front points: {need (the depth at which a
-// node covers about a pixel at the reference distance: the orbit target's, or the
+// node covers about a pixel, 0.75 to 1.5, at the reference distance: the orbit target's, or the
 // nearest visible surface's when the camera is inside the box), region
 // (the box of the visible nodes larger than MAX_NODE_PIXELS within 1.5 times
 // that distance, clipped to `box`; null when none is), depth (need clamped
-// to maxDepth)}. Null when nothing is in view.
+// to maxDepth), halfSpaces (the view's frustum, frustumHalfSpaces)}. Null
+// when nothing is in view.
 export function plan({ front, camera, heightPx, box, boxSide, maxDepth, targetDistance, cameraInside }) {
   if (front.length === 0) return null;
   const reference = cameraInside ? quantile(front.map((p) => p.distance), 0.1) : targetDistance;
   const pixel = pixelSize(camera, reference, heightPx);
-  const need = Math.max(2, Math.round(Math.log2(boxSide / pixel)));  // a node of 0.7 to 1.4 px
+  // The coarsest depth whose nodes are at most MAX_NODE_PIXELS (0.75 to 1.5 px): about
+  // a pixel, and the fewest points that leave no node over the threshold that asks for them.
+  const need = Math.max(2, Math.ceil(Math.log2(boxSide / (MAX_NODE_PIXELS * pixel))));
   const depth = Math.min(need, maxDepth);
   const coarse = front.filter((p) => p.side > MAX_NODE_PIXELS * pixel * 1.0001 && p.distance <= 1.5 * reference &&
     p.side > boxSide * 2 ** -depth);
@@ -64,5 +67,19 @@ export function plan({ front, camera, heightPx, box, boxSide, maxDepth, targetDi
     r[2 * k] = Math.max(r[2 * k], box[2 * k]);
     r[2 * k + 1] = Math.min(r[2 * k + 1], box[2 * k + 1]);
   }
-  return { need, depth, region: r };
+  const widest = Math.max(...coarse.map((p) => p.side));
+  return { need, depth, region: r, halfSpaces: frustumHalfSpaces(camera, widest, 1.5 * reference) };
+}
+
+// The camera's view frustum as half-spaces [nx, ny, nz, offset] (n . p +
+// offset >= 0 inside), its far plane at `far` along the view, each moved
+// out by `margin`: the server computes only the nodes in view, and the
+// coarse nodes across the view's edges stay covered.
+export function frustumHalfSpaces(camera, margin, far) {
+  camera.updateMatrixWorld();
+  const m = new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse);
+  const planes = new THREE.Frustum().setFromProjectionMatrix(m).planes;
+  const forward = camera.getWorldDirection(new THREE.Vector3());
+  planes[4] = new THREE.Plane(forward.clone().negate(), forward.dot(camera.position) + far);  // three.js's far plane
+  return planes.map((p) => [p.normal.x, p.normal.y, p.normal.z, p.constant + margin]);
 }

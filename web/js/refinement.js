@@ -1,7 +1,9 @@
 // Schedules refinement: ~120 ms after the camera stops, plans what the view
 // needs (refine.js), drops the layers finer than it needs, and asks for
-// the visible region at the needed depth; a newer request cancels the
-// older one on the server (its seq) and here (its fetch).
+// the visible region at the needed depth, one level coarser first when
+// that is still finer than the base (a quarter of the points: refined
+// points on screen sooner, with no gaps, then the full detail); a newer
+// request cancels the older one on the server (its seq) and here (its fetch).
 
 import { getCloud } from './api.js';
 import { frontPoints, plan } from './refine.js';
@@ -12,8 +14,8 @@ const SETTLE_MS = 120;
 export class Refinement {
   constructor(viewer) {
     this.viewer = viewer;
-    Object.assign(this, { timer: null, inFlight: null, stoppedAt: 0, count: 0, lastMs: null, lastResult: null,
-      paused: false, lastPlan: null });
+    Object.assign(this, { timer: null, inFlight: null, stoppedAt: 0, count: 0, lastMs: null, firstMs: null,
+      lastResult: null, paused: false, lastPlan: null, generation: 0 });
   }
 
   get pending() { return this.timer !== null || this.inFlight !== null; }
@@ -46,27 +48,41 @@ export class Refinement {
     if (layers.list.length !== before) { s.dirty = true; v.showFigures(); }
     this.inFlight?.abort();
     this.inFlight = null;
-    if (p.region) this.fetch(p.region, p.depth, this.stoppedAt);
+    if (p.region) this.refine({ region: p.region, halfSpaces: p.halfSpaces }, p.depth, layers.base.depth);
   }
 
-  async fetch(region, depth, stoppedAt) {
+  // The stages of one view's refinement; a newer view (generation) ends them.
+  async refine(part, depth, baseDepth) {
+    const generation = ++this.generation, stoppedAt = this.stoppedAt;
+    this.firstMs = this.lastMs = null;
+    const stages = depth - 1 > baseDepth + 1 ? [depth - 1, depth] : [depth];
+    for (const d of stages) {
+      if (generation !== this.generation || !(await this.fetch(part, d, stoppedAt))) return;
+      this.firstMs ??= this.lastMs;
+    }
+  }
+
+  // `part`: {region, halfSpaces}, what of the box to refine. Resolves to
+  // whether its points were drawn.
+  async fetch(part, depth, stoppedAt) {
     const v = this.viewer, abort = new AbortController();
     this.inFlight = abort;
     let result;
     try {
-      result = await getCloud(v.request({ region, depth, client: `${v.client}-refine`, seq: v.nextSeq() }), abort.signal);
+      result = await getCloud(v.request({ ...part, depth, client: `${v.client}-refine`, seq: v.nextSeq() }), abort.signal);
     } catch (error) {
       if (this.inFlight === abort) this.inFlight = null;
       if (!error.cancelled) v.fail(error);
-      return;
+      return false;
     }
-    if (this.inFlight !== abort) return;
-    v.layers.add(result, region);
+    if (this.inFlight !== abort) return false;
+    v.layers.add(result, part);
     this.lastResult = result;
     ++this.count;
     v.showFigures();
     await v.stage.drawn();
     this.lastMs = performance.now() - stoppedAt;
     if (this.inFlight === abort) this.inFlight = null;
+    return true;
   }
 }

@@ -8,6 +8,7 @@
 import * as THREE from 'three';
 
 export const MAX_HIDE_BOXES = 8;
+const HIDE_PLANES = 6;  // a view frustum's
 
 // A colour as render/color.cpp takes it: the bytes over 255, no colour management.
 const rgb = (hex) => new THREE.Vector3(((hex >> 16) & 255) / 255, ((hex >> 8) & 255) / 255, (hex & 255) / 255);
@@ -47,6 +48,7 @@ uniform float lightIntensity[2];
 uniform vec4 clipPlane;
 uniform int hideCount;
 uniform vec3 hideMin[${MAX_HIDE_BOXES}], hideMax[${MAX_HIDE_BOXES}];
+uniform vec4 hidePlanes[${MAX_HIDE_BOXES * HIDE_PLANES}];  // n . p + w >= 0 inside; zero: none
 attribute vec4 info;  // flags, plot depth, kind, object
 attribute float field;
 varying vec3 vColor;
@@ -55,12 +57,21 @@ const float ambient = 0.22, diffuseK = 0.78, specularK = 0.3, shininess = 40.0;
 
 bool bit(float flags, float b) { return mod(floor(flags / b), 2.0) == 1.0; }
 
-// A finer layer covers the nodes lying wholly inside its region: the point
-// within one node side of the region's inside stands for such a node.
+// A finer layer covers the nodes lying wholly inside its part (region and
+// half-spaces): the point one node side inside them stands for such a node.
+bool covered(int i, vec3 p, float side) {
+  if (!all(greaterThanEqual(p, hideMin[i] + side)) || !all(lessThanEqual(p, hideMax[i] - side))) return false;
+  for (int k = 0; k < ${HIDE_PLANES}; ++k) {
+    vec4 h = hidePlanes[i * ${HIDE_PLANES} + k];
+    if (dot(h.xyz, p) + h.w < side * dot(abs(h.xyz), vec3(1.0))) return false;
+  }
+  return true;
+}
+
 bool hidden(vec3 p, float side) {
   for (int i = 0; i < ${MAX_HIDE_BOXES}; ++i) {
     if (i >= hideCount) break;
-    if (all(greaterThanEqual(p, hideMin[i] + side)) && all(lessThanEqual(p, hideMax[i] - side))) return true;
+    if (covered(i, p, side)) return true;
   }
   return false;
 }
@@ -127,38 +138,37 @@ export function splatMaterial(shared) {
       hideCount: { value: 0 },
       hideMin: { value: Array.from({ length: MAX_HIDE_BOXES }, () => new THREE.Vector3()) },
       hideMax: { value: Array.from({ length: MAX_HIDE_BOXES }, () => new THREE.Vector3()) },
+      hidePlanes: { value: Array.from({ length: MAX_HIDE_BOXES * HIDE_PLANES }, () => new THREE.Vector4()) },
     },
     vertexShader,
     fragmentShader,
   });
 }
 
-// Sets the regions ([x0,x1,y0,y1,z0,z1] each, at most MAX_HIDE_BOXES) in
-// which `material`'s points are covered by a finer layer.
-export function setHideBoxes(material, boxes) {
+// Sets the parts ({region: [x0,x1,y0,y1,z0,z1], halfSpaces: up to
+// HIDE_PLANES [nx,ny,nz,offset]}, at most MAX_HIDE_BOXES) in which
+// `material`'s points are covered by a finer layer.
+export function setHideParts(material, parts) {
   const u = material.uniforms;
-  u.hideCount.value = Math.min(boxes.length, MAX_HIDE_BOXES);
-  boxes.slice(0, MAX_HIDE_BOXES).forEach((b, i) => {
+  u.hideCount.value = Math.min(parts.length, MAX_HIDE_BOXES);
+  parts.slice(0, MAX_HIDE_BOXES).forEach(({ region: b, halfSpaces = [] }, i) => {
     u.hideMin.value[i].set(b[0], b[2], b[4]);
     u.hideMax.value[i].set(b[1], b[3], b[5]);
+    for (let k = 0; k < HIDE_PLANES; ++k) u.hidePlanes.value[i * HIDE_PLANES + k].set(...(halfSpaces[k] ?? [0, 0, 0, 0]));
   });
 }
 
-// The THREE.Points of a parsed cloud, drawn with `material`.
+// The THREE.Points of a parsed cloud (ply.js), drawn with `material`: its
+// records are the vertex buffers as they are, read through interleaved attributes.
 export function splatPoints(cloud, material) {
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.BufferAttribute(cloud.position, 3));
-  geometry.setAttribute('normal', new THREE.BufferAttribute(cloud.normal, 3));
-  const info = new Uint8Array(cloud.count * 4);
-  for (let i = 0; i < cloud.count; ++i) {
-    info[4 * i] = cloud.flags[i];
-    info[4 * i + 1] = cloud.depth[i];
-    info[4 * i + 2] = cloud.kind[i];
-    info[4 * i + 3] = cloud.object[i];
-  }
-  geometry.setAttribute('info', new THREE.BufferAttribute(info, 4));
-  geometry.setAttribute('field', new THREE.BufferAttribute(cloud.field ?? new Float32Array(cloud.count), 1));
-  geometry.computeBoundingSphere();
+  const floats = new THREE.InterleavedBuffer(cloud.floats, cloud.stride / 4);
+  const bytes = new THREE.InterleavedBuffer(cloud.bytes, cloud.stride);
+  geometry.setAttribute('position', new THREE.InterleavedBufferAttribute(floats, 3, cloud.at.position));
+  geometry.setAttribute('normal', new THREE.InterleavedBufferAttribute(floats, 3, cloud.at.normal));
+  geometry.setAttribute('info', new THREE.InterleavedBufferAttribute(bytes, 4, cloud.at.info));
+  // Without a field the shader does not read it (useField); x stands in, so nothing is allocated.
+  geometry.setAttribute('field', new THREE.InterleavedBufferAttribute(floats, 1, cloud.at.field >= 0 ? cloud.at.field : cloud.at.position));
   const points = new THREE.Points(geometry, material);
   points.frustumCulled = false;
   return points;

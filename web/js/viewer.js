@@ -116,7 +116,7 @@ export class Viewer {
     this.base.result = result;
     const side = boxSide(result.box);
     this.layers.setBase(result, side);
-    this.shared.useField.value = result.cloud.field !== null;
+    this.shared.useField.value = result.cloud.at.field >= 0;
     this.shared.fieldRange.value = result.fieldRange;
     this.stage.box = result.box;
     if (reframe) this.resetView();

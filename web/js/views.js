@@ -4,6 +4,7 @@
 // field of view.
 
 import * as THREE from 'three';
+import { coordinate, depthOf } from './ply.js';
 
 const radians = THREE.MathUtils.degToRad;
 
@@ -23,9 +24,9 @@ export function pointsBox(cloud, side) {
   if (cloud.count === 0) return null;
   const b = [Infinity, -Infinity, Infinity, -Infinity, Infinity, -Infinity];
   for (let i = 0; i < cloud.count; ++i) {
-    const h = side * 2 ** -cloud.depth[i] / 2;
+    const h = side * 2 ** -depthOf(cloud, i) / 2;
     for (let k = 0; k < 3; ++k) {
-      const v = cloud.position[3 * i + k];
+      const v = coordinate(cloud, i, k);
       b[2 * k] = Math.min(b[2 * k], v - h);
       b[2 * k + 1] = Math.max(b[2 * k + 1], v + h);
     }
