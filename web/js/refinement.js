@@ -37,7 +37,7 @@ export class Refinement {
     this.timer = null;
     const v = this.viewer, s = v.stage, layers = v.layers;
     if (!layers.base || v.base.inFlight) return;
-    const p = plan({ front: frontPoints(layers, s.camera, v.keeps), camera: s.camera, heightPx: s.heightPx,
+    const p = plan({ front: frontPoints(layers, s.camera, v.keeps), camera: s.camera, heightPx: s.fullHeightPx,
       box: s.box, boxSide: layers.boxSide, maxDepth: v.limits.max_depth,
       targetDistance: s.camera.position.distanceTo(s.controls.target),
       cameraInside: inside(s.box, ...s.camera.position.toArray(), 0) });

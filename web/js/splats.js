@@ -10,6 +10,12 @@ import * as THREE from 'three';
 export const MAX_HIDE_BOXES = 8;
 const HIDE_PLANES = 6;  // a view frustum's
 
+// While the camera moves, a layer of more than MOVING_POINTS points draws
+// every k-th of them (their Morton order spreads those evenly) with splats
+// sqrt(k) times wider, so that frames stay quick on a slow GPU (or none);
+// the whole layer is drawn again when the camera stops.
+const MOVING_POINTS = 300_000;
+
 // A colour as render/color.cpp takes it: the bytes over 255, no colour management.
 const rgb = (hex) => new THREE.Vector3(((hex >> 16) & 255) / 255, ((hex >> 8) & 255) / 255, (hex & 255) / 255);
 
@@ -40,7 +46,7 @@ export function sharedUniforms() {
 }
 
 const vertexShader = /* glsl */ `
-uniform float boxSide, splat, viewportHeight, fieldRange;
+uniform float boxSide, splat, viewportHeight, fieldRange, thin;
 uniform bool orthographic, useField, clipEnabled;
 uniform vec3 front, back, singular, curve, cut, otherFront, otherBack;
 uniform vec3 lightDir[2];
@@ -115,7 +121,7 @@ void main() {
   float diagonal = 1.7320508 * side;
   if (info.z > 0.5) mv.xyz += v * diagonal;  // curves and contours drawn over the surface they lie on
   gl_Position = projectionMatrix * mv;
-  gl_PointSize = max(1.0, diagonal * splat * projectionMatrix[1][1] * 0.5 * viewportHeight / gl_Position.w);
+  gl_PointSize = max(1.0, thin * diagonal * splat * projectionMatrix[1][1] * 0.5 * viewportHeight / gl_Position.w);
   vColor = shade(normalMatrix * normal, v, clipped > -side);
 }
 `;
@@ -136,6 +142,7 @@ export function splatMaterial(shared) {
     uniforms: {
       ...shared,
       hideCount: { value: 0 },
+      thin: { value: 1 },
       hideMin: { value: Array.from({ length: MAX_HIDE_BOXES }, () => new THREE.Vector3()) },
       hideMax: { value: Array.from({ length: MAX_HIDE_BOXES }, () => new THREE.Vector3()) },
       hidePlanes: { value: Array.from({ length: MAX_HIDE_BOXES * HIDE_PLANES }, () => new THREE.Vector4()) },
@@ -170,6 +177,19 @@ export function splatPoints(cloud, material) {
   // Without a field the shader does not read it (useField); x stands in, so nothing is allocated.
   geometry.setAttribute('field', new THREE.InterleavedBufferAttribute(floats, 1, cloud.at.field >= 0 ? cloud.at.field : cloud.at.position));
   const points = new THREE.Points(geometry, material);
+  if (cloud.count > MOVING_POINTS) {
+    const k = Math.ceil(cloud.count / MOVING_POINTS);
+    const every = Uint32Array.from({ length: Math.ceil(cloud.count / k) }, (_, i) => i * k);
+    points.userData.sparse = { index: new THREE.BufferAttribute(every, 1), k };
+  }
   points.frustumCulled = false;
   return points;
+}
+
+// Draws `points` thinned (every k-th point, wider splats) while `moving`, whole otherwise.
+export function setMoving(points, moving) {
+  const sparse = points.userData.sparse;
+  if (!sparse) return;
+  points.geometry.setIndex(moving ? sparse.index : null);
+  points.material.uniforms.thin.value = moving ? Math.sqrt(sparse.k) : 1;
 }

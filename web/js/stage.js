@@ -1,10 +1,14 @@
 // The WebGL stage: renderer, cameras (perspective and orthographic), orbit
 // controls with mouse and touch, and a render loop that draws only when
-// something changed (or continuously while `spinning`).
+// something changed (or continuously while `spinning`), lighter while the
+// camera moves (thinned layers at half the resolution), whole when it stops.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { fitClipRange } from './views.js';
+import { setMoving } from './splats.js';
+
+const MOVING_MS = 200;  // the camera counts as moving this long after its last change
 
 export const FOV = 30;  // render's default --fov
 
@@ -24,7 +28,9 @@ export class Stage {
     this.camera = this.perspective;
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.zoomToCursor = true;
-    this.controls.addEventListener('change', () => { this.dirty = true; onCameraChange(); });
+    this.controls.addEventListener('change', () => { this.dirty = true; this.changedAt = performance.now(); onCameraChange(); });
+    this.changedAt = -Infinity;
+    this.moving = false;
     this.box = [-1, 1, -1, 1, -1, 1];
     this.dirty = true;
     this.spinning = null;  // a function called before each frame while set
@@ -35,9 +41,11 @@ export class Stage {
     this.renderer.setAnimationLoop(() => this.frame());
   }
 
-  // The drawing buffer's height in pixels (what gl_PointSize counts in).
+  // The drawing buffer's height in pixels now (what gl_PointSize counts in; halved while moving).
   get heightPx() { return this.renderer.getDrawingBufferSize(new THREE.Vector2()).y; }
-  get widthPx() { return this.renderer.getDrawingBufferSize(new THREE.Vector2()).x; }
+  // The canvas in device pixels: the still picture's size, which refinement and the PNG are for.
+  get fullHeightPx() { return Math.max(1, Math.round(this.canvas.clientHeight * window.devicePixelRatio)); }
+  get fullWidthPx() { return Math.max(1, Math.round(this.canvas.clientWidth * window.devicePixelRatio)); }
 
   resize() {
     const w = Math.max(1, this.canvas.clientWidth), h = Math.max(1, this.canvas.clientHeight);
@@ -81,6 +89,14 @@ export class Stage {
 
   frame() {
     if (this.spinning) this.spinning();
+    const moving = this.spinning !== null || performance.now() - this.changedAt < MOVING_MS;
+    if (moving !== this.moving) {
+      this.moving = moving;
+      for (const object of this.scene.children) setMoving(object, moving);
+      // Half the resolution while moving: a quarter of the fragments, the cost of software WebGL.
+      this.renderer.setPixelRatio(window.devicePixelRatio / (moving ? 2 : 1));
+      this.resize();
+    }
     if (!this.dirty && !this.spinning) return;
     fitClipRange(this.camera, this.controls, this.box);
     this.renderer.render(this.scene, this.camera);

@@ -167,7 +167,7 @@ export class Viewer {
   async downloadPng() {
     const s = this.stage, camera = s.camera;
     try {
-      const blob = await getRender(this.request(), { width: s.widthPx, height: s.heightPx, eye: camera.position.toArray(),
+      const blob = await getRender(this.request(), { width: s.fullWidthPx, height: s.fullHeightPx, eye: camera.position.toArray(),
         target: s.controls.target.toArray(), fov: s.perspective.fov, orthographic: camera.isOrthographicCamera });
       const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: 'isocloud.png' });
       a.click();
