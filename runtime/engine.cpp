@@ -36,12 +36,11 @@ void merge(EngineStats& into, const EngineStats& part) {
 // page faults).
 int kept_depth(const EngineOptions& options) { return std::max(options.depth - 4, 0); }
 
-// Phase one: breadth-first from the root until there are enough nodes to
-// share among the threads, or the level of the plotting blocks (two above the plot depth) is reached.
-std::vector<Cell> first_phase(OctreeWorker& worker, int& depth, std::size_t wanted, EngineStats& stats, const EngineOptions& o,
-                              int kept_level, std::vector<Cell>& kept) {
-  std::vector<Cell> level = {{0, 0, 0}};
-  depth = 0;
+// Phase one: breadth-first from `level`, the nodes at `depth` (the root, or
+// a resumed octree's cells), until there are enough nodes to share among
+// the threads, or the level of the plotting blocks (two above the plot depth) is reached.
+std::vector<Cell> first_phase(OctreeWorker& worker, std::vector<Cell> level, int& depth, std::size_t wanted, EngineStats& stats,
+                              const EngineOptions& o, int kept_level, std::vector<Cell>& kept) {
   while (depth + 2 < o.depth && !level.empty() && level.size() < wanted) {
     if (depth == kept_level) kept = level;  // the tasks start below the kept level
     std::vector<Cell> next;
@@ -87,6 +86,9 @@ void check(const ImplicitSet& set, const EngineOptions& options) {
 int thread_count(const EngineOptions& options) {
   return options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
 }
+
+// Enough tasks for the threads to share the work evenly.
+std::size_t tasks_wanted(const EngineOptions& o) { return 64 * static_cast<std::size_t>(thread_count(o)); }
 
 // Phase two: the depth-first subdivision of each task (nodes at `depth`) on
 // the threads, then the cloud in task order.
@@ -153,7 +155,7 @@ PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
     cloud.stats.depths.resize(1);
     cloud.stats.depths[0].interval_evaluations = 1;
     if (holds && root_worker.in_region({0, 0, 0}, 0))
-      tasks = first_phase(root_worker, first_depth, 64 * static_cast<std::size_t>(thread_count(options)), cloud.stats, options,
+      tasks = first_phase(root_worker, {{0, 0, 0}}, first_depth, tasks_wanted(options), cloud.stats, options,
                           shared.kept_depth, cloud.octree.cells);
   }
   run_tasks(shared, tasks, first_depth, cloud);
@@ -173,16 +175,20 @@ PointCloud resume(const ImplicitSet& set, const KeptOctree& octree, const Engine
     throw std::invalid_argument("an octree is resumed at a plot depth at least two below its cells'");
   const auto start = std::chrono::steady_clock::now();
   SharedRun shared{set, deeper};
+  shared.kept_depth = kept_depth(deeper);
   PointCloud cloud;
+  int first_depth = octree.depth;
   std::vector<Cell> tasks;
   {
     OctreeWorker worker(shared);
     for (const Cell& cell : octree.cells) {
       if (worker.in_region(cell, octree.depth)) tasks.push_back(cell);
     }
+    // A small region meets few kept cells: split them as a run from the root does, so that the threads share the work.
+    tasks = first_phase(worker, std::move(tasks), first_depth, tasks_wanted(deeper), cloud.stats, deeper, shared.kept_depth,
+                        cloud.octree.cells);
   }
-  shared.kept_depth = kept_depth(deeper);
-  run_tasks(shared, tasks, octree.depth, cloud);
+  run_tasks(shared, tasks, first_depth, cloud);
   cloud.stats.seconds = seconds_since(start);
   return cloud;
 }

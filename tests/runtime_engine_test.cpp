@@ -316,15 +316,31 @@ bool same_points(const runtime::PointCloud& a, const runtime::PointCloud& b) {
 
 }  // namespace
 
-TEST_CASE("a region gives exactly the whole box's points in the nodes meeting it") {
+// Steiner's surface at depth 6 run on the whole box and on the part of it
+// that `restrict` sets in the options, with each point at its node's centre
+// (so that a point names its node).
+struct WholeAndPart {
+  runtime::EngineOptions options;
+  runtime::PointCloud whole, part;
+};
+
+template <class Restrict>
+WholeAndPart whole_and_part(Restrict restrict_to) {
   Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
   const runtime::SurfaceFunctions f = runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue);
-  runtime::EngineOptions options;
-  options.depth = 6;
-  options.render_point = runtime::RenderPoint::Center;  // so that a point names its node
-  const runtime::PointCloud whole = runtime::generate(f, options);
-  options.region = runtime::Box{{0.1, -0.7, -0.2}, {0.9, 0.3, 0.6}};
-  const runtime::PointCloud part = runtime::generate(f, options);
+  WholeAndPart r;
+  r.options.depth = 6;
+  r.options.render_point = runtime::RenderPoint::Center;
+  r.whole = runtime::generate(f, r.options);
+  restrict_to(r.options);
+  r.part = runtime::generate(f, r.options);
+  return r;
+}
+
+TEST_CASE("a region gives exactly the whole box's points in the nodes meeting it") {
+  const auto [options, whole, part] = whole_and_part([](runtime::EngineOptions& o) {
+    o.region = runtime::Box{{0.1, -0.7, -0.2}, {0.9, 0.3, 0.6}};
+  });
   const double h = cell_width(6, 1.0);
   runtime::PointCloud expected;
   for (const auto& p : whole.points) {
@@ -341,15 +357,10 @@ TEST_CASE("a region gives exactly the whole box's points in the nodes meeting it
 }
 
 TEST_CASE("half-spaces (a view's frustum) give exactly the whole box's points in the nodes meeting them") {
-  Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
-  const runtime::SurfaceFunctions f = runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue);
-  runtime::EngineOptions options;
-  options.depth = 6;
-  options.render_point = runtime::RenderPoint::Center;  // so that a point names its node
-  const runtime::PointCloud whole = runtime::generate(f, options);
   // A wedge through the box: two oblique planes.
-  options.half_spaces = {{{1, 1, 0.5}, 0.2}, {{-0.3, 1, -1}, 0.4}};
-  const runtime::PointCloud part = runtime::generate(f, options);
+  const auto [options, whole, part] = whole_and_part([](runtime::EngineOptions& o) {
+    o.half_spaces = {{{1, 1, 0.5}, 0.2}, {{-0.3, 1, -1}, 0.4}};
+  });
   const double h = cell_width(6, 1.0);
   runtime::PointCloud expected;
   for (const auto& p : whole.points) {
