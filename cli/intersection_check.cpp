@@ -23,6 +23,7 @@ scene::Run presence_run(const scene::Run& run) {
 void check_intersections(scene::Session& session, const scene::Scene& scene, const scene::Run& run,
                          const scene::CloudResult& cloud, std::ostream& warnings) {
   if (cloud.cloud.stats.stopped != runtime::StopReason::Finished) return;  // a partial cloud proves nothing
+  if (run.region || !run.half_spaces.empty()) return;  // nor does a part of the box: the curve may lie elsewhere
   std::vector<bool> drawn(scene.curves.size(), false);
   for (const runtime::CloudPoint& p : cloud.cloud.points) {
     if (p.kind == runtime::ObjectKind::Curve && p.object < drawn.size()) drawn[p.object] = true;

@@ -46,17 +46,26 @@ SessionPool::Entry* SessionPool::idle_entry(const std::string& key) {
   return oldest;
 }
 
-SessionPool::Lease SessionPool::lease(const std::string& key) {
+SessionPool::Lease SessionPool::lease(const std::string& key, const std::atomic<bool>* cancel) {
   std::unique_lock lock(mutex_);
   Entry* entry = nullptr;
-  if (!freed_.wait_for(lock, wait_, [&] { return (entry = idle_entry(key)) != nullptr; }))
-    throw ServerBusy("the server is busy: every session is in use; try again");
-  if (entry->key != key) {
-    entry->key = key;
-    if (++entry->surfaces > surfaces_per_session) *entry = Entry{std::make_unique<scene::Session>(standard_library()), key};
+  const auto give_up = std::chrono::steady_clock::now() + wait_;
+  // Woken by a freed session, and every 50 ms to see whether the request was cancelled.
+  while (!(entry = idle_entry(key))) {
+    if (cancel && cancel->load()) throw scene::Cancelled();
+    if (std::chrono::steady_clock::now() > give_up) throw ServerBusy("the server is busy: every session is in use; try again");
+    freed_.wait_for(lock, std::chrono::milliseconds(50));
   }
   entry->busy = true;
   entry->last_used = ++clock_;
+  const bool renew = entry->key != key && ++entry->surfaces > surfaces_per_session;
+  entry->key = key;
+  lock.unlock();
+  // A worn session is replaced outside the lock: building one and tearing the old one down take a while.
+  if (renew) {
+    entry->session = std::make_unique<scene::Session>(standard_library());
+    entry->surfaces = 0;
+  }
   return Lease(*this, *entry);
 }
 

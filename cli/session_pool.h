@@ -4,6 +4,7 @@
 // kernels and kept octree it can reuse).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -45,8 +46,9 @@ class SessionPool {
 
   // A session for requests on the surfaces `key` names: the idle one that
   // last served `key`, else a new one while fewer than `capacity` exist,
-  // else the idle one least recently used. Throws ServerBusy after `wait`.
-  Lease lease(const std::string& key);
+  // else the idle one least recently used. Throws ServerBusy after `wait`,
+  // and scene::Cancelled as soon as `cancel` is set while it waits.
+  Lease lease(const std::string& key, const std::atomic<bool>* cancel);
 
  private:
   Entry* idle_entry(const std::string& key);

@@ -3,6 +3,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <iostream>
@@ -37,6 +38,9 @@ void open_in_browser(const std::string& url) {
 }
 
 void run_view(const ViewOptions& o) {
+  if (o.settings.depth > o.settings.max_depth)
+    throw std::runtime_error("--depth " + std::to_string(o.settings.depth) + " is more than --max-depth " +
+                             std::to_string(o.settings.max_depth));
   // The first surface is read now, so that a bad one fails before the server starts.
   scene::Session check = make_session(1);
   check.load({{"formula", o.settings.surface}, {}});
@@ -49,11 +53,17 @@ void run_view(const ViewOptions& o) {
   std::signal(SIGPIPE, SIG_IGN);  // a page closed mid-answer must not end the server
   if (o.open) open_in_browser(url);
   const Interruption interruption;
+  std::atomic<bool> served = false;
+  // Ctrl-C cancels the running requests and stops the server; stop() is
+  // repeated until serve() returns, in case it came before the server listened.
   std::thread watcher([&] {
-    while (!interruption.flag()->load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    server.stop();
+    while (!served.load()) {
+      if (interruption.flag()->load()) server.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   });
   server.serve();
+  served.store(true);
   watcher.join();
   std::cerr << "isocloud: stopped\n";
 }

@@ -32,9 +32,16 @@ namespace {
 
 using nlohmann::json;
 
+// Per-request limits beyond the settings': each surface of a request is a
+// compile and an engine run, and each session keeps its last image.
+constexpr std::size_t max_curves = 16;
+constexpr std::size_t max_image_pixels = 2048 * 2048;
+constexpr int max_image_passes = 16;
+
 void answer_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  // A message may quote bytes of the request that are not UTF-8; they are replaced, not refused.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 // Every handler answers errors as JSON: 400 for what the request got wrong
@@ -63,8 +70,6 @@ httplib::Server::Handler answered(Handler handler) {
 
 json box_json(const parser::Box& b) { return json::array({b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]}); }
 json box_json(const runtime::Box& b) { return box_json(parser::Box{b.lo, b.hi}); }
-
-std::string box_header(const runtime::Box& b) { return box_text(b); }
 
 json surface_json(const parser::Surface& s, const std::vector<parser::Override>& overrides) {
   json parameters = json::array();
@@ -124,7 +129,8 @@ std::string read_file(const std::filesystem::path& path) {
 struct ViewServer::State {
   explicit State(ViewerSettings s) : settings(std::move(s)), pool(settings.sessions, std::chrono::seconds(30)) {}
 
-  void check_limits(scene::Run& run) const;
+  void check_limits(const scene::Scene& scene, scene::Run& run) const;
+  void check_image_limits(const scene::View& view) const;
   void serve_surfaces(httplib::Response& res) const;
   void serve_surface(const httplib::Request& req, httplib::Response& res);
   void serve_cloud(const httplib::Request& req, httplib::Response& res);
@@ -140,17 +146,30 @@ struct ViewServer::State {
   std::atomic<std::uint64_t> images = 0;  // names the temporary files of rendered images
 };
 
-void ViewServer::State::check_limits(scene::Run& run) const {
+void ViewServer::State::check_limits(const scene::Scene& scene, scene::Run& run) const {
+  if (scene.curves.size() > max_curves || scene.contours.size() > max_curves)
+    throw BadRequest("at most " + std::to_string(max_curves) + " intersect= and " + std::to_string(max_curves) +
+                     " contour= in one request");
   if (run.depth > settings.max_depth)
     throw BadRequest("depth " + std::to_string(run.depth) + " is more than the server allows (" +
                      std::to_string(settings.max_depth) + ")");
   run.max_points = std::min(run.max_points, settings.max_points);
 }
 
+void ViewServer::State::check_image_limits(const scene::View& view) const {
+  if (static_cast<std::size_t>(view.width) * static_cast<std::size_t>(view.height) > max_image_pixels)
+    throw BadRequest("an image of " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+                     " pixels is more than the server draws (" + std::to_string(max_image_pixels) + " pixels)");
+  if (view.antialias > max_image_passes)
+    throw BadRequest("aa=" + std::to_string(view.antialias) + " is more than the server draws (" +
+                     std::to_string(max_image_passes) + ")");
+}
+
 template <class Work>
 decltype(auto) ViewServer::State::on_session(const QueryPairs& pairs, const scene::Scene& scene, Work&& work) {
-  SessionPool::Lease lease = pool.lease(surfaces_key(scene));
+  // The ticket first: a newer request of the page cancels this one while it waits for a session too.
   const ClientRequests::Ticket ticket = clients.start(query_value(pairs, "client"), seq_of(pairs));
+  SessionPool::Lease lease = pool.lease(surfaces_key(scene), ticket.flag());
   scene::Session& session = lease.session();
   session.set_cancel_flag(ticket.flag());
   struct Reset {
@@ -186,7 +205,6 @@ void ViewServer::State::serve_surface(const httplib::Request& req, httplib::Resp
   }
   if (source.formula.text.empty()) throw BadRequest("the query names no surface (surface=NAME or a formula)");
   scene::Run run;
-  check_limits(run);
   const scene::Scene scene = scene::scene_of(source);
   json answer = on_session(pairs, scene, [&](scene::Session& session) {
     const parser::Surface& s = session.load(source).surface;
@@ -201,7 +219,7 @@ void ViewServer::State::serve_surface(const httplib::Request& req, httplib::Resp
 void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Response& res) {
   const QueryPairs pairs = query_pairs(req.target);
   PointsRequest request = parsed_request<PointsRequest>(pairs, cloud_query_names(), add_points_request_options);
-  check_limits(request.run);
+  check_limits(request.scene, request.run);
   on_session(pairs, request.scene, [&](scene::Session& session) {
     std::ostringstream notes;
     const PointsAnswer answer = compute_points(session, request, notes);
@@ -210,7 +228,7 @@ void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Respon
     res.set_header("X-Isocloud-Points", std::to_string(answer.points.size()));
     res.set_header("X-Isocloud-Engine-Ms", std::to_string(1000 * answer.cloud.stats.seconds));
     res.set_header("X-Isocloud-Reused", answer.reused ? "1" : "0");
-    res.set_header("X-Isocloud-Box", box_header(answer.box));
+    res.set_header("X-Isocloud-Box", box_text(answer.box));
     res.set_header("X-Isocloud-Depth", std::to_string(request.run.depth));
     res.set_header("X-Isocloud-Stopped", answer.cloud.stats.stopped == runtime::StopReason::Finished
                                              ? "finished" : "point budget");
@@ -224,7 +242,8 @@ void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Respon
 void ViewServer::State::serve_image(const httplib::Request& req, httplib::Response& res) {
   const QueryPairs pairs = query_pairs(req.target);
   ImageRequest request = parsed_request<ImageRequest>(pairs, image_query_names(), add_image_request_options);
-  check_limits(request.run);
+  check_limits(request.scene, request.run);
+  check_image_limits(request.view);
   check_scene(request.scene);
   // The image library writes files; the PNG is written to a temporary one and read back.
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
@@ -277,6 +296,9 @@ int ViewServer::bind() {
 
 void ViewServer::serve() { state_->http.listen_after_bind(); }
 
-void ViewServer::stop() { state_->http.stop(); }
+void ViewServer::stop() {
+  state_->clients.cancel_all();
+  state_->http.stop();
+}
 
 }  // namespace isocloud::cli

@@ -36,6 +36,8 @@ class ViewServer {
   int bind();
   // Serves until stop() is called (from another thread).
   void serve();
+  // Cancels the running requests, refuses new ones and ends serve() once
+  // they have answered; call it again if serve() had not started listening.
   void stop();
 
  private:

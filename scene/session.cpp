@@ -136,6 +136,9 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
       throw std::invalid_argument("a curve names surface " + std::to_string(i) + ", which the scene does not have");
     return functions(load(scene.surfaces[static_cast<std::size_t>(i)]).plotted, run.test, run.backend);
   };
+  // A point's object is a byte.
+  if (scene.surfaces.size() > 256 || scene.curves.size() > 256)
+    throw std::invalid_argument("a scene has at most 256 surfaces and 256 curves");
   // Every surface compiled first, so that a bad one fails before any engine runs.
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) surface(static_cast<int>(i));
   const auto generate = [&](const runtime::ImplicitSet& set) {
@@ -144,18 +147,22 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
     return part;
   };
   runtime::PointCloud cloud = generate({{surface(0)}, runtime::ObjectKind::Surface, 0});
-  const auto append = [&](const runtime::PointCloud& part) {
+  // The point budget is the whole cloud's: each later run gets what is left of it.
+  const auto append = [&](const runtime::ImplicitSet& set) {
+    if (cloud.stats.stopped != runtime::StopReason::Finished) return;
+    options.max_points = run.max_points - std::min(run.max_points, cloud.points.size());
+    const runtime::PointCloud part = options.max_points > 0 ? generate(set) : runtime::PointCloud{};
     cloud.points.insert(cloud.points.end(), part.points.begin(), part.points.end());
     cloud.stats.seconds += part.stats.seconds;
-    if (cloud.stats.stopped == runtime::StopReason::Finished) cloud.stats.stopped = part.stats.stopped;
+    cloud.stats.stopped = options.max_points > 0 ? part.stats.stopped : runtime::StopReason::PointBudget;
   };
   // The other shown surfaces and each curve are runs of their own, their points after the first surface's.
   const std::size_t shown = std::min(scene.shown, scene.surfaces.size());
   for (std::size_t i = 1; i < shown; ++i)
-    append(generate({{surface(static_cast<int>(i))}, runtime::ObjectKind::Surface, static_cast<std::uint8_t>(i)}));
+    append({{surface(static_cast<int>(i))}, runtime::ObjectKind::Surface, static_cast<std::uint8_t>(i)});
   for (std::size_t k = 0; k < scene.curves.size(); ++k) {
     const auto [i, j] = scene.curves[k];
-    append(generate({{surface(i), surface(j)}, runtime::ObjectKind::Curve, static_cast<std::uint8_t>(k)}));
+    append({{surface(i), surface(j)}, runtime::ObjectKind::Curve, static_cast<std::uint8_t>(k)});
   }
   return cloud;
 }
@@ -164,7 +171,7 @@ CloudResult Session::cloud(const Scene& scene, const Run& run) { return memoised
 
 CloudResult Session::memoised_cloud(bool framing, const Scene& scene, const Run& run) {
   Scene geometry = geometry_of(scene);
-    const bool part = run.region || !run.half_spaces.empty();
+  const bool part = run.region || !run.half_spaces.empty();
   std::optional<State::KeptCloud>& kept = framing ? state_->framing_cloud : part ? state_->region_cloud : state_->cloud;
   if (kept && kept->geometry == geometry && kept->run == run) return {kept->cloud, kept->box, true};
   const runtime::Box box = box_of(scene, run);

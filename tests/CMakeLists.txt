@@ -12,7 +12,16 @@ target_compile_definitions(isocloud_test_support PUBLIC
 isocloud_warnings(isocloud_test_support)
 
 # isocloud_test(<name> <sources>...): one doctest program, each TEST_CASE a ctest test.
+# A ';' in a test's name would split it into two ctest tests that match no
+# TEST_CASE and so run nothing, silently: such names are refused here.
 function(isocloud_test name)
+  foreach(source IN LISTS ARGN)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} split REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(split)
+      message(FATAL_ERROR "${source}: a TEST_CASE name with ';' would run as no test: ${split}")
+    endif()
+  endforeach()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE isocloud_test_support)
   isocloud_warnings(${name})

@@ -28,7 +28,7 @@ TEST_CASE("eval prints the value at a point, for a formula and for a surface nam
   CHECK(run("eval steiner --at 0.3,0.2,0.1").out == "-0.0011\n");
 }
 
-TEST_CASE("eval --grad adds the gradient; -D sets parameters; coordinates may be expressions") {
+TEST_CASE("eval --grad adds the gradient, -D sets parameters, coordinates may be expressions") {
   const CommandResult r = run("eval 'x^2 + a y' -D a=3 --at 1,2,0 --grad");
   CHECK(r.status == 0);
   CHECK(r.out == "7\n2, 3, 0\n");

@@ -45,7 +45,7 @@ TEST_CASE("the interpreter evaluates several roots of one tape") {
   CHECK(out[2] == doctest::Approx(std::atan2(2.0, 1.0)));
 }
 
-TEST_CASE("sign, min and max; min and max are undefined where an operand is") {
+TEST_CASE("sign, min and max, min and max are undefined where an operand is") {
   CHECK(ir::apply(ir::Op::Sign, -0.5, 0, 0) == -1);
   CHECK(ir::apply(ir::Op::Sign, 0.0, 0, 0) == 0);
   CHECK(std::isnan(ir::apply(ir::Op::Sign, NAN, 0, 0)));

@@ -1,6 +1,7 @@
 // isocloud points: the engine from the command line.
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "support/program.h"
@@ -34,6 +35,39 @@ TEST_CASE("points writes a binary PLY cloud and JSON statistics") {
   for (const char* key : {"\"points\"", "\"seconds\"", "\"depths\"", "\"nodes\"", "\"interval_evaluations\"",
                           "\"point_evaluations\""})
     CHECK(stats.find(key) != std::string::npos);
+}
+
+TEST_CASE("points --color-by writes the field at every point, and the records start 4-byte aligned") {
+  TempFolder dir("points");
+  // A sphere of radius 1.5: Gaussian curvature 1/r^2 everywhere.
+  const auto r = run_isocloud("points 'x^2+y^2+z^2-2.25' --box -2,2 --depth 6 --color-by gauss -o " + dir / "k.ply");
+  REQUIRE(r.status == 0);
+  const std::string ply = read_file(file(dir, "k.ply"));
+  const std::size_t body = ply.find("end_header\n") + 11;
+  CHECK(body % 4 == 0);
+  CHECK(ply.find("property uchar object\nproperty float field\nend_header\n") != std::string::npos);
+  const std::size_t count = std::stoul(ply.substr(ply.find("element vertex ") + 15));
+  REQUIRE(count > 1000);
+  REQUIRE(ply.size() - body == count * 32);
+  for (std::size_t i = 0; i < count; i += 97) {
+    float k = 0;
+    std::memcpy(&k, ply.data() + body + 32 * i + 28, sizeof k);
+    CHECK(k == doctest::Approx(1 / 2.25).epsilon(0.02));
+  }
+}
+
+TEST_CASE("points --region and --half-space give the whole box's points of the nodes meeting them") {
+  TempFolder dir("points");
+  REQUIRE(run_isocloud("points steiner --depth 7 --region 0,1,0,1,-1,1 -o " + dir / "r.ply").status == 0);
+  REQUIRE(run_isocloud("points steiner --depth 7 --half-space 1,0,0,0 --half-space 0,2,0,0 -o " + dir / "h.ply").status == 0);
+  REQUIRE(run_isocloud("points steiner --depth 7 -o " + dir / "w.ply").status == 0);
+  const std::string region = read_file(file(dir, "r.ply")), half = read_file(file(dir, "h.ply"));
+  CHECK(region == half);
+  CHECK(region.size() < read_file(file(dir, "w.ply")).size() / 2);
+  const auto bad = run_isocloud("points steiner --depth 5 --half-space 1,0,0 -o " + dir / "x.ply");
+  CHECK(bad.status != 0);
+  CHECK(bad.err.find("NX,NY,NZ,OFFSET") != std::string::npos);
+  CHECK(!std::filesystem::exists(dir.path / "x.ply"));
 }
 
 TEST_CASE("points --ascii, every exclusion test, and the engine options") {

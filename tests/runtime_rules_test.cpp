@@ -68,7 +68,7 @@ TEST_CASE("property: the lattice gives the same double for the same point at eve
   }
 }
 
-TEST_CASE("property: the edge-root centroid of a plane lies on it, inside the node; without roots, the centre") {
+TEST_CASE("property: the edge-root centroid of a plane lies on it, inside the node, without roots, the centre") {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1, 1);
   const Vec lo{0.25, -0.5, 1.0}, hi{0.5, -0.25, 1.5};
@@ -82,8 +82,8 @@ TEST_CASE("property: the edge-root centroid of a plane lies on it, inside the no
     const Vec p = rules::edge_root_centroid(lo, hi, corner);
     CHECK(std::fabs(dot(n, p) - dot(n, q)) <= 1e-12);
     for (std::size_t a = 0; a < 3; ++a) CHECK((p[a] >= lo[a] && p[a] <= hi[a]));
-    // one smooth sheet is never singular at its render point
-    CHECK_FALSE(rules::singular(std::sqrt(dot(n, n)), hi[0] - lo[0], rules::corner_spread(corner)));
+    // one smooth sheet is never singular at its render point (h: the node's largest side, as the engine passes it)
+    CHECK_FALSE(rules::singular(std::sqrt(dot(n, n)), hi[2] - lo[2], rules::corner_spread(corner)));
   }
   CHECK(rules::edge_root_centroid(lo, hi, linear_corners({1, 0, 0}, 5, lo, hi)) == centre);
 }
@@ -119,7 +119,7 @@ TEST_CASE("pruning: three closer neighbours that may hold the set make a false p
   CHECK(rules::false_positive(26));
 }
 
-TEST_CASE("property: closeness is |f| or, for a plane, the exact distance; a set's is its largest, NaN wins") {
+TEST_CASE("property: closeness is |f| or, for a plane, the exact distance, a set's is its largest, NaN wins") {
   std::mt19937 rng(15);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 500; ++trial) {

@@ -55,7 +55,7 @@ TEST_CASE("scene values are equal and hash alike exactly when their contents are
   CHECK(std::unordered_set<scene::View>{v1, v2, v1}.size() == 2);
 }
 
-TEST_CASE("a changed view re-renders the kept cloud; a changed surface runs the engine again") {
+TEST_CASE("a changed view re-renders the kept cloud, a changed surface runs the engine again") {
   scene::Session session = make_session();
   const scene::Scene sphere = formula_scene("x^2 + y^2 + z^2 - 1");
   scene::View view = small_view();
@@ -84,7 +84,7 @@ TEST_CASE("compiled functions are kept per expression, exclusion test and back e
   CHECK(session.load({{"other", "x^2 + y^2 - z"}, {}}).root == f);
 }
 
-TEST_CASE("a parameter changes the surface; the same values load the same surface") {
+TEST_CASE("a parameter changes the surface, the same values load the same surface") {
   scene::Session session = make_session();
   const ir::NodeId r1 = session.load({{"formula", "x^2 + y^2 + z^2 - r^2"}, {"r=1"}}).root;
   const ir::NodeId r2 = session.load({{"formula", "x^2 + y^2 + z^2 - r^2"}, {"r=2"}}).root;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstring>
 #include <future>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,10 @@ TEST_CASE("GET /cloud.ply answers the bytes isocloud points writes for the same 
       {"surface=barth&depth=6&test=interval&p.phi=1.5&prune=0", "barth --depth 6 --test interval -D phi=1.5 --no-prune"},
       {"surface=x%5E2%2By%5E2%2Bz%5E2-1&box=-1.5,1.5&depth=6&region=0,1,0,1,0,1",
        "'x^2+y^2+z^2-1' --box -1.5,1.5 --depth 6 --region 0,1,0,1,0,1"},
+      // The whole box first, then a part of it three levels deeper: the server resumes the kept octree.
+      {"surface=steiner&depth=6", "steiner --depth 6"},
+      {"surface=steiner&depth=9&region=0.1,0.3,-0.2,0.2,0,1&half_space=1,1,0,-0.05",
+       "steiner --depth 9 --region 0.1,0.3,-0.2,0.2,0,1 --half-space 1,1,0,-0.05"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.query);
@@ -130,6 +135,10 @@ TEST_CASE("bad requests are answered 400 with a JSON message, and the server sta
   refused("/cloud.ply?surface=st%zz", "malformed %-escape");
   refused("/cloud.ply?depth=5", "names no surface");
   refused("/api/surface?surface=x%2B", "formula:1:");
+  refused("/cloud.ply?surface=x%FF&depth=4", "unexpected character");  // not UTF-8: still a JSON message
+  std::string curves;
+  for (int k = 0; k < 17; ++k) curves += "&intersect=z-0." + std::to_string(k);
+  refused("/cloud.ply?surface=steiner&depth=4" + curves, "at most 16 intersect=");
   // A target beyond the HTTP layer's 8 KB (a long pasted formula) is refused whole, in JSON too.
   const httplib::Result long_target = client.Get("/cloud.ply?surface=" + std::string(9000, 'x') + "&depth=5");
   REQUIRE(long_target);
@@ -155,46 +164,63 @@ TEST_CASE("a point budget stops a request with a partial cloud and says so") {
   CHECK(ply_points(r->body).size() <= 5000 + 64);
 }
 
+// A request long enough (several seconds on 2 cores) to be still running
+// when a quick one has been answered; `seq` 1 of client `slow`.
+const char* const long_request = "/cloud.ply?surface=chmutov14&depth=12&prune=0&client=slow&seq=1";
+
 TEST_CASE("a second request is answered while the first still runs") {
   const ViewServerProcess server;
-  using Clock = std::chrono::steady_clock;
   auto slow = std::async(std::launch::async, [&] {
     httplib::Client c = server.client();
-    const httplib::Result r = c.Get("/cloud.ply?surface=chmutov8&depth=9&prune=0");
-    return std::make_pair(r ? r->status : -1, Clock::now());
+    const httplib::Result r = c.Get(long_request);
+    return r ? r->status : -1;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   httplib::Client client = server.client();
   const httplib::Result quick = client.Get("/cloud.ply?surface=x%5E2%2By%5E2%2Bz%5E2-1&depth=5&box=-1.5,1.5");
-  const Clock::time_point quick_done = Clock::now();
   REQUIRE(quick);
   CHECK(quick->status == 200);
-  const auto [slow_status, slow_done] = slow.get();
-  CHECK(slow_status == 200);
-  CHECK(quick_done < slow_done);
+  CHECK(slow.wait_for(std::chrono::seconds(0)) == std::future_status::timeout);
+  // Then a newer request of the slow one's client cancels it.
+  const httplib::Result newer = client.Get("/cloud.ply?surface=steiner&depth=4&client=slow&seq=2");
+  REQUIRE(newer);
+  CHECK(newer->status == 200);
+  CHECK(slow.get() == 409);
 }
 
-TEST_CASE("a newer request of the same page cancels its older one") {
+TEST_CASE("a newer request of the same page cancels its older one, whenever the older started") {
   const ViewServerProcess server;
   auto older = std::async(std::launch::async, [&] {
     httplib::Client c = server.client();
-    const httplib::Result r = c.Get("/cloud.ply?surface=chmutov8&depth=10&prune=0&client=page&seq=1");
+    const httplib::Result r = c.Get(long_request);
     return r ? r->status : -1;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   httplib::Client client = server.client();
-  const httplib::Result newer = client.Get("/cloud.ply?surface=steiner&depth=5&client=page&seq=2");
+  const httplib::Result newer = client.Get("/cloud.ply?surface=steiner&depth=5&client=slow&seq=2");
   REQUIRE(newer);
   CHECK(newer->status == 200);
   CHECK(older.get() == 409);
   // A request older than one already started is cancelled at once; another page's is not.
-  const httplib::Result stale = client.Get("/cloud.ply?surface=chmutov8&depth=9&client=page&seq=1");
+  const httplib::Result stale = client.Get("/cloud.ply?surface=chmutov8&depth=9&client=slow&seq=1");
   REQUIRE(stale);
   CHECK(stale->status == 409);
   CHECK(body_json(stale)["error"].get<std::string>().find("cancelled") != std::string::npos);
   const httplib::Result other = client.Get("/cloud.ply?surface=steiner&depth=5&client=other&seq=1");
   REQUIRE(other);
   CHECK(other->status == 200);
+}
+
+TEST_CASE("Ctrl-C stops the server at once, cancelling a running request") {
+  ViewServerProcess server;
+  auto running = std::async(std::launch::async, [&] {
+    httplib::Client c = server.client();
+    const httplib::Result r = c.Get(long_request);
+    return r ? r->status : -1;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(server.interrupt() == 0);
+  const int status = running.get();
+  CHECK((status == 409 || status == -1));
 }
 
 TEST_CASE("the surface list and one surface's description") {
@@ -222,7 +248,7 @@ TEST_CASE("the surface list and one surface's description") {
   CHECK(body_json(typed)["name"] == "");
 }
 
-TEST_CASE("GET /render.png is a PNG of the asked size, and Ctrl-C stops the server cleanly") {
+TEST_CASE("GET /render.png is a PNG of the asked size, within the server's limits, and Ctrl-C stops the server cleanly") {
   ViewServerProcess server;
   httplib::Client client = server.client();
   const httplib::Result r = client.Get("/render.png?surface=steiner&depth=7&width=320&height=240&eye=3,2,1.5&target=0,0,0&fov=40");
@@ -237,5 +263,9 @@ TEST_CASE("GET /render.png is a PNG of the asked size, and Ctrl-C stops the serv
   };
   CHECK(be32(16) == 320);
   CHECK(be32(20) == 240);
+  const httplib::Result huge = client.Get("/render.png?surface=steiner&depth=5&width=4000&height=4000");
+  REQUIRE(huge);
+  CHECK(huge->status == 400);
+  CHECK(body_json(huge)["error"].get<std::string>().find("more than the server draws") != std::string::npos);
   CHECK(server.interrupt() == 0);
 }

@@ -91,3 +91,28 @@ test("zooming 16x onto Steiner's z ray refines the view", async () => {
   assert.ok(after.pointsInView > zoomed.pointsInView, `points in view ${zoomed.pointsInView} -> ${after.pointsInView}`);
   assert.ok(await shadedShare() > 0.3, 'the zoomed view has gaps');
 });
+
+test('zooming back out drops the refinement layers', async () => {
+  const zoomed = await stats(page);
+  assert.ok(zoomed.layers > 1);
+  await page.evaluate(() => window.isocloud.zoom(1 / 16));
+  await idle(page);
+  const out = await stats(page);
+  assert.ok(out.layers < zoomed.layers, `layers ${zoomed.layers} -> ${out.layers}`);
+  assert.ok(out.points < zoomed.points);
+  assert.ok(await shadedShare() > 0.03);
+});
+
+test('a camera inside the box refines the surface it sees', async () => {
+  assert.equal(await page.evaluate(() => window.isocloud.setFormula('x^2+y^2+z^2-1')), true);
+  await idle(page);
+  const before = await stats(page);
+  // From near the centre of the sphere, looking at its inside wall.
+  await page.evaluate(() => window.isocloud.lookAt([0.95, 0, 0], [0.2, 0.05, 0.05]));
+  await idle(page);
+  const after = await stats(page);
+  assert.ok(after.refinements > before.refinements, 'no refinement drawn');
+  assert.ok(after.pointsInView > 1000, `points in view ${after.pointsInView}`);
+  assert.ok(await shadedShare() > 0.3, 'the wall in view has gaps');
+  assert.deepEqual(errors.filter((e) => !/status of 400/.test(e)), []);
+});
