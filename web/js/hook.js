@@ -37,7 +37,7 @@ export function installHook(viewer) {
     },
     // Resolves once no cloud request is in flight or pending and the last change is drawn.
     async idle() {
-      while (viewer.base.inFlight || viewer.base.pending || viewer.refinement.pending) await sleep(20);
+      while (viewer.base.inFlight || viewer.base.pending || viewer.refinement.pending || stage.moving) await sleep(20);
       await stage.drawn();
     },
     // Turns the camera about the target's vertical for `seconds`; resolves to frames per second.

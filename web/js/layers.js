@@ -50,7 +50,7 @@ export class Layers {
   add(result, part) {
     const material = splatMaterial(this.shared);
     const layer = { cloud: result.cloud, depth: result.depth, part, material, hides: [],
-      points: splatPoints(result.cloud, material), born: performance.now() };
+      points: splatPoints(result.cloud, material) };
     this.list.push(layer);
     this.scene.add(layer.points);
     while (this.list.length > 1 && (this.list.length - 1 > MAX_HIDE_BOXES || this.totalPoints > this.budget) &&

@@ -21,12 +21,14 @@ export class Refinement {
   get pending() { return this.timer !== null || this.inFlight !== null; }
 
   cameraMoved() {
+    ++this.generation;  // ends the stages of the view before
     this.stoppedAt = performance.now();
     clearTimeout(this.timer);
     this.timer = this.paused ? null : setTimeout(() => this.check(), SETTLE_MS);
   }
 
   cancel() {
+    ++this.generation;
     clearTimeout(this.timer);
     this.timer = null;
     this.inFlight?.abort();
@@ -69,14 +71,15 @@ export class Refinement {
     this.inFlight = abort;
     let result;
     try {
-      result = await getCloud(v.request({ ...part, depth, client: `${v.client}-refine`, seq: v.nextSeq() }), abort.signal);
+      result = await getCloud(v.request({ ...part, depth, client: v.client, seq: v.nextSeq() }), abort.signal);
     } catch (error) {
       if (this.inFlight === abort) this.inFlight = null;
       if (!error.cancelled) v.fail(error);
       return false;
     }
     if (this.inFlight !== abort) return false;
-    v.layers.add(result, part);
+    // A part cut short by the point budget is drawn over the coarser points, hiding none of them.
+    v.layers.add(result, result.stopped === 'finished' ? part : null);
     this.lastResult = result;
     ++this.count;
     v.showFigures();

@@ -136,7 +136,7 @@ void main() {
 `;
 
 // A material for one layer, sharing `shared` and hiding its points inside
-// the boxes set by setHideBoxes.
+// the parts set by setHideParts.
 export function splatMaterial(shared) {
   return new THREE.ShaderMaterial({
     uniforms: {

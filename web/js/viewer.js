@@ -2,6 +2,7 @@
 // surface, and refines it on zoom (refinement.js). window.isocloud
 // (hook.js) exposes it to tests and measurements.
 
+import * as THREE from 'three';
 import { getSurfaces, getSurface, getCloud, getRender, cloudUrl } from './api.js';
 import { Stage } from './stage.js';
 import { Layers } from './layers.js';
@@ -96,7 +97,7 @@ export class Viewer {
     this.base.inFlight = abort;
     let result;
     try {
-      result = await getCloud(this.request({ client: `${this.client}-base`, seq: this.nextSeq() }), abort.signal);
+      result = await getCloud(this.request({ client: this.client, seq: this.nextSeq() }), abort.signal);
     } catch (error) {
       if (this.base.inFlight === abort) this.base.inFlight = null;
       if (!error.cancelled) this.fail(error);
@@ -164,11 +165,21 @@ export class Viewer {
     this.loadBase(false);
   }
 
+  // The field of view that the server's camera (looking at the target, unfitted) needs to show what
+  // the page shows: the cameras' zoom folded in; orthographic, the height seen at the eye's distance.
+  viewAngle() {
+    const camera = this.stage.camera, degrees = THREE.MathUtils.radToDeg;
+    if (!camera.isOrthographicCamera)
+      return degrees(2 * Math.atan(Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2) / camera.zoom));
+    const height = (camera.top - camera.bottom) / camera.zoom, distance = camera.position.distanceTo(this.stage.controls.target);
+    return degrees(2 * Math.atan(height / (2 * distance)));
+  }
+
   async downloadPng() {
     const s = this.stage, camera = s.camera;
     try {
       const blob = await getRender(this.request(), { width: s.fullWidthPx, height: s.fullHeightPx, eye: camera.position.toArray(),
-        target: s.controls.target.toArray(), fov: s.perspective.fov, orthographic: camera.isOrthographicCamera });
+        target: s.controls.target.toArray(), fov: this.viewAngle(), orthographic: camera.isOrthographicCamera });
       const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: 'isocloud.png' });
       a.click();
       URL.revokeObjectURL(a.href);

@@ -70,7 +70,9 @@ export function fitClipRange(camera, controls, box) {
   const toCenter = camera.position.distanceTo(boxCenter(box));
   const radius = boxRadius(box);
   const target = camera.position.distanceTo(controls.target);
-  camera.near = Math.max(1e-6, Math.min(target * 0.05, toCenter - radius));
+  // Not nearer than a thousandth of the target's distance: zoomed in, inside the box's sphere, a
+  // near plane at 1e-6 would leave the depth buffer too coarse to tell close sheets apart.
+  camera.near = Math.max(1e-6, target * 1e-3, Math.min(target * 0.05, toCenter - radius));
   camera.far = toCenter + radius * 1.01;
   camera.updateProjectionMatrix();
 }
