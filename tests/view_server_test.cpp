@@ -164,17 +164,24 @@ TEST_CASE("a point budget stops a request with a partial cloud and says so") {
   CHECK(ply_points(r->body).size() <= 5000 + 64);
 }
 
+namespace {
+
 // A request long enough (several seconds on 2 cores) to be still running
-// when a quick one has been answered; `seq` 1 of client `slow`.
-const char* const long_request = "/cloud.ply?surface=chmutov14&depth=12&prune=0&client=slow&seq=1";
+// when a quick one has been answered, sent on a thread of its own as
+// `seq` 1 of client `slow`: its HTTP status, -1 without an answer.
+std::future<int> long_request(const ViewServerProcess& server) {
+  return std::async(std::launch::async, [&server] {
+    httplib::Client c = server.client();
+    const httplib::Result r = c.Get("/cloud.ply?surface=chmutov14&depth=12&prune=0&client=slow&seq=1");
+    return r ? r->status : -1;
+  });
+}
+
+}  // namespace
 
 TEST_CASE("a second request is answered while the first still runs") {
   const ViewServerProcess server;
-  auto slow = std::async(std::launch::async, [&] {
-    httplib::Client c = server.client();
-    const httplib::Result r = c.Get(long_request);
-    return r ? r->status : -1;
-  });
+  std::future<int> slow = long_request(server);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   httplib::Client client = server.client();
   const httplib::Result quick = client.Get("/cloud.ply?surface=x%5E2%2By%5E2%2Bz%5E2-1&depth=5&box=-1.5,1.5");
@@ -190,11 +197,7 @@ TEST_CASE("a second request is answered while the first still runs") {
 
 TEST_CASE("a newer request of the same page cancels its older one, whenever the older started") {
   const ViewServerProcess server;
-  auto older = std::async(std::launch::async, [&] {
-    httplib::Client c = server.client();
-    const httplib::Result r = c.Get(long_request);
-    return r ? r->status : -1;
-  });
+  std::future<int> older = long_request(server);
   httplib::Client client = server.client();
   const httplib::Result newer = client.Get("/cloud.ply?surface=steiner&depth=5&client=slow&seq=2");
   REQUIRE(newer);
@@ -212,11 +215,7 @@ TEST_CASE("a newer request of the same page cancels its older one, whenever the 
 
 TEST_CASE("Ctrl-C stops the server at once, cancelling a running request") {
   ViewServerProcess server;
-  auto running = std::async(std::launch::async, [&] {
-    httplib::Client c = server.client();
-    const httplib::Result r = c.Get(long_request);
-    return r ? r->status : -1;
-  });
+  std::future<int> running = long_request(server);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   CHECK(server.interrupt() == 0);
   const int status = running.get();
