@@ -66,7 +66,8 @@ PointsAnswer compute_points(scene::Session& session, const PointsRequest& reques
   if (!scene.contours.empty()) contours = session.contour_points(scene, request.run);
   const scene::CloudResult result = session.cloud(scene, request.run);
   check_intersections(session, scene, request.run, result, notes);
-  PointsAnswer answer{result.cloud, result.box, result.reused, {}, result.cloud.points, {}, 0};
+  PointsAnswer answer{result.cloud, result.box, result.reused, {}, result.cloud.points, {}, 0, {}};
+  if (!scene.contours.empty()) answer.contour_levels = session.drawn_levels(scene, request.run);
   if (scene.color_by) {
     const scene::FieldResult field = session.color_field(scene, request.run);
     answer.field = field.values;

@@ -36,6 +36,7 @@ struct PointsAnswer {
   std::span<const runtime::CloudPoint> points;  // the points to write: the cloud's, or `chosen`
   std::vector<float> field;  // with --color-by: its value at each point (NaN off the first surface)
   double field_range = 0;
+  std::vector<std::vector<double>> contour_levels;  // each contour's levels, given or chosen on this cloud
 };
 
 // Computes the request on `session` (its cancel flag and progress as set),

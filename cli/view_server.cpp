@@ -95,6 +95,17 @@ std::string surfaces_key(const scene::Scene& scene) {
   return key;
 }
 
+// Each contour's levels, "c1,c2,...", the contours separated by ';'.
+std::string levels_header(const std::vector<std::vector<double>>& levels) {
+  std::ostringstream out;
+  out.precision(17);
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    out << (k == 0 ? "" : ";");
+    for (std::size_t i = 0; i < levels[k].size(); ++i) out << (i == 0 ? "" : ",") << levels[k][i];
+  }
+  return out.str();
+}
+
 std::uint64_t seq_of(const QueryPairs& pairs) {
   const std::string text = query_value(pairs, "seq");
   if (text.empty()) return 0;
@@ -233,6 +244,7 @@ void ViewServer::State::serve_cloud(const httplib::Request& req, httplib::Respon
     res.set_header("X-Isocloud-Stopped", answer.cloud.stats.stopped == runtime::StopReason::Finished
                                              ? "finished" : "point budget");
     if (request.scene.color_by) res.set_header("X-Isocloud-Field-Range", std::to_string(answer.field_range));
+    if (!answer.contour_levels.empty()) res.set_header("X-Isocloud-Levels", levels_header(answer.contour_levels));
     std::string said = notes.str();
     std::replace(said.begin(), said.end(), '\n', ' ');
     if (!said.empty()) res.set_header("X-Isocloud-Notes", said);

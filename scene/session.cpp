@@ -331,6 +331,13 @@ runtime::PointList Session::contour_points(const Scene& scene, const Run& run) {
   return points;
 }
 
+std::vector<std::vector<double>> Session::drawn_levels(const Scene& scene, const Run& run) {
+  contour_fields(scene);
+  std::vector<std::vector<double>> levels;
+  for (const render::ContourLines& lines : drawn(scene, run, cloud(scene, run)).contours) levels.push_back(lines.levels);
+  return levels;
+}
+
 render::RenderOptions Session::render_options(const Scene& scene, const View& view, const Drawn& drawn) {
   render::RenderOptions options;
   options.view = camera_of(view, load(scene.surfaces.front()).surface.view);

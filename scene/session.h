@@ -109,6 +109,9 @@ class Session {
   // kind Contour with object the contour's index, in the scene's order; the
   // cloud is computed (or reused) as cloud() does.
   runtime::PointList contour_points(const Scene& scene, const Run& run);
+  // The levels each contour of the scene was drawn at on cloud(scene, run):
+  // its own, or those chosen on that cloud (Contour).
+  std::vector<std::vector<double>> drawn_levels(const Scene& scene, const Run& run);
   // The scene's colour field (Scene::color_by) at each point of cloud(scene, run).
   FieldResult color_field(const Scene& scene, const Run& run);
   // The last whole-box cloud cloud() computed, if any (not a region's, nor a ray-cast image's coarse one).

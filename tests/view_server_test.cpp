@@ -3,6 +3,7 @@
 // limits, concurrent and cancelled requests.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstring>
@@ -152,6 +153,19 @@ TEST_CASE("bad requests are answered 400 with a JSON message, and the server sta
   CHECK(page->status == 200);
   CHECK(page->get_header_value("Content-Type").starts_with("text/html"));
   CHECK(page->body.find("three") != std::string::npos);
+}
+
+TEST_CASE("contour levels chosen on a cloud come back in a header, and asking for them gives the same cloud") {
+  const ViewServerProcess server;
+  httplib::Client client = server.client();
+  const httplib::Result chosen = client.Get("/cloud.ply?surface=steiner&depth=6&contour=z");
+  REQUIRE(chosen);
+  const std::string levels = chosen->get_header_value("X-Isocloud-Levels");
+  CHECK(std::count(levels.begin(), levels.end(), ',') == 9);  // ten levels over z's range
+  const httplib::Result given = client.Get("/cloud.ply?surface=steiner&depth=6&contour=z&levels=" + levels);
+  REQUIRE(given);
+  CHECK(given->get_header_value("X-Isocloud-Levels") == levels);
+  CHECK(given->body == chosen->body);
 }
 
 TEST_CASE("a point budget stops a request with a partial cloud and says so") {

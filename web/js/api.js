@@ -71,7 +71,7 @@ export function cloudQuery(r) {
 const numbers = (text) => (text ? text.split(',').map(Number) : null);
 
 // Fetches and parses a cloud. Resolves to {cloud (parsePly's), points,
-// engineMs, box, depth, stopped, fieldRange, requestMs}; `signal` aborts it.
+// engineMs, box, depth, stopped, fieldRange, levels, requestMs}; `signal` aborts it.
 export async function getCloud(request, signal) {
   const started = performance.now();
   const response = await fetchOk(`/cloud.ply?${cloudQuery(request)}`, { signal });
@@ -85,6 +85,7 @@ export async function getCloud(request, signal) {
     depth: Number(h('Depth') ?? request.depth),
     stopped: h('Stopped') ?? 'finished',
     fieldRange: Number(h('Field-Range') ?? 1) || 1,
+    levels: h('Levels')?.split(';')[0] ?? null,  // the (first) contour's levels, given or chosen
     requestMs: performance.now() - started,
   };
 }

@@ -71,7 +71,9 @@ export class Refinement {
     this.inFlight = abort;
     let result;
     try {
-      result = await getCloud(v.request({ ...part, depth, client: v.client, seq: v.nextSeq() }), abort.signal);
+      // The base's contour levels, so that a refinement's lines continue the base's, not levels of its own part.
+      const levels = v.request().levels ?? v.base.result?.levels ?? undefined;
+      result = await getCloud(v.request({ ...part, depth, levels, client: v.client, seq: v.nextSeq() }), abort.signal);
     } catch (error) {
       if (this.inFlight === abort) this.inFlight = null;
       if (!error.cancelled) v.fail(error);
