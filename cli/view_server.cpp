@@ -1,5 +1,6 @@
 #include "view_server.h"
 
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -275,6 +276,12 @@ void ViewServer::State::serve_image(const httplib::Request& req, httplib::Respon
 ViewServer::ViewServer(ViewerSettings settings) : state_(std::make_unique<State>(std::move(settings))) {
   State& s = *state_;
   s.http.new_task_queue = [] { return new httplib::ThreadPool(8); };
+  // SO_REUSEADDR alone: cpp-httplib's default adds SO_REUSEPORT, with which a
+  // second server on a port in use starts as well and takes half its requests.
+  s.http.set_socket_options([](socket_t socket) {
+    const int yes = 1;
+    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   s.http.set_payload_max_length(64 * 1024);
   // What the HTTP layer refuses itself (a target longer than 8 KB: 414) is answered in JSON too.
   s.http.set_error_handler([](const httplib::Request&, httplib::Response& res) {

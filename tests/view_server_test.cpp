@@ -236,6 +236,17 @@ TEST_CASE("Ctrl-C stops the server at once, cancelling a running request") {
   CHECK((status == 409 || status == -1));
 }
 
+TEST_CASE("a second server on a port in use is refused") {
+  const ViewServerProcess server;
+  const std::string port = std::to_string(server.port());
+  // `timeout`: were it to start, it would serve until killed.
+  const isocloud::testing::CommandResult r =
+      isocloud::testing::run_command("timeout 20 " + isocloud::testing::shell_quote(ISOCLOUD_PROGRAM) + " view --port " + port);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("cannot listen on 127.0.0.1:" + port) != std::string::npos);
+  CHECK(r.out.empty());
+}
+
 TEST_CASE("the surface list and one surface's description") {
   const ViewServerProcess server("boy");
   httplib::Client client = server.client();

@@ -17,6 +17,7 @@ class ViewServerProcess {
   ViewServerProcess& operator=(const ViewServerProcess&) = delete;
 
   const std::string& url() const { return url_; }  // "http://127.0.0.1:PORT/"
+  int port() const { return port_; }
   // A client of the server, with long timeouts for slow requests.
   httplib::Client client() const;
   // Sends SIGINT and waits: the exit status (-1 if it did not exit normally).
