@@ -1,6 +1,5 @@
 #include "session_pool.h"
 
-#include "command_support.h"
 
 namespace isocloud::cli {
 
@@ -14,14 +13,16 @@ constexpr int surfaces_per_session = 64;
 }  // namespace
 
 struct SessionPool::Entry {
-  std::unique_ptr<scene::Session> session = std::make_unique<scene::Session>(standard_library());
+  explicit Entry(const parser::SurfaceLibrary& library) : session(std::make_unique<scene::Session>(library)) {}
+  std::unique_ptr<scene::Session> session;
   std::string key;
   bool busy = false;
   std::uint64_t last_used = 0;
   int surfaces = 0;
 };
 
-SessionPool::SessionPool(std::size_t capacity, std::chrono::milliseconds wait) : capacity_(capacity), wait_(wait) {}
+SessionPool::SessionPool(std::size_t capacity, std::chrono::milliseconds wait, parser::SurfaceLibrary library)
+    : library_(std::move(library)), capacity_(capacity), wait_(wait) {}
 SessionPool::~SessionPool() = default;
 
 SessionPool::Lease::~Lease() {
@@ -42,7 +43,8 @@ SessionPool::Entry* SessionPool::idle_entry(const std::string& key) {
     if (entry->key == key) return entry.get();
     if (!oldest || entry->last_used < oldest->last_used) oldest = entry.get();
   }
-  if (entries_.size() < capacity_) return entries_.emplace_back(std::make_unique<Entry>()).get();
+  if (entries_.size() < capacity_)
+    return entries_.emplace_back(std::make_unique<Entry>(library_)).get();
   return oldest;
 }
 
@@ -63,7 +65,7 @@ SessionPool::Lease SessionPool::lease(const std::string& key, const std::atomic<
   lock.unlock();
   // A worn session is replaced outside the lock: building one and tearing the old one down take a while.
   if (renew) {
-    entry->session = std::make_unique<scene::Session>(standard_library());
+    entry->session = std::make_unique<scene::Session>(library_);
     entry->surfaces = 0;
   }
   return Lease(*this, *entry);

@@ -27,8 +27,8 @@ class SessionPool {
   struct Entry;
 
  public:
-  // At most `capacity` sessions at once; a lease waits at most `wait` for one.
-  SessionPool(std::size_t capacity, std::chrono::milliseconds wait);
+  // At most `capacity` sessions at once, over `library`; a lease waits at most `wait` for one.
+  SessionPool(std::size_t capacity, std::chrono::milliseconds wait, parser::SurfaceLibrary library);
   ~SessionPool();
 
   class Lease {
@@ -53,6 +53,7 @@ class SessionPool {
  private:
   Entry* idle_entry(const std::string& key);
 
+  parser::SurfaceLibrary library_;
   std::size_t capacity_;
   std::chrono::milliseconds wait_;
   std::mutex mutex_;

@@ -42,7 +42,9 @@ void run_view(const ViewOptions& o) {
     throw std::runtime_error("--depth " + std::to_string(o.settings.depth) + " is more than --max-depth " +
                              std::to_string(o.settings.max_depth));
   // The first surface is read now, so that a bad one fails before the server starts.
-  scene::Session check = make_session(1);
+  parser::SurfaceLibrary library = standard_library();
+  if (!loopback(o.settings.host)) library.refuse_files();
+  scene::Session check(std::move(library), 1);
   check.load({{"formula", o.settings.surface}, {}});
   ViewServer server(o.settings);
   const int port = server.bind();

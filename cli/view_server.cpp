@@ -29,6 +29,8 @@
 
 namespace isocloud::cli {
 
+bool loopback(const std::string& host) { return host == "localhost" || host == "::1" || host.starts_with("127."); }
+
 namespace {
 
 using nlohmann::json;
@@ -107,6 +109,13 @@ std::string levels_header(const std::vector<std::vector<double>>& levels) {
   return out.str();
 }
 
+// The library the requests see: on an address other machines reach, it reads no surface files by path.
+parser::SurfaceLibrary library_of(const ViewerSettings& settings) {
+  parser::SurfaceLibrary library = standard_library();
+  if (!loopback(settings.host)) library.refuse_files();
+  return library;
+}
+
 std::uint64_t seq_of(const QueryPairs& pairs) {
   const std::string text = query_value(pairs, "seq");
   if (text.empty()) return 0;
@@ -139,7 +148,8 @@ std::string read_file(const std::filesystem::path& path) {
 }  // namespace
 
 struct ViewServer::State {
-  explicit State(ViewerSettings s) : settings(std::move(s)), pool(settings.sessions, std::chrono::seconds(30)) {}
+  explicit State(ViewerSettings s)
+      : settings(std::move(s)), pool(settings.sessions, std::chrono::seconds(30), library_of(settings)) {}
 
   void check_limits(const scene::Scene& scene, scene::Run& run) const;
   void check_image_limits(const scene::View& view) const;

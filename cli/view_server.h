@@ -14,6 +14,8 @@
 namespace isocloud::cli {
 
 struct ViewerSettings {
+  // On an address other than a loopback one, requests may name library
+  // surfaces and formulas but no surface files (parser::SurfaceLibrary::refuse_files).
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port
   // Per-request limits: a deeper request is refused (400); a cloud stops at
@@ -24,6 +26,9 @@ struct ViewerSettings {
   std::string surface = "steiner";      // what the page shows first
   int depth = 8;
 };
+
+// Whether `host` is an address of this machine alone (127.x.x.x, ::1, localhost).
+bool loopback(const std::string& host);
 
 class ViewServer {
  public:

@@ -79,6 +79,7 @@ Surface named_surface(const SurfaceLibrary& library, const SourcePtr& source, Sp
   const bool quoted = text.size() > 1 && text[1] == '"';
   const std::string name(quoted ? text.substr(2, text.size() - 3) : text.substr(1));
   if (quoted) {
+    if (!library.reads_files()) throw FormulaError(source, reference, "surface files are not read here: name a library surface");
     std::error_code error;
     if (!fs::is_regular_file(fs::path(name), error))
       throw FormulaError(source, reference, "no surface file '" + name + "'");
@@ -100,6 +101,8 @@ Surface resolve_surface(std::string_view argument, const SurfaceLibrary& library
                         const std::vector<Override>& overrides) {
   if (const auto file = library.find(argument)) return read_surface_file(*file);
   if (names_surface_file(argument)) {
+    if (!library.reads_files())
+      throw std::runtime_error("surface files are not read here ('" + std::string(argument) + "'): name a library surface");
     std::error_code error;
     if (!fs::is_regular_file(fs::path(argument), error))
       throw std::runtime_error("no surface file '" + std::string(argument) + "'");

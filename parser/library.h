@@ -21,9 +21,15 @@ class SurfaceLibrary {
   // Every surface name, sorted.
   std::vector<std::string> names() const;
   const std::vector<std::filesystem::path>& folders() const { return folders_; }
+  // Whether a formula may name surface files by path (@"file.surf", or the
+  // path as the formula argument): yes unless refused, as a server open to
+  // other machines refuses them, since it would read any file it is sent.
+  bool reads_files() const { return reads_files_; }
+  void refuse_files() { reads_files_ = false; }
 
  private:
   std::vector<std::filesystem::path> folders_;
+  bool reads_files_ = true;
 };
 
 // The surface that `@name` (a library surface) or `@"path.surf"` at

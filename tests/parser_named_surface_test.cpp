@@ -98,6 +98,27 @@ TEST_CASE("an unknown @name is positioned and suggests the nearest surface") {
   CHECK(error_of("x + @").message().find("expected a surface name") != std::string::npos);
 }
 
+TEST_CASE("a library that refuses files reads library surfaces but no surface file by path") {
+  parser::SurfaceLibrary library = testing::source_library();
+  const std::string torus = (library.folders().front() / "torus.surf").string();
+  CHECK(parser::resolve_surface(torus, library, {}).name == "torus");
+  library.refuse_files();
+  CHECK(!library.reads_files());
+  CHECK(parser::resolve_surface("torus", library, {}).name == "torus");
+  CHECK_THROWS_WITH_AS(parser::resolve_surface(torus, library, {}), doctest::Contains("surface files are not read here"),
+                       std::runtime_error);
+  ir::Graph g;
+  const parser::Surface formula = parser::resolve_surface("@\"" + torus + "\" + z", library, {});
+  try {
+    parser::build(formula, g, {}, &library);
+    FAIL("a quoted path was read");
+  } catch (const parser::FormulaError& e) {
+    CHECK(e.position().column == 1);
+    CHECK(e.message().find("surface files are not read here") != std::string::npos);
+  }
+  CHECK_NOTHROW(parser::build(parser::resolve_surface("@torus + z", library, {}), g, {}, &library));
+}
+
 TEST_CASE("a surface that names itself is refused") {
   const auto path = std::filesystem::temp_directory_path() / "isocloud-self-naming.surf";
   std::ofstream(path) << "---\n@\"" << path.string() << "\" + 1\n";

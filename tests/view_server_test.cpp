@@ -236,6 +236,27 @@ TEST_CASE("Ctrl-C stops the server at once, cancelling a running request") {
   CHECK((status == 409 || status == -1));
 }
 
+TEST_CASE("a server open to other machines reads library surfaces but no files by path") {
+  const ViewServerProcess open("--host 0.0.0.0");
+  httplib::Client client = open.client();
+  for (const std::string surface : {"%2Fetc%2Fpasswd", "examples%2Fsurfaces%2Ftorus.surf", "%40%22examples%2Fsurfaces%2Ftorus.surf%22%2Bz"}) {
+    CAPTURE(surface);
+    const httplib::Result r = client.Get("/cloud.ply?depth=4&surface=" + surface);
+    REQUIRE(r);
+    CHECK(r->status == 400);
+    CHECK(body_json(r)["error"].get<std::string>().find("surface files are not read here") != std::string::npos);
+  }
+  const httplib::Result named = client.Get("/cloud.ply?depth=4&surface=torus");
+  REQUIRE(named);
+  CHECK(named->status == 200);
+  // On this machine's address alone, the files a user names are read.
+  const ViewServerProcess local;
+  httplib::Client here = local.client();
+  const httplib::Result file = here.Get("/cloud.ply?depth=4&surface=" + std::string(ISOCLOUD_SOURCE_SURFACES) + "%2Ftorus.surf");
+  REQUIRE(file);
+  CHECK(file->status == 200);
+}
+
 TEST_CASE("a second server on a port in use is refused") {
   const ViewServerProcess server;
   const std::string port = std::to_string(server.port());
