@@ -54,9 +54,14 @@ std::string interval_expression(const ir::Instruction& in) {
   }
 }
 
-// A static function writing the program's outputs to out[]: the body every kernel calls.
+// x, y and z are parameters of every kernel; a formula need not use them all.
+constexpr std::string_view maybe_unused = "  (void)x;\n  (void)y;\n  (void)z;\n";
+
+// A static function writing the program's outputs to out[]: the body every kernel calls
+// (declared as the operations are, so that one no kernel calls is no warning).
 std::string scalar_function(const std::string& name, const ScalarProgram& p) {
-  std::string s = "static inline void " + name + "(double x, double y, double z, double *out) {\n";
+  std::string s = "ISOCLOUD_IV_API void " + name + "(double x, double y, double z, double *out) {\n";
+  s += maybe_unused;
   for (std::size_t i = 0; i < p.instructions.size(); ++i)
     s += "  const double " + slot(static_cast<std::uint32_t>(i)) + " = " + scalar_expression(p.instructions[i]) + ";\n";
   for (std::size_t k = 0; k < p.outputs.size(); ++k) s += "  out[" + std::to_string(k) + "] = " + slot(p.outputs[k]) + ";\n";
@@ -64,8 +69,9 @@ std::string scalar_function(const std::string& name, const ScalarProgram& p) {
 }
 
 std::string interval_function_body(const std::string& name, const ir::Tape& tape) {
-  std::string s = "static inline void " + name +
+  std::string s = "ISOCLOUD_IV_API void " + name +
                   "(isocloud_interval x, isocloud_interval y, isocloud_interval z, isocloud_interval *out) {\n";
+  s += maybe_unused;
   const auto program = tape.instructions();
   for (std::size_t i = 0; i < program.size(); ++i)
     s += "  const isocloud_interval " + slot(static_cast<std::uint32_t>(i)) + " = " + interval_expression(program[i]) + ";\n";

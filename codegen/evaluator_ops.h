@@ -23,7 +23,12 @@
 #include <math.h>
 
 #ifndef ISOCLOUD_IV_API
+#if defined(__GNUC__)
+/* Unused is no warning: a file of kernels calls only the operations its formula has. */
+#define ISOCLOUD_IV_API static inline __attribute__((unused))
+#else
 #define ISOCLOUD_IV_API static inline
+#endif
 #endif
 
 #ifndef ISOCLOUD_INTERVAL_DEFINED

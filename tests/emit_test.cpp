@@ -81,6 +81,24 @@ TEST_CASE("emitted C, compiled by the system compiler, agrees with the JIT") {
   dlclose(library);
 }
 
+TEST_CASE("emitted C compiles without a warning under -Wall -Wextra -pedantic, with gcc and with clang") {
+  const TemporaryFolder dir;
+  // One variable only (unused parameters), discontinuous f (no interval gradient in the ray kernel), few operations.
+  for (const char* formula : {"x", "x^2 + y^2 - 1", "sin(x) + sqrt(y) z - atan2(y, z)", "T(5, x) + abs(y)^1.5 + min(x, z)",
+                              "sign(x) y + max(z, 0.2)"}) {
+    CAPTURE(formula);
+    REQUIRE(run_command(isocloud_command("compile " + shell_quote(formula) + " --name f --emit c -o " + shell_quote(dir / "f.c")))
+                .status == 0);
+    for (const char* compiler : {"cc", "clang-19"}) {
+      CAPTURE(compiler);
+      const auto built = run_command(std::string(compiler) + " -std=c99 -Wall -Wextra -pedantic -Werror -c " +
+                                     shell_quote(dir / "f.c") + " -o " + shell_quote(dir / "f.o"));
+      CHECK(built.status == 0);
+      CHECK(built.err.empty());
+    }
+  }
+}
+
 TEST_CASE("every emitted format is written, and bad requests write nothing") {
   TemporaryFolder dir;
   for (const char* format : {"c", "h", "ll", "obj", "so"}) {
