@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     std::reverse(words.begin(), words.end());
     app.parse(words);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help); its own codes (105 to 114) become the 1 of every other error.
+    return app.exit(e) == 0 ? 0 : 1;
   } catch (const isocloud::parser::FormulaError& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -97,11 +97,21 @@ TEST_CASE("bad input: a positioned message on stderr, nothing on stdout, non-zer
 }
 
 TEST_CASE("--help on every subcommand and --version") {
-  for (const char* sub : {"", "eval ", "diff ", "print ", "list ", "compile ", "points "}) {
+  for (const char* sub : {"", "eval ", "diff ", "print ", "list ", "compile ", "points ", "view "}) {
     CAPTURE(sub);
     const CommandResult r = run(std::string(sub) + "--help");
     CHECK(r.status == 0);
     CHECK(r.out.find("Usage") != std::string::npos);
   }
   CHECK(run("--version").out.starts_with("isocloud "));
+}
+
+TEST_CASE("option errors exit with status 1, as every other error does") {
+  for (const char* bad : {"--nosuch", "points steiner --depth 99 -o /tmp/never.ply", "render", "view --port 70000",
+                          "eval x --at 1,2"}) {
+    CAPTURE(bad);
+    const CommandResult r = run(bad);
+    CHECK(r.status == 1);
+    CHECK(!r.err.empty());
+  }
 }
