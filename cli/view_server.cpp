@@ -16,7 +16,6 @@
 
 #include "client_requests.h"
 #include "command_support.h"
-#include "interruption.h"
 #include "isocloud/parser/surface.h"
 #include "isocloud/parser/surface_file.h"
 #include "isocloud/render/image.h"

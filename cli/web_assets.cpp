@@ -14,14 +14,12 @@ const WebAsset* find_web_asset(std::string_view url) {
 }
 
 const char* content_type_of(std::string_view url) {
-  constexpr std::array<std::pair<std::string_view, const char*>, 5> types = {{
+  constexpr std::array<std::pair<std::string_view, const char*>, 3> types = {{
       {".html", "text/html; charset=utf-8"},
       // Not "text/...": cpp-httplib would compress it with brotli on every
       // request, 2.8 s for three.js; from this machine it is better sent as it is.
       {".js", "application/javascript; charset=utf-8"},
       {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"},
-      {".png", "image/png"},
   }};
   for (const auto& [extension, type] : types) {
     if (url.ends_with(extension)) return type;

@@ -19,7 +19,7 @@ extern const std::size_t isocloud_web_asset_count;
 
 // The asset served at `url` ("/" is "/index.html"), or null.
 const WebAsset* find_web_asset(std::string_view url);
-// The Content-Type for a file name's extension.
+// The Content-Type of a page file by its extension (.html, .js, .css).
 const char* content_type_of(std::string_view url);
 
 }  // namespace isocloud::cli
