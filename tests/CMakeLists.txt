@@ -77,7 +77,8 @@ if(NOT ISOCLOUD_SANITIZE)
 endif()
 
 # The parser fuzzer, built with clang-19 as a project of its own and run for
-# a bounded time: any crash, hang or sanitizer report fails the test.
+# a bounded time from a fixed seed (so that a run is repeatable): any crash,
+# hang or sanitizer report fails the test.
 if(ISOCLOUD_FUZZ)
   include(ExternalProject)
   find_program(ISOCLOUD_CLANGXX clang++-19 REQUIRED)
@@ -95,7 +96,7 @@ if(ISOCLOUD_FUZZ)
   ExternalProject_Add_StepDependencies(fuzz_parser_build build ${fuzzed_sources})
   file(MAKE_DIRECTORY ${fuzz_dir}/corpus)
   add_test(NAME "fuzz: parser for 30 s"
-    COMMAND ${fuzz_dir}/fuzz_parser -max_total_time=30 -timeout=5 -rss_limit_mb=2048 -max_len=512
+    COMMAND ${fuzz_dir}/fuzz_parser -seed=1 -max_total_time=30 -timeout=5 -rss_limit_mb=2048 -max_len=512
       -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/formula.dict -print_final_stats=1
       ${fuzz_dir}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
 endif()
