@@ -21,6 +21,9 @@ int run_raycast_bench(const parser::SurfaceLibrary& library, const std::vector<s
 // Formula to PNG per formula, with the JIT's compile time per kernel group.
 int run_curvature_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& formulas);
 
+// Formula text to kernels for polynomials from 1 KB to 1 MB.
+int run_compile_bench();
+
 // The viewer's server: a page's first cloud and its PLY, and a 16x zoom resumed against run afresh.
 int run_viewer_bench(const parser::SurfaceLibrary& library);
 

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   CLI::App* curvature = app.add_subcommand("curvature", "curvature surfaces: compile time per kernel, engine, render");
   curvature->add_option("formulas", formulas, "the formulas to measure");
   curvature->callback([&] { status = isocloud::bench::run_curvature_bench(library, formulas); });
+  app.add_subcommand("compile", "formula text to kernels as formulas grow from 1 KB to 1 MB")->callback([&] {
+    status = isocloud::bench::run_compile_bench();
+  });
   app.add_subcommand("viewer", "isocloud view's server: a page's first cloud, and a 16x zoom resumed against afresh")->callback([&] {
     status = isocloud::bench::run_viewer_bench(library);
   });

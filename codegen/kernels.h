@@ -155,6 +155,13 @@ struct KernelSources {
 // than the natural enclosure alone, for 2% fewer plotting nodes.
 inline constexpr std::size_t max_mean_value_instructions = 512;
 
+// The most instructions the JIT compiles for one expression, over the
+// programs of the kernels asked for; past it, it refuses at once. Compiling
+// long programs takes about half a millisecond an instruction
+// (`isocloud-bench compile`), so this is some 15 s, while the interpreter
+// evaluates an expression of any length without compiling.
+inline constexpr std::size_t max_compiled_instructions = 32768;
+
 // Whether the mean-value kernels of f compute the mean-value form
 // (KernelSources::use_mean_value); `graph` gains f's gradient.
 bool mean_value_form_applies(ir::Graph& graph, ir::NodeId f);

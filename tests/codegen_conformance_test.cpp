@@ -91,6 +91,29 @@ std::vector<Case> random_cases(ir::Graph& g, std::uint32_t seed, int count) {
   return cases;
 }
 
+// Sums of random expressions long enough that the JIT builds them as chains
+// of parts (more than 512 instructions, with and without the gradient), and
+// a random polynomial whose monomials are shared across parts.
+std::vector<Case> long_cases(ir::Graph& g, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<Case> cases;
+  for (int i = 0; i < 2; ++i) {
+    ir::NodeId f = g.constant(0);
+    for (int k = 0; k < 120; ++k)
+      f = g.add(f, testing::random_expression(g, rng, {.max_depth = 4, .functions = i == 1}));
+    cases.push_back({"a sum of 120 random expressions" + std::string(i == 1 ? " with functions" : ""), f, 2.0});
+  }
+  std::uniform_int_distribution<int> exponent(0, 6), coefficient(-99, 99);
+  ir::NodeId f = g.constant(0);
+  for (int k = 0; k < 400; ++k) {
+    ir::NodeId term = g.constant(coefficient(rng));
+    for (ir::NodeId v : {g.x(), g.y(), g.z()}) term = g.mul(term, g.pow_int(v, exponent(rng)));
+    f = g.add(f, term);
+  }
+  cases.push_back({"a polynomial of 400 terms", f, 1.0});
+  return cases;
+}
+
 std::vector<Case> library_cases(ir::Graph& g) {
   std::vector<Case> cases;
   for (const std::string& name : testing::source_library().names()) {
@@ -115,7 +138,9 @@ Backend reference_for(Backend b) { return b == Backend::Interpreter ? Backend::J
 TEST_CASE_TEMPLATE("batch kernels give the single kernels' results to the bit", T, EVERY_BACKEND) {
   ir::Graph g;
   std::mt19937 rng(11);
-  for (const Case& c : random_cases(g, 12, 12)) {
+  std::vector<Case> cases = random_cases(g, 12, 12);
+  for (Case& c : long_cases(g, 13)) cases.push_back(std::move(c));
+  for (const Case& c : cases) {
     const auto e = make(T::backend, g, c.f);
     const std::vector<Point> points = random_points(rng, c.spread, 100);
     const Columns p(points);
@@ -360,6 +385,14 @@ TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit o
   check_agreement(T::backend, g, random_cases(g, 52, 60), {.ray = true});
 }
 
+TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on long expressions", T,
+                   EVERY_BACKEND) {
+  ir::Graph g;
+  const std::vector<Case> cases = long_cases(g, 53);
+  check_agreement(T::backend, g, cases, {.vectorized_intervals = true, .ray = true});
+  check_agreement(T::backend, g, cases, {.ray = true});
+}
+
 TEST_CASE("emitted C without a C compiler fails with a clear error") {
   ir::Graph g;
   const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
@@ -378,4 +411,14 @@ TEST_CASE("back ends are named") {
   for (Backend b : codegen::all_backends) CHECK(codegen::parse_backend(codegen::backend_name(b)) == b);
   CHECK(codegen::parse_backend("emitted-c") == Backend::EmittedC);
   CHECK_FALSE(codegen::parse_backend("llvm").has_value());
+}
+
+TEST_CASE("the JIT refuses an expression past its length limit at once, naming the limit") {
+  ir::Graph g;
+  ir::NodeId f = g.constant(0);
+  for (int k = 1; k <= 12000; ++k) f = g.add(f, g.mul(g.constant(k), g.pow_int(g.add(g.x(), g.constant(k)), 2)));
+  CHECK_THROWS_WITH_AS(codegen::make_evaluator(g, f, {}, Backend::Jit),
+                       doctest::Contains("too long to compile: its kernels have"), std::runtime_error);
+  const auto interpreted = codegen::make_evaluator(g, f, {}, Backend::Interpreter);
+  CHECK(std::isfinite(interpreted->point(0.5, 0, 0)));
 }
