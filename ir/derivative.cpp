@@ -32,19 +32,33 @@ Hessian Differentiator::hessian(NodeId f) {
   return h;
 }
 
+NodeId term_product(Graph& graph, NodeId a, NodeId b) {
+  return graph.is_const(a, 0.0) || graph.is_const(b, 0.0) ? graph.constant(0.0) : graph.mul(a, b);
+}
+
+NodeId term_quotient(Graph& graph, NodeId numerator, NodeId denominator) {
+  return graph.is_const(numerator, 0.0) && !graph.is_const(denominator) ? numerator
+                                                                         : graph.div(numerator, denominator);
+}
+
 NodeId Differentiator::rule(NodeId id, Var v) {
   Graph& g = graph_;
   const Node node = g.node(id);
   const auto& memo = memo_[static_cast<int>(v)];
   const NodeId a = node.a;
   const NodeId b = node.b;
-  const NodeId da = arity(node.op) >= 1 ? memo.at(a) : 0;
-  const NodeId db = arity(node.op) >= 2 ? memo.at(b) : 0;
   const auto c = [&g](double value) { return g.constant(value); };
+  const NodeId da = arity(node.op) >= 1 ? memo.at(a) : c(0.0);
+  const NodeId db = arity(node.op) >= 2 ? memo.at(b) : c(0.0);
+  // Operands that do not depend on v give a structural zero, without building
+  // the rest of the rule.
+  if (node.op != Op::Var && g.is_const(da, 0.0) && g.is_const(db, 0.0)) return c(0.0);
+  const auto times = [&g](NodeId p, NodeId q) { return term_product(g, p, q); };
+  const auto over = [&g](NodeId p, NodeId q) { return term_quotient(g, p, q); };
   const auto half_sum_with_sign = [&](double s) {
     // min/max(a, b) = (a + b -/+ |a - b|) / 2, so the derivative is
     // (da + db -/+ sign(a - b) (da - db)) / 2
-    const NodeId jump = g.mul(g.apply(Op::Sign, g.sub(a, b)), g.sub(da, db));
+    const NodeId jump = times(g.apply(Op::Sign, g.sub(a, b)), g.sub(da, db));
     return g.mul(c(0.5), s < 0 ? g.sub(g.add(da, db), jump) : g.add(g.add(da, db), jump));
   };
 
@@ -53,8 +67,8 @@ NodeId Differentiator::rule(NodeId id, Var v) {
     case Op::Var: return c(node.n == static_cast<int>(v) ? 1.0 : 0.0);
     case Op::Add: return g.add(da, db);
     case Op::Sub: return g.sub(da, db);
-    case Op::Mul: return g.add(g.mul(da, b), g.mul(a, db));
-    case Op::Div: return g.div(g.sub(g.mul(da, b), g.mul(a, db)), g.pow_int(b, 2));
+    case Op::Mul: return g.add(times(da, b), times(a, db));
+    case Op::Div: return over(g.sub(times(da, b), times(a, db)), g.pow_int(b, 2));
     case Op::Neg: return g.neg(da);
     case Op::PowInt: return g.mul(g.mul(c(node.n), g.pow_int(a, node.n - 1)), da);
     case Op::Pow:
@@ -67,7 +81,7 @@ NodeId Differentiator::rule(NodeId id, Var v) {
         if (g.is_const(a, 0.0)) return c(0.0);
         return g.mul(g.mul(id, g.apply(Op::Log, a)), db);
       }
-      return g.mul(id, g.add(g.mul(db, g.apply(Op::Log, a)), g.div(g.mul(b, da), a)));
+      return g.mul(id, g.add(times(db, g.apply(Op::Log, a)), over(times(b, da), a)));
     case Op::Sqrt: return g.div(da, g.mul(c(2.0), id));
     case Op::Abs: return g.mul(g.apply(Op::Sign, a), da);
     case Op::Sign: return c(0.0);
@@ -80,7 +94,7 @@ NodeId Differentiator::rule(NodeId id, Var v) {
     case Op::Acos: return g.neg(g.div(da, g.apply(Op::Sqrt, g.sub(c(1.0), g.pow_int(a, 2)))));
     case Op::Atan: return g.div(da, g.add(c(1.0), g.pow_int(a, 2)));
     case Op::Atan2:  // atan2(a, b) is the angle of the point (b, a)
-      return g.div(g.sub(g.mul(b, da), g.mul(a, db)), g.add(g.pow_int(a, 2), g.pow_int(b, 2)));
+      return over(g.sub(times(b, da), times(a, db)), g.add(g.pow_int(a, 2), g.pow_int(b, 2)));
     case Op::Sinh: return g.mul(g.apply(Op::Cosh, a), da);
     case Op::Cosh: return g.mul(g.apply(Op::Sinh, a), da);
     case Op::Tanh: return g.mul(g.sub(c(1.0), g.pow_int(id, 2)), da);

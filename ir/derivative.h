@@ -43,6 +43,16 @@ class Differentiator {
   std::size_t node_limit_ = std::numeric_limits<std::size_t>::max();
 };
 
+// Products and quotients of derivative terms, in which the constant 0 is a
+// structural zero: a term that does not depend on the variable. A product
+// with a zero factor is 0, and so is a zero over a non-constant denominator,
+// whatever the other operand's domain; Graph::mul and Graph::div keep 0*g and
+// 0/g for a partial g instead. Derivatives are meaningful only where the
+// function is defined, and there such a term is 0 (d/dx of log(y) is 0, not
+// 0/y), so dropping it keeps derivative expressions small.
+NodeId term_product(Graph& graph, NodeId a, NodeId b);
+NodeId term_quotient(Graph& graph, NodeId numerator, NodeId denominator);
+
 NodeId derivative(Graph& graph, NodeId f, Var v);
 Gradient gradient(Graph& graph, NodeId f);
 Hessian hessian(Graph& graph, NodeId f);

@@ -27,8 +27,27 @@ NodeId Graph::intern(const Node& node) {
   const Key key{node.op, ops >= 1 ? node.a : 0, ops >= 2 ? node.b : 0, node.n,
                 node.op == Op::Const ? std::bit_cast<std::uint64_t>(node.value) : 0};
   const auto [it, inserted] = index_.try_emplace(key, static_cast<NodeId>(nodes_.size()));
-  if (inserted) nodes_.push_back(Node{key.op, key.a, key.b, key.n, node.op == Op::Const ? node.value : 0.0});
+  if (inserted) {
+    nodes_.push_back(Node{key.op, key.a, key.b, key.n, node.op == Op::Const ? node.value : 0.0});
+    total_.push_back(total_operation(nodes_.back()));
+  }
   return it->second;
+}
+
+// Whether the node is defined everywhere, given its operands' totality.
+bool Graph::total_operation(const Node& node) const {
+  const bool operands = (arity(node.op) < 1 || total_[node.a]) && (arity(node.op) < 2 || total_[node.b]);
+  switch (node.op) {
+    case Op::Div:
+    case Op::Sqrt:
+    case Op::Log:
+    case Op::Tan:
+    case Op::Asin:
+    case Op::Acos: return false;
+    case Op::PowInt: return node.n >= 0 && operands;
+    case Op::Pow: return is_const(node.a) && nodes_[node.a].value > 0 && operands;
+    default: return operands;
+  }
 }
 
 NodeId Graph::constant(double value) {

@@ -30,8 +30,9 @@ struct Node {
 // The constructors simplify as they build (constant folding, the identities
 // 0*a, 1*a, a+0, a^1, a^0, merging of constants, canonical operand order of
 // commutative operations, negation pulled outward). Every rewrite keeps the
-// value wherever the original expression is defined; none of them changes
-// where an integer power stays an integer power.
+// value wherever the original expression is defined, and never widens the
+// domain: 0*a and a^0 fold only where a is total (see is_total), 0/a never.
+// None of them changes where an integer power stays an integer power.
 //
 // Not thread-safe: one Graph is built by one thread at a time.
 class Graph {
@@ -61,6 +62,13 @@ class Graph {
 
   bool is_const(NodeId id) const { return nodes_[id].op == Op::Const; }
   bool is_const(NodeId id, double v) const { return is_const(id) && nodes_[id].value == v; }
+  // Whether the node is defined at every real (x, y, z), by construction: its
+  // operations are total (+, -, *, integer powers n >= 0, sin, cos, exp, abs,
+  // min, max, ... and c^b for a constant c > 0) all the way down to constants
+  // and variables. False for anything with a division, sqrt, log, tan, asin,
+  // acos, a negative power or a general power. Overflow does not count (exp
+  // is total). Known for every node as it is built, in constant time.
+  bool is_total(NodeId id) const { return total_[id]; }
 
   // Largest |n| kept as an integer power; larger integer exponents stay Pow.
   static constexpr int max_int_exponent = 1 << 20;
@@ -69,6 +77,8 @@ class Graph {
   NodeId intern(const Node& node);
   NodeId fold_or_intern(const Node& node);
   NodeId commutative(Op op, NodeId a, NodeId b);
+  NodeId one_where_defined(NodeId a);
+  bool total_operation(const Node& node) const;
 
   struct Key {
     Op op;
@@ -82,6 +92,7 @@ class Graph {
   };
 
   std::vector<Node> nodes_;
+  std::vector<bool> total_;  // is_total, by id
   std::unordered_map<Key, NodeId, KeyHash> index_;
   NodeId vars_[3];
 };

@@ -1,6 +1,8 @@
 // The simplifying constructors of Graph. Each rule keeps the value wherever the
-// expression it replaces is defined; the rules are applied as nodes are built,
-// so every node in a Graph is already in simplified, canonical form.
+// expression it replaces is defined, and is defined exactly where it is: a rule
+// that drops an operand (0*t, t^0, T_0(t)) applies only where that operand is
+// total. The rules are applied as nodes are built, so every node in a Graph is
+// already in simplified, canonical form.
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -32,6 +34,12 @@ NodeId Graph::commutative(Op op, NodeId a, NodeId b) {
   };
   if (rank(b) < rank(a)) std::swap(a, b);
   return fold_or_intern(Node{op, a, b, 0, 0.0});
+}
+
+// 1 wherever a is defined: 0*a + 1 for a partial a, so that log(x)^0 stays
+// undefined for x <= 0.
+NodeId Graph::one_where_defined(NodeId a) {
+  return is_total(a) ? constant(1.0) : add(mul(constant(0.0), a), constant(1.0));
 }
 
 NodeId Graph::add(NodeId a, NodeId b) {
@@ -76,15 +84,18 @@ NodeId Graph::sub(NodeId a, NodeId b) {
 
 NodeId Graph::mul(NodeId a, NodeId b) {
   if (is_const(b) && !is_const(a)) std::swap(a, b);  // a constant factor first
-  if (is_const(a, 0.0)) return a;
+  if (is_const(a, 0.0) && is_total(b)) return a;  // else 0*t stays: undefined where t is
   if (is_const(a, 1.0)) return b;
   if (is_const(a, -1.0)) return neg(b);
   const Node na = nodes_[a];
   const Node nb = nodes_[b];
   if (na.op == Op::Neg) return neg(mul(na.a, b));
   if (nb.op == Op::Neg) return neg(mul(a, nb.a));
+  // A negative constant factor too, also where both are constants: -5*1e308
+  // does not fold (it overflows), and must be the node -(5*1e308) is.
+  if (is_const(a) && na.value < 0) return neg(mul(constant(-na.value), b));
+  if (is_const(b) && nb.value < 0) return neg(mul(a, constant(-nb.value)));
   if (is_const(a) && !is_const(b)) {
-    if (na.value < 0) return neg(mul(constant(-na.value), b));
     // c * (c2 * t) = (c * c2) * t
     if (nb.op == Op::Mul && is_const(nb.a) && std::isfinite(na.value * nodes_[nb.a].value))
       return mul(constant(na.value * nodes_[nb.a].value), nb.b);
@@ -105,15 +116,13 @@ NodeId Graph::mul(NodeId a, NodeId b) {
 NodeId Graph::div(NodeId a, NodeId b) {
   if (is_const(b, 1.0)) return a;
   if (is_const(b, -1.0)) return neg(a);
-  if (is_const(a, 0.0) && !is_const(b)) return a;
   const Node na = nodes_[a];
   const Node nb = nodes_[b];
   if (na.op == Op::Neg) return neg(div(na.a, b));
   if (nb.op == Op::Neg) return neg(div(a, nb.a));
-  if (!(is_const(a) && is_const(b))) {
-    if (is_const(a) && na.value < 0) return neg(div(constant(-na.value), b));
-    if (is_const(b) && nb.value < 0) return neg(div(a, constant(-nb.value)));
-  }
+  // Likewise -5/0, which does not fold, is the node -(5/0) is.
+  if (is_const(a) && na.value < 0) return neg(div(constant(-na.value), b));
+  if (is_const(b) && nb.value < 0) return neg(div(a, constant(-nb.value)));
   return fold_or_intern(Node{Op::Div, a, b, 0, 0.0});
 }
 
@@ -122,17 +131,22 @@ NodeId Graph::neg(NodeId a) {
   if (na.op == Op::Const) return constant(-na.value);
   if (na.op == Op::Neg) return na.a;
   if (na.op == Op::Sub) return sub(na.b, na.a);  // -(p - q) = q - p
+  // -(0*t) = 0*t and -(0/t) = 0/t: the sign of a zero is not kept (-0 is 0).
+  // 0/t itself stays: it is undefined where t is 0, which no structure rules out.
+  if ((na.op == Op::Mul || na.op == Op::Div) && is_const(na.a, 0.0)) return a;
   return intern(Node{Op::Neg, a, 0, 0, 0.0});
 }
 
 NodeId Graph::pow_int(NodeId a, int n) {
   if (std::abs(n) > max_int_exponent) throw std::invalid_argument("ir::Graph::pow_int: exponent too large");
-  if (n == 0) return constant(1.0);
+  if (n == 0) return one_where_defined(a);
   if (n == 1) return a;
   const Node na = nodes_[a];
   if (na.op == Op::Neg) return n % 2 == 0 ? pow_int(na.a, n) : neg(pow_int(na.a, n));
-  // (t^m)^n = t^(m n) for integers m, n
-  if (na.op == Op::PowInt && std::abs(static_cast<long long>(na.n) * n) <= max_int_exponent)
+  // (t^m)^n = t^(m n) for integers m, n, but not both negative: (t^-1)^-1 is
+  // undefined at t = 0, where t is not
+  const bool both_negative = na.n < 0 && n < 0;
+  if (na.op == Op::PowInt && !both_negative && std::abs(static_cast<long long>(na.n) * n) <= max_int_exponent)
     return pow_int(na.a, na.n * n);
   return fold_or_intern(Node{Op::PowInt, a, 0, n, 0.0});
 }
@@ -150,7 +164,7 @@ NodeId Graph::pow(NodeId a, NodeId b) {
 
 NodeId Graph::chebyshev(int n, NodeId a) {
   if (n < 0) throw std::invalid_argument("ir::Graph::chebyshev: negative order");
-  if (n == 0) return constant(1.0);
+  if (n == 0) return one_where_defined(a);
   if (n == 1) return a;
   const Node na = nodes_[a];
   // T_n(-t) = (-1)^n T_n(t)

@@ -135,7 +135,8 @@ TEST_CASE("property: simplification keeps the value of random expressions wherev
     for (int k = 0; k < 4; ++k) {
       const std::array<double, 3> p = {coordinate(rng), coordinate(rng), coordinate(rng)};
       const double expected = testing::evaluate_tree(tree, p);
-      if (!std::isfinite(expected) || std::fabs(expected) > 1e12) continue;
+      // defined: every part finite (a pole such as 0^-2 is not a value, and (0^-2)^0 is undefined)
+      if (!std::isfinite(expected) || std::fabs(expected) > 1e12 || testing::overflows_tree(tree, p)) continue;
       const double got = interpreter(p[0], p[1], p[2]);
       if (!(std::fabs(got - expected) <= 1e-9 * (1.0 + std::fabs(expected))))
         FAIL_CHECK("got " << got << ", expected " << expected);

@@ -34,8 +34,9 @@ TEST_CASE("printing uses the usual precedence with the fewest parentheses") {
 
 TEST_CASE("negated products whose first factor would swallow the sign keep parentheses") {
   ir::Graph g;
-  const ir::NodeId zero_over_zero = g.neg(g.div(g.constant(0), g.constant(0)));  // found by the fuzzer
-  CHECK(ir::to_formula(g, zero_over_zero) == "-(0/0)");
+  // found by the fuzzer as -(0/0), which the Graph now builds as 0/0 (-0 is 0)
+  const ir::NodeId zero_over_zero = g.neg(g.mul(g.div(g.constant(0), g.constant(0)), g.x()));
+  CHECK(ir::to_formula(g, zero_over_zero) == "-(0/0*x)");
   const ir::NodeId difference = g.neg(g.mul(g.sub(g.x(), g.y()), g.z()));
   CHECK(parser::parse_formula(g, parser::make_source("p", ir::to_formula(g, difference))) == difference);
   CHECK(parser::parse_formula(g, parser::make_source("p", ir::to_formula(g, zero_over_zero))) == zero_over_zero);

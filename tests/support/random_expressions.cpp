@@ -53,8 +53,15 @@ double evaluate_tree(const RandomTree& tree, const std::array<double, 3>& p) {
   if (tree.op == Op::Var) return p[tree.n];
   const double a = evaluate_tree(tree.operands[0], p);
   const double b = tree.operands.size() > 1 ? evaluate_tree(tree.operands[1], p) : 0.0;
-  if (tree.op == Op::Cheb && tree.n == 0) return 1.0;
+  if (std::isnan(a) || std::isnan(b)) return NAN;
   return ir::apply(tree.op, a, b, tree.n);
+}
+
+bool overflows_tree(const RandomTree& tree, const std::array<double, 3>& p) {
+  if (std::isinf(evaluate_tree(tree, p))) return true;
+  for (const RandomTree& operand : tree.operands)
+    if (overflows_tree(operand, p)) return true;
+  return false;
 }
 
 double magnitude_tree(const RandomTree& tree, const std::array<double, 3>& p) {

@@ -29,8 +29,14 @@ RandomTree random_tree(std::mt19937& rng, const RandomExpressionOptions& options
 // The tree built through the Graph's simplifying constructors.
 ir::NodeId to_graph(const RandomTree& tree, ir::Graph& graph);
 
-// Direct evaluation of the unsimplified tree.
+// Direct evaluation of the unsimplified tree, NaN wherever a part of it is:
+// an expression is defined where all its parts are, so log(-1)^0 is NaN,
+// although NaN^0 is 1 in IEEE arithmetic.
 double evaluate_tree(const RandomTree& tree, const std::array<double, 3>& p);
+
+// Whether some part of the tree is infinite at p (a pole or an overflow, where
+// 0*t gives NaN although t is defined). Quadratic in the depth: for small trees.
+bool overflows_tree(const RandomTree& tree, const std::array<double, 3>& p);
 
 // The same evaluation with every value replaced by its absolute value and
 // subtraction by addition (polynomial trees only): a bound on the size of
