@@ -29,7 +29,7 @@ function(isocloud_test name)
 endfunction()
 
 isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp ir_sign_form_test.cpp
-  ir_printer_test.cpp)
+  ir_printer_test.cpp ir_domain_test.cpp)
 isocloud_test(parser_tests parser_grammar_test.cpp parser_errors_test.cpp parser_surface_test.cpp
   library_surfaces_test.cpp parser_named_surface_test.cpp)
 isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp codegen_ray_kernel_test.cpp)

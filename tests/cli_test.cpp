@@ -1,6 +1,7 @@
 // The isocloud program, run as a user runs it.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -40,6 +41,17 @@ TEST_CASE("a formula may start with a minus sign, and so may coordinates") {
   CHECK(run("eval '-x^2 + 1' --at 2,0,0").out == "-3\n");
   CHECK(run("eval '-(x + 1)' --at -2,0,0").out == "1\n");
   CHECK(run("eval --at 1,0,0 -- '-x'").out == "-1\n");
+}
+
+TEST_CASE("eval is undefined where a part of the formula is, even one multiplied by zero (issue 15, item 4)") {
+  for (const char* formula : {"0*log(x)", "0/log(x)", "log(x)^0", "T(0, sqrt(x))"}) {
+    const CommandResult r = run(std::string("eval '") + formula + "' --at -1,0,0");
+    CAPTURE(formula);
+    CHECK(r.out != "0\n");
+    CHECK(std::isnan(first_number(r.out)));
+  }
+  CHECK(first_number(run("eval '0*log(x)' --at 2,0,0").out) == 0);
+  CHECK(first_number(run("eval 'log(x)^0' --at 2,0,0").out) == 1);
 }
 
 TEST_CASE("diff prints formulas that eval takes back") {

@@ -62,6 +62,17 @@ TEST_CASE("a plane has zero curvature") {
   CHECK(ir::mean_curvature(d, plane) == g.constant(0));
 }
 
+TEST_CASE("a cylinder has zero Gaussian curvature as a constant, although its partial derivatives are partial") {
+  ir::Graph g;
+  ir::Differentiator d(g);
+  // K's numerator is a sum of products with the structural zeros d/dz and
+  // d2/dz2; the logarithm makes every other factor partial.
+  const ir::NodeId r2 = g.add(g.pow_int(g.x(), 2), g.pow_int(g.y(), 2));
+  const ir::NodeId cylinder = g.sub(g.apply(ir::Op::Log, r2), g.constant(0.5));
+  CHECK(ir::gaussian_curvature(d, cylinder) == g.constant(0));
+  CHECK(ir::gaussian_curvature(d, g.sub(r2, g.constant(1))) == g.constant(0));
+}
+
 TEST_CASE("a torus has the known curvature at its outer and inner equators") {
   const double big = 2.0, small = 0.5;
   ir::Graph g;

@@ -35,6 +35,28 @@ TEST_CASE("derivatives of the basic rules") {
   CHECK(ir::evaluate(g, d3, 0.3, 0, 0) == doctest::Approx(12 * 0.09 - 3));
 }
 
+TEST_CASE("a term that does not depend on the variable has the structural zero derivative, even where partial") {
+  ir::Graph g;
+  const ir::NodeId x = g.x(), y = g.y(), z = g.z();
+  const ir::NodeId log_y = g.apply(ir::Op::Log, y);
+  const ir::NodeId zero = g.constant(0);
+  // no 0/y, 0*(1/y) or 0*log(y) is built: the Graph would keep them
+  for (ir::NodeId partial : {log_y, g.div(z, y), g.apply(ir::Op::Asin, y), g.pow(y, z), g.apply(ir::Op::Sqrt, y)})
+    CHECK(ir::derivative(g, partial, ir::Var::X) == zero);
+  CHECK(ir::derivative(g, g.add(log_y, g.pow_int(x, 2)), ir::Var::X) == g.mul(g.constant(2), x));
+  CHECK(ir::derivative(g, g.mul(x, log_y), ir::Var::X) == log_y);
+  CHECK(ir::derivative(g, g.div(x, log_y), ir::Var::X) == g.div(log_y, g.pow_int(log_y, 2)));
+  CHECK(ir::derivative(g, g.apply(ir::Op::Atan2, x, log_y), ir::Var::X) ==
+        g.div(log_y, g.add(g.pow_int(x, 2), g.pow_int(log_y, 2))));
+  CHECK(ir::derivative(g, g.pow(log_y, x), ir::Var::X) == g.mul(g.pow(log_y, x), g.apply(ir::Op::Log, log_y)));
+  const ir::Hessian h = ir::hessian(g, g.add(log_y, g.apply(ir::Op::Sqrt, x)));
+  CHECK(h[0][1] == zero);
+  CHECK(h[0][2] == zero);
+  CHECK(h[1][2] == zero);
+  // where f is defined (y > 0), 0*log(y) has derivative 0
+  CHECK(ir::derivative(g, g.mul(zero, log_y), ir::Var::Y) == zero);
+}
+
 TEST_CASE("derivatives share subexpressions with the function") {
   ir::Graph g;
   const ir::NodeId r2 = g.add(g.add(g.pow_int(g.x(), 2), g.pow_int(g.y(), 2)), g.pow_int(g.z(), 2));

@@ -42,6 +42,32 @@ TEST_CASE("negated products whose first factor would swallow the sign keep paren
   CHECK(parser::parse_formula(g, parser::make_source("p", ir::to_formula(g, zero_over_zero))) == zero_over_zero);
 }
 
+TEST_CASE("a negated quotient of constants that does not fold prints and parses back to itself") {
+  ir::Graph g;
+  // found by the fuzzer: -(-5/0*z) printed as --5/0*z, which reads back as
+  // 5/0*z; -5/0 is now the node -(5/0) is, so both are one node
+  const std::string found = "0--\n5/\n0z";
+  const ir::NodeId e = reparse(g, found);
+  CHECK(reparse(g, ir::to_formula(g, e)) == e);
+  CHECK(e == reparse(g, "5/0*z"));
+  CHECK(g.div(g.constant(-5), g.constant(0)) == g.neg(g.div(g.constant(5), g.constant(0))));
+  CHECK(g.mul(g.constant(-5), g.constant(1e308)) == g.neg(g.mul(g.constant(5), g.constant(1e308))));
+  CHECK(g.div(g.constant(6), g.constant(-3)) == g.constant(-2));
+  CHECK(g.mul(g.constant(-2), g.constant(-3)) == g.constant(6));
+}
+
+TEST_CASE("expressions kept for their domain print and parse back to themselves") {
+  ir::Graph g;
+  const ir::NodeId log_x = g.apply(ir::Op::Log, g.x());
+  for (ir::NodeId e : {g.mul(g.constant(0), log_x), g.div(g.constant(0), log_x), g.pow_int(log_x, 0),
+                       g.pow_int(g.pow_int(g.x(), -1), -1)}) {
+    const std::string text = ir::to_formula(g, e);
+    CAPTURE(text);
+    CHECK(reparse(g, text) == e);
+  }
+  CHECK(ir::to_formula(g, g.pow_int(log_x, 0)) == "0*log(x) + 1");
+}
+
 TEST_CASE("shared subexpressions print once as definitions") {
   ir::Graph g;
   const ir::NodeId x2 = g.pow_int(g.x(), 2);

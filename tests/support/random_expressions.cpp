@@ -53,7 +53,7 @@ double evaluate_tree(const RandomTree& tree, const std::array<double, 3>& p) {
   if (tree.op == Op::Var) return p[tree.n];
   const double a = evaluate_tree(tree.operands[0], p);
   const double b = tree.operands.size() > 1 ? evaluate_tree(tree.operands[1], p) : 0.0;
-  if (std::isnan(a) || std::isnan(b)) return NAN;
+  if ((std::isnan(a) || std::isnan(b)) && tree.op != Op::Pow) return NAN;
   return ir::apply(tree.op, a, b, tree.n);
 }
 

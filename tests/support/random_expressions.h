@@ -31,7 +31,8 @@ ir::NodeId to_graph(const RandomTree& tree, ir::Graph& graph);
 
 // Direct evaluation of the unsimplified tree, NaN wherever a part of it is:
 // an expression is defined where all its parts are, so log(-1)^0 is NaN,
-// although NaN^0 is 1 in IEEE arithmetic.
+// although pow_int(NaN, 0) is 1. Only a real power a^b keeps C's meaning
+// (NaN^0 and 1^NaN are 1), which the interpreter and every back end give it.
 double evaluate_tree(const RandomTree& tree, const std::array<double, 3>& p);
 
 // Whether some part of the tree is infinite at p (a pole or an overflow, where
