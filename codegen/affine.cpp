@@ -33,6 +33,8 @@ double product_up(double a, double b) { return isocloud_iv_up(isocloud_iv_bound_
 
 isocloud_interval bound(const AffineForm& a) {
   if (a.empty) return isocloud_iv_empty();
+  const bool exact = a.error == 0 && a.coefficient[0] == 0 && a.coefficient[1] == 0 && a.coefficient[2] == 0;
+  if (exact) return isocloud_iv_const(a.center);  // as a constant is: 1 / 0 must see [0, 0]
   const double r = radius(a);
   const isocloud_interval i = isocloud_iv_make(isocloud_iv_down(a.center - r), isocloud_iv_up(a.center + r));
   // overflow (inf - inf) leaves nothing known
@@ -127,6 +129,9 @@ AffineEvaluator::AffineEvaluator(ir::Tape tape) : tape_(std::move(tape)), slots_
 isocloud_interval AffineEvaluator::operator()(isocloud_interval x, isocloud_interval y, isocloud_interval z) {
   const isocloud_interval box[3] = {x, y, z};
   const auto program = tape_.instructions();
+  // An operand of an operation without an affine rule: a variable is its own
+  // side (its form's bound is wider by rounding, so 1 / [0, h] would contain 0).
+  const auto operand = [&](std::uint32_t k) { return program[k].op == Op::Var ? box[program[k].n] : bound(slots_[k]); };
   for (std::size_t i = 0; i < program.size(); ++i) {
     const ir::Instruction& in = program[i];
     const AffineForm& a = slots_[in.a];
@@ -140,7 +145,7 @@ isocloud_interval AffineEvaluator::operator()(isocloud_interval x, isocloud_inte
       case Op::Neg: result = negate(a); break;
       case Op::Mul: result = multiply(a, b); break;
       case Op::PowInt: result = power(a, in.n); break;
-      default: result = from_interval(interval_operation(in, bound(a), bound(b))); break;
+      default: result = from_interval(interval_operation(in, operand(in.a), operand(in.b))); break;
     }
     // an operand undefined everywhere makes the result so
     if ((ir::arity(in.op) >= 1 && a.empty) || (ir::arity(in.op) == 2 && b.empty)) result = empty_form();

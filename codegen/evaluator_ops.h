@@ -57,15 +57,22 @@ ISOCLOUD_IV_API double isocloud_sign(double a) { return a != a ? a : (a > 0 ? 1.
 ISOCLOUD_IV_API double isocloud_min(double a, double b) { return a != a || b != b ? a + b : fmin(a, b); }
 ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != b ? a + b : fmax(a, b); }
 
+#define ISOCLOUD_IV_MAX 1.7976931348623157e308 /* DBL_MAX, the largest finite double */
+
 /* r moved outward by `ulps` units in the last place (at least): the relative
    term covers normal numbers, the absolute one zero and subnormals; fmin keeps
-   infinite r infinite instead of NaN. */
+   infinite r infinite instead of NaN. A computed upper bound of -inf (or a
+   lower one of +inf) is an overflow of a finite value beyond -DBL_MAX (or
+   DBL_MAX), so the bound moves to that finite double: still outside the exact
+   value, and an enclosure, where the infinity would exclude everything. */
+static inline double isocloud_iv_finite_lower(double d) { return d == INFINITY ? ISOCLOUD_IV_MAX : d; }
+static inline double isocloud_iv_finite_upper(double u) { return u == -INFINITY ? -ISOCLOUD_IV_MAX : u; }
 #ifndef ISOCLOUD_IV_UNSOUND_FOR_BENCHMARKS
 static inline double isocloud_iv_up_by(double r, double ulps) {
-  return r + (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
+  return isocloud_iv_finite_upper(r + (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
 }
 static inline double isocloud_iv_down_by(double r, double ulps) {
-  return r - (fmin(fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074);
+  return isocloud_iv_finite_lower(r - (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
 }
 #else
 /* No widening, so rounding may lose the range: only isocloud-bench builds
@@ -137,13 +144,31 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_
                                   isocloud_iv_up(isocloud_iv_max4(p1, p2, p3, p4)));
 }
 
+/* a / b. Division by zero is a pole, not a value, so the quotients are
+   those at the b != 0 of the argument: none where b is [0, 0] (the empty
+   interval), 0 where a is [0, 0], a half-line where b has 0 at one end and a
+   keeps one sign (1 / [0, 2] is [0.5, inf]), all of R where 0 lies inside b
+   or a changes sign. */
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_div(isocloud_interval a, isocloud_interval b) {
   const double q1 = a.lo / b.lo, q2 = a.lo / b.hi, q3 = a.hi / b.lo, q4 = a.hi / b.hi;
-  /* everything where b may be 0, or for inf / inf */
-  const int entire = (b.lo <= 0 && b.hi >= 0) | (q1 != q1) | (q2 != q2) | (q3 != q3) | (q4 != q4);
-  const double lo = entire ? -INFINITY : isocloud_iv_down(isocloud_iv_min4(q1, q2, q3, q4));
-  const double hi = entire ? INFINITY : isocloud_iv_up(isocloud_iv_max4(q1, q2, q3, q4));
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), lo, hi);
+  const int zero_a = (a.lo == 0) & (a.hi == 0), zero_b = (b.lo == 0) & (b.hi == 0);
+  const int from_zero = (b.lo == 0) & (b.hi > 0), to_zero = (b.hi == 0) & (b.lo < 0);
+  const int unbounded_above = (from_zero & (a.lo >= 0)) | (to_zero & (a.hi <= 0));
+  const int unbounded_below = (from_zero & (a.hi <= 0)) | (to_zero & (a.lo >= 0));
+  /* 0 inside b, or at an end of it with a of both signs; or inf / inf */
+  const int zero_end = from_zero | to_zero, half_line = unbounded_above | unbounded_below;
+  const int entire = ((b.lo < 0) & (b.hi > 0)) | (zero_end & (half_line == 0)) |
+                     ((zero_end == 0) & ((q1 != q1) | (q2 != q2) | (q3 != q3) | (q4 != q4)));
+  const double below = entire | unbounded_below ? -INFINITY
+                       : unbounded_above        ? isocloud_iv_down(from_zero ? q2 : q3)
+                                                : isocloud_iv_down(isocloud_iv_min4(q1, q2, q3, q4));
+  const double above = entire | unbounded_above ? INFINITY
+                       : unbounded_below        ? isocloud_iv_up(from_zero ? q4 : q1)
+                                                : isocloud_iv_up(isocloud_iv_max4(q1, q2, q3, q4));
+  /* a half-line's end from inf / inf is not known: the whole line */
+  const double lo = zero_a ? 0.0 : (below != below ? -INFINITY : below);
+  const double hi = zero_a ? 0.0 : (above != above ? INFINITY : above);
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b) | zero_b, lo, hi);
 }
 
 /* a^n for n >= 0 by binary exponentiation, the same sequence of products as
@@ -351,8 +376,8 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval
   const double tl = isocloud_iv_chebyshev_at(n, a.lo), th = isocloud_iv_chebyshev_at(n, a.hi);
   const double error = (2.0 * n * n + 8.0) * 0x1p-52;
   double lo = fmin(tl, th), hi = fmax(tl, th);
-  lo -= error * fmax(1.0, fabs(lo));
-  hi += error * fmax(1.0, fabs(hi));
+  lo = isocloud_iv_finite_lower(lo - error * fmax(1.0, fabs(lo)));
+  hi = isocloud_iv_finite_upper(hi + error * fmax(1.0, fabs(hi)));
   if (lo != lo || hi != hi) return isocloud_iv_entire(); /* inf - inf at huge arguments */
   const double inner_lo = fmax(a.lo, -1.0), inner_hi = fmin(a.hi, 1.0);
   if (inner_lo <= inner_hi) {
@@ -378,8 +403,12 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_intersect(isocloud_interval a, iso
   return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b) | !(lo <= hi), lo, hi);
 }
 
-/* The midpoint of an interval, inside it when it is finite. */
-ISOCLOUD_IV_API double isocloud_iv_mid(isocloud_interval a) { return a.lo + 0.5 * (a.hi - a.lo); }
+/* The midpoint of an interval, inside it when it is finite (halving each
+   bound first where the width overflows, as for [-DBL_MAX, DBL_MAX]). */
+ISOCLOUD_IV_API double isocloud_iv_mid(isocloud_interval a) {
+  const double width = a.hi - a.lo;
+  return width != INFINITY ? a.lo + 0.5 * width : 0.5 * a.lo + 0.5 * a.hi;
+}
 
 /* The mean-value form over a box X with centre c (the midpoints):
    F(c) + sum_i G_i (X_i - c_i), intersected with the natural enclosure F(X).

@@ -15,7 +15,9 @@ std::array<int, 3> plotting_node(int p, int c) {
 }  // namespace
 
 BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options)
-    : set_(set), exclusion_(exclusion), options_(options), depth_(options.depth) {}
+    : set_(set), exclusion_(exclusion), options_(options), depth_(options.depth),
+      may_have_poles_(std::any_of(set.functions.begin(), set.functions.end(),
+                                  [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
 void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, EngineStats& stats) {
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
@@ -77,8 +79,9 @@ bool BlockPlotter::all_change_sign(int u, int v, int w) const {
 }
 
 // Whether each plotting node holds the set: a sign change of every function
-// at its corners says yes, an excluded parent says no, and the exclusion test
-// decides the rest, all in one batch. The shell around the block stays unknown.
+// at its corners says yes (where f may have poles, unless the exclusion test
+// finds one), an excluded parent says no, and the exclusion test decides the
+// rest, all in one batch. The shell around the block stays unknown.
 void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
   presence_.fill(Presence::Unknown);
   closeness_measured_ = false;
@@ -89,7 +92,7 @@ void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
       Presence& here = presence_[at(u, v, w)];
       if (!parent_holds_[static_cast<std::size_t>(p)]) {
         here = Presence::Absent;
-      } else if (all_change_sign(u, v, w)) {
+      } else if (all_change_sign(u, v, w) && !may_have_poles_) {
         here = Presence::Present;
       } else {
         cells_.push_back(at(u, v, w));
@@ -179,7 +182,9 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
   }
 }
 
-// The exclusion test on the given cells (indices from at()), batched.
+// The exclusion test on the given cells (indices from at()), batched. Where f
+// may have poles, an enclosure unbounded both ways may be one: a sign change
+// there may be a jump through infinity, not a zero, and the node is dropped.
 void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, EngineStats& stats) {
   stats.depths[static_cast<std::size_t>(depth_)].interval_evaluations += cells_to_test.size();
   for (std::size_t first = 0; first < cells_to_test.size(); first += SetExclusion::batch) {
@@ -188,8 +193,11 @@ void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, Eng
       const std::size_t n = cells_to_test[first + i];
       set_box(i, static_cast<int>(n % side) - 1, static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1, 1);
     }
-    exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());
-    for (std::size_t i = 0; i < count; ++i) presence_[cells_to_test[first + i]] = holds_[i] ? Presence::Present : Presence::Absent;
+    exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), pole_.data());
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool holds = holds_[i] && !(may_have_poles_ && pole_[i]);
+      presence_[cells_to_test[first + i]] = holds ? Presence::Present : Presence::Absent;
+    }
   }
 }
 

@@ -69,7 +69,10 @@ class BlockPlotter {
   bool closeness_measured_ = false;
   std::vector<std::size_t> cells_;  // scratch: cells to test
   std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
-  std::array<bool, SetExclusion::batch> holds_{};
+  std::array<bool, SetExclusion::batch> holds_{}, pole_{};
+  // Whether some function may have a pole: then every plotting node is
+  // tested, and one that may hold a pole holds no point (docs/algorithm.md).
+  bool may_have_poles_;
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
 };

@@ -25,7 +25,10 @@ namespace isocloud::runtime::rules {
 // f at a node's eight corners, corner k at offset (k & 1, (k >> 1) & 1, k >> 2).
 using Corners = std::array<double, 8>;
 
-// Point sampling: some corner value <= 0 and some >= 0 (NaN counts as neither).
+// Point sampling: some finite corner value <= 0 and some >= 0. NaN (f
+// undefined there) and an infinity (a pole, or an overflow) count as neither
+// sign: they say nothing of where f is zero (docs/algorithm.md, "Undefined
+// and infinite values").
 inline bool changes_sign(const Corners& corner);
 
 // The largest |f| over the corners (0 when all are NaN).
@@ -38,7 +41,8 @@ inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth
 
 // The render point of a node from lo to hi: its centre, or (Table I's "PC")
 // the centroid of the edge roots, each placed by linear interpolation of the
-// corner values; the centre where no edge has a finite root.
+// corner values on edges whose two values are finite and of opposite signs;
+// the centre where there is no such edge. Finite for a finite node.
 inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner);
@@ -72,8 +76,8 @@ inline bool meets(const Box& region, const std::array<double, 3>& lo, const std:
 inline bool changes_sign(const Corners& corner) {
   bool negative = false, positive = false;
   for (double v : corner) {
-    negative = negative || v <= 0;
-    positive = positive || v >= 0;
+    negative = negative || (v <= 0 && v != -INFINITY);
+    positive = positive || (v >= 0 && v != INFINITY);
   }
   return negative && positive;
 }
@@ -101,9 +105,9 @@ inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo,
       const int b = a | (1 << axis);
       if (b == a) continue;  // each edge once, from its lower corner
       const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
-      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb) continue;
-      const double t = fa / (fa - fb);
-      if (!std::isfinite(t)) continue;  // an infinite corner value (a pole on the corner)
+      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb || !std::isfinite(fa) || !std::isfinite(fb)) continue;
+      const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
+      if (!std::isfinite(t)) continue;  // both halves underflowed to 0
       for (std::size_t k = 0; k < 3; ++k) {
         const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
         sum[k] += static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;

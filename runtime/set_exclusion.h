@@ -19,8 +19,10 @@ class SetExclusion {
 
   // holds[i]: whether box i (of n <= batch) may hold the set, that is, no
   // function's test excludes it. Sound as the functions' tests are.
+  // pole[i] (where pole is given): whether some function's enclosure over
+  // box i is unbounded both ways (may_hold_pole).
   void test(std::size_t n, const isocloud_interval* x, const isocloud_interval* y, const isocloud_interval* z,
-            bool* holds);
+            bool* holds, bool* pole = nullptr);
 
  private:
   std::vector<BoxEnclosure> enclosures_;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "isocloud/codegen/affine.h"
+#include "isocloud/ir/tape.h"
 
 namespace isocloud::runtime {
 
@@ -43,6 +44,17 @@ struct MeanValueAfterNatural {
   }
 };
 
+// Whether f has an operation with a pole: where its argument jumps through
+// infinity, f may change sign without a zero.
+bool has_poles(const ir::Graph& graph, ir::NodeId f) {
+  const ir::Tape tape(graph, std::vector<ir::NodeId>{f});
+  for (const ir::Instruction& in : tape.instructions()) {
+    if (in.op == ir::Op::Div || in.op == ir::Op::Tan || in.op == ir::Op::Pow || (in.op == ir::Op::PowInt && in.n < 0))
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest test, codegen::Backend backend) {
@@ -56,7 +68,7 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
                      },
                      [e](std::size_t n, const double* x, const double* y, const double* z, double* value, double* gx,
                          double* gy, double* gz) { e->gradient_batch(n, x, y, z, value, gx, gy, gz); },
-                     {}, e};
+                     {}, e, has_poles(graph, f)};
   switch (test) {
     case ExclusionTest::Interval:
       s.make_enclosure = [e] {

@@ -20,6 +20,10 @@ using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* 
 // (NaN bounds, f defined nowhere in the box, exclude it).
 inline bool may_hold_surface(isocloud_interval r) { return r.lo <= 0 && r.hi >= 0; }
 
+// Whether an enclosure is unbounded both ways, as over a pole where f jumps
+// from -inf to +inf: there a sign change at the corners proves no zero.
+inline bool may_hold_pole(isocloud_interval r) { return r.lo == -INFINITY && r.hi == INFINITY; }
+
 // out[i] = f(x[i], y[i], z[i]).
 using PointBatch = std::function<void(std::size_t n, const double* x, const double* y, const double* z, double* out)>;
 // value[i] = f and (gx, gy, gz)[i] = grad f at (x[i], y[i], z[i]).
@@ -34,6 +38,10 @@ struct SurfaceFunctions {
   std::function<BoxEnclosure()> make_enclosure;
   // What the functions above call (null for a test double); it keeps its code alive.
   std::shared_ptr<const codegen::Evaluator> evaluator;
+  // Whether f may have a pole (a division, tan, a negative or real power):
+  // then a sign change at a node's corners may be a jump through infinity,
+  // and the engine asks the exclusion test whether it is (docs/algorithm.md).
+  bool may_have_poles = false;
 };
 
 struct Box {

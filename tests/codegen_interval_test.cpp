@@ -7,9 +7,12 @@
 #include <cstring>
 #include <functional>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "isocloud/codegen/affine.h"
 #include "isocloud/codegen/compiled.h"
+#include "isocloud/codegen/evaluator.h"
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
 #include "isocloud/ir/scalar.h"
@@ -136,72 +139,129 @@ TEST_CASE("interval conventions") {
   CHECK(t8.lo > 0.9);  // and only the values near T_8(1) = 1 here
 }
 
-TEST_CASE("every interval operation encloses its values on awkward intervals") {
-  const double ends[] = {-INFINITY, -1e300, -4, -1, -0.5, -0.0, 0.0, 1e-310, 0.5, 1, 1.5707963267948966, 3, 1e300, INFINITY};
+namespace {
+
+// One operation of x (unary) or of x and y (binary), with its scalar meaning.
+struct Operation {
+  std::string name;
+  std::function<ir::NodeId(ir::Graph&)> build;
+  std::function<double(double, double)> value;
+  bool binary;
+};
+
+std::vector<Operation> every_operation() {
+  std::vector<Operation> ops;
+  for (ir::Op op : {ir::Op::Neg, ir::Op::Sqrt, ir::Op::Abs, ir::Op::Sign, ir::Op::Exp, ir::Op::Log, ir::Op::Sin,
+                    ir::Op::Cos, ir::Op::Tan, ir::Op::Asin, ir::Op::Acos, ir::Op::Atan, ir::Op::Sinh, ir::Op::Cosh,
+                    ir::Op::Tanh})
+    ops.push_back({std::string(ir::op_info(op).name), [op](ir::Graph& g) { return g.apply(op, g.x()); },
+                   [op](double u, double) { return ir::apply(op, u, 0, 0); }, false});
+  for (ir::Op op : {ir::Op::Add, ir::Op::Sub, ir::Op::Mul, ir::Op::Div, ir::Op::Pow, ir::Op::Atan2, ir::Op::Min, ir::Op::Max})
+    ops.push_back({std::string(ir::op_info(op).name), [op](ir::Graph& g) { return g.apply(op, g.x(), g.y()); },
+                   [op](double u, double v) { return ir::apply(op, u, v, 0); }, true});
+  for (int n : {2, 3, -1, -2, 7, 40})
+    ops.push_back({"^" + std::to_string(n), [n](ir::Graph& g) { return g.pow_int(g.x(), n); },
+                   [n](double u, double) { return ir::pow_int(u, n); }, false});
+  for (int n : {3, 8, 14})
+    ops.push_back({"T" + std::to_string(n), [n](ir::Graph& g) { return g.chebyshev(n, g.x()); },
+                   [n](double u, double) { return ir::chebyshev(n, u); }, false});
+  return ops;
+}
+
+// Division by zero is a pole, where f is not defined (evaluator_ops.h): the
+// enclosure need not hold the infinity or NaN that IEEE arithmetic gives there.
+bool defined_at(const Operation& op, double v) { return !(op.name == "/" && v == 0); }
+
+}  // namespace
+
+// Bounds at and near overflow (where a bound that rounds past DBL_MAX must
+// stay finite, not become an infinity that excludes everything), underflow
+// (subnormals, signed zeros) and the exact infinities, for every operation
+// and every back end.
+TEST_CASE("every interval operation encloses its values on awkward intervals, in every back end") {
+  const double max = 1.7976931348623157e308, tiny = 4.9406564584124654e-324;
+  const double ends[] = {-INFINITY, -max, -1e300, -710, -4, -1, -0.5, -1e-310, -tiny, -0.0, 0.0, tiny, 1e-310, 0.5, 1,
+                         1.5707963267948966, 3, 710, 1e300, max, INFINITY};
+  const std::vector<Operation> ops = every_operation();
   std::mt19937 rng(85);
   std::uniform_real_distribution<double> t(0, 1);
-  const ir::Op unary[] = {ir::Op::Neg,  ir::Op::Sqrt, ir::Op::Abs,  ir::Op::Sign, ir::Op::Exp,  ir::Op::Log,
-                          ir::Op::Sin,  ir::Op::Cos,  ir::Op::Tan,  ir::Op::Asin, ir::Op::Acos, ir::Op::Atan,
-                          ir::Op::Sinh, ir::Op::Cosh, ir::Op::Tanh};
-  const ir::Op binary[] = {ir::Op::Add, ir::Op::Sub, ir::Op::Mul, ir::Op::Div, ir::Op::Pow, ir::Op::Atan2, ir::Op::Min, ir::Op::Max};
-  // through the JIT: the functions of evaluator_ops.h as the kernels inline them
-  std::vector<std::shared_ptr<const codegen::CompiledExpression>> unary_kernels, binary_kernels;
-  for (ir::Op op : unary) {
-    ir::Graph g;
-    unary_kernels.push_back(codegen::compile(g, g.apply(op, g.x())));
-  }
-  for (ir::Op op : binary) {
-    ir::Graph g;
-    binary_kernels.push_back(codegen::compile(g, g.apply(op, g.x(), g.y())));
-  }
-  long long checks = 0;
   const auto sample = [&](isocloud_interval i) {
-    if (std::isfinite(i.lo) && std::isfinite(i.hi) && t(rng) < 0.7) return i.lo + t(rng) * (i.hi - i.lo);
+    if (std::isfinite(i.hi - i.lo) && t(rng) < 0.7) return std::fmin(i.lo + t(rng) * (i.hi - i.lo), i.hi);
     return t(rng) < 0.5 ? i.lo : i.hi;
   };
-  for (double a : ends) {
-    for (double b : ends) {
-      if (!(a <= b)) continue;
-      const isocloud_interval x = isocloud_iv_make(a, b);
-      for (std::size_t o = 0; o < std::size(unary); ++o) {
-        const ir::Op op = unary[o];
-        const isocloud_interval r = unary_kernels[o]->interval(x, isocloud_iv_const(0), isocloud_iv_const(0));
-        for (int k = 0; k < 20; ++k) {
-          const double u = sample(x);
-          CHECK_MESSAGE(encloses(r, ir::apply(op, u, 0, 0)), ir::op_info(op).name << " at " << u);
-          ++checks;
-        }
-      }
-      for (int n : {2, 3, -1, -2, 7}) {
-        const isocloud_interval r = isocloud_iv_pow_int(x, n);
-        for (int k = 0; k < 20; ++k) {
-          const double u = sample(x);
-          CHECK_MESSAGE(encloses(r, ir::pow_int(u, n)), "^" << n << " at " << u);
-        }
-      }
-      for (int n : {3, 8, 14}) {
-        const isocloud_interval r = isocloud_iv_chebyshev(n, x);
-        for (int k = 0; k < 20; ++k) {
-          const double u = sample(x);
-          CHECK_MESSAGE(encloses(r, ir::chebyshev(n, u)), "T" << n << " at " << u);
-        }
-      }
-      for (double c : ends) {
-        for (double d : {c, 1.0, 1e300}) {
-          if (!(c <= d)) continue;
-          const isocloud_interval y = isocloud_iv_make(c, d);
-          for (std::size_t o = 0; o < std::size(binary); ++o) {
-            const ir::Op op = binary[o];
-            const isocloud_interval r = binary_kernels[o]->interval(x, y, isocloud_iv_const(0));
-            for (int k = 0; k < 4; ++k) {
-              const double u = sample(x), v = sample(y);
-              CHECK_MESSAGE(encloses(r, ir::apply(op, u, v, 0)), ir::op_info(op).name << " at " << u << ", " << v);
-              ++checks;
+  for (codegen::Backend backend : codegen::all_backends) {
+    long long checks = 0, violations = 0;
+    for (const Operation& op : ops) {
+      ir::Graph g;
+      const auto e = codegen::make_evaluator(g, op.build(g), {}, backend);
+      for (double a : ends) {
+        for (double b : ends) {
+          if (!(a <= b)) continue;
+          const isocloud_interval x = isocloud_iv_make(a, b);
+          for (double c : ends) {
+            for (double d : {c, 1.0, 1e300, max}) {
+              if (!(c <= d) || (!op.binary && (c != 0 || d != 0))) continue;
+              const isocloud_interval y = isocloud_iv_make(c, d);
+              const isocloud_interval r = e->interval(x, y, isocloud_iv_const(0));
+              // from finite bounds, a lower bound of +inf (an upper one of -inf) is an overflow that excludes everything
+              const bool finite = std::isfinite(a) && std::isfinite(b) && std::isfinite(c) && std::isfinite(d);
+              if (finite && !isocloud_iv_is_empty(r) && (r.lo == INFINITY || r.hi == -INFINITY) && ++violations <= 5)
+                FAIL_CHECK(codegen::backend_name(backend) << ": " << op.name << " over [" << a << ", " << b << "] x ["
+                                                          << c << ", " << d << "] gives [" << r.lo << ", " << r.hi << "]");
+              for (int k = 0; k < (op.binary ? 3 : 20); ++k) {
+                const double u = sample(x), v = sample(y);
+                if (!defined_at(op, v)) continue;
+                ++checks;
+                if (!encloses(r, op.value(u, v)) && ++violations <= 5)
+                  FAIL_CHECK(codegen::backend_name(backend) << ": " << op.name << " at " << u << ", " << v << " = "
+                                                            << op.value(u, v) << " outside [" << r.lo << ", " << r.hi << "]");
+              }
             }
           }
         }
       }
     }
+    CHECK(violations == 0);
+    CHECK(checks > 200000);
   }
-  CHECK(checks > 50000);
+}
+
+TEST_CASE("an overflowing bound stays finite: log(exp(x)) over [999, 1002] still holds 1000.5") {
+  ir::Graph g;
+  const ir::NodeId f = g.apply(ir::Op::Sub, g.apply(ir::Op::Log, g.apply(ir::Op::Exp, g.x())), g.constant(1000.5));
+  for (codegen::Backend backend : codegen::all_backends) {
+    const auto e = codegen::make_evaluator(g, f, {.interval = true, .mean_value = true}, backend);
+    const isocloud_interval side = isocloud_iv_make(999, 1002);
+    const isocloud_interval natural = e->interval(side, side, side), form = e->mean_value(side, side, side);
+    CHECK(natural.lo <= 0);
+    CHECK(natural.hi >= 0);
+    CHECK(form.lo <= 0);
+    CHECK(form.hi >= 0);
+  }
+  const isocloud_interval huge = isocloud_iv_exp(isocloud_iv_make(1000, 1000));
+  CHECK(huge.lo == 1.7976931348623157e308);  // the largest double: below e^1000, and finite
+  CHECK(huge.hi == INFINITY);
+  const isocloud_interval negative = isocloud_iv_mul(isocloud_iv_make(-1e300, -1e300), isocloud_iv_make(1e300, 1e300));
+  CHECK(negative.hi == -1.7976931348623157e308);
+  CHECK(negative.lo == -INFINITY);
+}
+
+TEST_CASE("division: by [0, 0] is empty, by an interval with 0 at one end a half-line") {
+  const auto iv = [](double lo, double hi) { return isocloud_iv_make(lo, hi); };
+  CHECK(isocloud_iv_is_empty(isocloud_iv_div(iv(0, 0), iv(0, 0))));  // 0/0
+  CHECK(isocloud_iv_is_empty(isocloud_iv_div(iv(1, 2), iv(-0.0, 0.0))));
+  const isocloud_interval right = isocloud_iv_div(iv(1, 1), iv(0, 2));
+  CHECK(right.lo <= 0.5);
+  CHECK(right.lo > 0.49);
+  CHECK(right.hi == INFINITY);
+  const isocloud_interval left = isocloud_iv_div(iv(1, 1), iv(-2, 0));
+  CHECK(left.lo == -INFINITY);
+  CHECK(left.hi >= -0.5);
+  CHECK(left.hi < -0.49);
+  const isocloud_interval zero = isocloud_iv_div(iv(0, 0), iv(-1, 1));  // 0 / b = 0 wherever b != 0
+  CHECK(zero.lo == 0);
+  CHECK(zero.hi == 0);
+  const isocloud_interval both = isocloud_iv_div(iv(-1, 1), iv(0, 1));
+  CHECK(both.lo == -INFINITY);
+  CHECK(both.hi == INFINITY);
 }
