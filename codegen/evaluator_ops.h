@@ -16,7 +16,11 @@
 
    The empty interval, for an operation undefined at every point of its
    arguments (sqrt of [-2, -1]), has NaN bounds; every function returns the
-   empty interval for an empty argument. Infinite bounds are allowed. */
+   empty interval for an empty argument. Infinite bounds are allowed; a
+   computed bound that overflows stays finite (a lower bound is at most
+   DBL_MAX, an upper one at least -DBL_MAX). Division by zero is a pole, not
+   a value (isocloud_iv_div); docs/algorithm.md, "Undefined and infinite
+   values", says how the engine reads NaN and infinities. */
 #ifndef ISOCLOUD_EVALUATOR_OPS_H
 #define ISOCLOUD_EVALUATOR_OPS_H
 
