@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -28,6 +29,22 @@ using testing::encloses;
 using testing::points_in;
 using testing::random_box;
 
+// f at p as the interpreter computes it, but NaN (undefined) where some
+// division divides by zero: that is a pole, where an enclosure need not hold
+// the value IEEE arithmetic carries on (tanh(1 / 0) is 1).
+double value_where_defined(const ir::Tape& tape, const std::array<double, 3>& p) {
+  const auto program = tape.instructions();
+  std::vector<double> slot(program.size());
+  for (std::size_t i = 0; i < program.size(); ++i) {
+    const ir::Instruction& in = program[i];
+    if (in.op == ir::Op::Var) slot[i] = p[static_cast<std::size_t>(in.n)];
+    else if (in.op == ir::Op::Const) slot[i] = in.value;
+    else if (in.op == ir::Op::Div && slot[in.b] == 0) return NAN;
+    else slot[i] = ir::apply(in.op, slot[in.a], ir::arity(in.op) == 2 ? slot[in.b] : 0.0, in.n);
+  }
+  return slot[tape.outputs()[0]];
+}
+
 // Runs the soundness property for one kind of enclosure; returns the number of checks.
 long long check_soundness(std::uint32_t seed, int expressions, const char* kind,
                           const std::function<std::function<isocloud_interval(const Box&)>(ir::Graph&, ir::NodeId)>& make) {
@@ -37,12 +54,14 @@ long long check_soundness(std::uint32_t seed, int expressions, const char* kind,
     ir::Graph g;
     const ir::NodeId f = testing::random_expression(g, rng, {.max_depth = 5, .functions = e % 3 != 0});
     const auto enclosure = make(g, f);
-    ir::Interpreter value(ir::Tape(g, std::vector<ir::NodeId>{f}));
+    const ir::Tape tape(g, std::vector<ir::NodeId>{f});
+    ir::Interpreter interpreter(tape);
     for (int b = 0; b < 40; ++b) {
       const Box box = random_box(rng);
       const isocloud_interval r = enclosure(box);
       for (const auto& p : points_in(box, rng, 80)) {
-        const double v = value(p[0], p[1], p[2]);
+        const double v = value_where_defined(tape, p);
+        CHECK((std::isnan(v) || v == interpreter(p[0], p[1], p[2])));  // the walk is the interpreter's
         ++checks;
         if (!encloses(r, v)) {
           if (++violations <= 5)
