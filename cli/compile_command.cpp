@@ -27,6 +27,8 @@ std::filesystem::path header_beside(const std::string& output) {
 }
 
 void run_compile(const CompileOptions& options) {
+  if (options.header && options.output == "-")
+    throw std::runtime_error("--header needs a file name for -o, not standard output (-)");
   if (options.header) refuse_same_output("-o", options.output, "--header", header_beside(options.output).string());
   scene::Session session = make_session();
   const scene::LoadedSurface& f = session.load(options.formula);
@@ -48,7 +50,7 @@ void add_compile_command(CLI::App& app) {
   command->add_option("--emit", options->format, "c: C source, h: its header, ll: LLVM IR, obj: object file, so: shared library")
       ->check(CLI::IsMember({"c", "h", "ll", "obj", "so"}))
       ->required();
-  command->add_option("-o,--output", options->output, "the file to write")->required();
+  command->add_option("-o,--output", options->output, "the file to write (- for standard output, except --emit so)")->required();
   command->add_flag("--header", options->header, "also write the C header beside the output (PATH with .h)");
   command->callback([options] { run_compile(*options); });
 }

@@ -11,7 +11,8 @@
 namespace isocloud::cli {
 
 // Runs work(session) with Ctrl-C stopping it; a stop throws
-// std::runtime_error("interrupted; " + on_interrupt).
+// std::runtime_error("interrupted; " + on_interrupt), and so does a Ctrl-C
+// that came as the work finished (its result is not used).
 template <class Work>
 decltype(auto) interruptible(scene::Session& session, const std::string& on_interrupt, Work&& work) {
   const Interruption interruption;
@@ -26,7 +27,9 @@ decltype(auto) interruptible(scene::Session& session, const std::string& on_inte
     }
   } reset{session};
   try {
-    return std::forward<Work>(work)(session);
+    decltype(auto) result = std::forward<Work>(work)(session);
+    if (interruption.flag()->load()) throw scene::Cancelled();
+    return result;
   } catch (const scene::Cancelled&) {
     throw std::runtime_error("interrupted; " + on_interrupt);
   }

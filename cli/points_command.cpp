@@ -1,5 +1,4 @@
 // isocloud points SURFACE --depth D -o cloud.ply: the engine's point cloud.
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +7,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "interruptible.h"
+#include "isocloud/codegen/output_file.h"
 #include "isocloud/runtime/ply_writer.h"
 #include "points_request.h"
 
@@ -35,9 +35,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
                             {"pruned", cloud.stats.pruned},
                             {"stopped", stop_reason_text(cloud.stats.stopped)},
                             {"depths", depths}};
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  codegen::write_output(path, j.dump(2) + "\n");
 }
 
 void run_points(const PointsOptions& o) {
@@ -62,9 +60,9 @@ void add_points_command(CLI::App& app) {
   auto o = std::make_shared<PointsOptions>();
   CLI::App* command = app.add_subcommand("points", "Subdivide the box into an octree and write the point cloud (PLY)");
   add_points_request_options(*command, o->request);
-  command->add_option("-o,--output", o->output, "the PLY file to write")->required();
+  command->add_option("-o,--output", o->output, "the PLY file to write (- for standard output)")->required();
   command->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary");
-  command->add_option("--stats", o->stats, "also write statistics as JSON")->type_name("FILE");
+  command->add_option("--stats", o->stats, "also write statistics as JSON (- for standard output)")->type_name("FILE");
   command->callback([o] { run_points(*o); });
 }
 

@@ -29,17 +29,19 @@ void run_render(const RenderCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   render::write_image(result.image, o.output);
   const double writing = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "isocloud: " << o.output << ": ";
+  // The summary goes to stderr where the image goes to stdout.
+  std::ostream& said = o.output == "-" ? std::cerr : std::cout;
+  said << "isocloud: " << o.output << ": ";
   if (result.rays) {
-    std::cout << ray_stats_text(*result.rays) << ", ray cast in " << format_seconds(result.seconds + writing);
+    said << ray_stats_text(*result.rays) << ", ray cast in " << format_seconds(result.seconds + writing);
   } else {
-    std::cout << cloud.points.size() << " points, engine " << format_seconds(cloud.stats.seconds) << ", render "
-              << format_seconds(result.seconds + writing);
+    said << cloud.points.size() << " points, engine " << format_seconds(cloud.stats.seconds) << ", render "
+         << format_seconds(result.seconds + writing);
   }
-  if (o.scene.color_by) std::cout << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
+  if (o.scene.color_by) said << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
   if (!result.rays && cloud.stats.stopped != runtime::StopReason::Finished)
-    std::cout << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";
-  std::cout << "\n";
+    said << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";
+  said << "\n";
 }
 
 }  // namespace
@@ -48,7 +50,7 @@ void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* command = app.add_subcommand("render", "Render the surface's point cloud to an image (PNG, EXR, ...)");
   add_image_request_options(*command, *o);
-  command->add_option("-o,--output", o->output, "the image to write; its extension names the format")->required();
+  command->add_option("-o,--output", o->output, "the image to write; its extension names the format (- for PNG on standard output)")->required();
   command->callback([o] { run_render(*o); });
 }
 

@@ -23,13 +23,14 @@ isocloud_embed(${ops} isocloud_evaluator_ops_text)
 
 isocloud_layer(codegen
   SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp system.cpp
+    temporaries.cpp output_file.cpp
     evaluator.cpp native_evaluator.cpp interpreter_backend.cpp interval_interpreter.cpp emitted_c_backend.cpp
     llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp llvm/object_writer.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir
   PRIVATE_DEPENDS LLVM
-  INTERNAL_HEADERS backends.h c_source.h interval_interpreter.h system.h)
+  INTERNAL_HEADERS backends.h c_source.h interval_interpreter.h system.h temporaries.h)
 separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_include_directories(isocloud_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(isocloud_codegen PRIVATE ${llvm_definitions})

@@ -1,12 +1,14 @@
 #include "isocloud/codegen/emit.h"
 
-#include <unistd.h>
-
+#include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "c_source.h"
+#include "isocloud/codegen/output_file.h"
 #include "llvm/object_writer.h"
 #include "system.h"
+#include "temporaries.h"
 
 namespace isocloud::codegen {
 
@@ -14,31 +16,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A temporary name beside `path`, renamed over it once complete.
-fs::path temporary_beside(const fs::path& path) {
-  return path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
+// A shared library is linked by cc from an object file in $TMPDIR, straight
+// into the output's staging file (which cc replaces).
+void link_shared_library(const KernelSources& sources, std::string_view name, const fs::path& library) {
+  TemporaryFile object(fs::temp_directory_path(), "isocloud-" + std::string(name), ".o");
+  if (const int error = write_all(object.descriptor(), llvm_backend::module_bytes(sources, name, false)); error != 0)
+    throw std::runtime_error(std::strerror(error));
+  object.close();
+  run_program({"cc", "-shared", "-o", library.string(), object.path().string(), "-lm"}, "link a shared library");
 }
 
-void write(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format,
-           const fs::path& path) {
+std::string text_of(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format) {
   switch (format) {
-    case EmitFormat::C: return write_text(path, c_source(sources, name, formula, every_kernel));
-    case EmitFormat::Header: return write_text(path, c_header(name, formula));
+    case EmitFormat::C: return c_source(sources, name, formula, every_kernel);
+    case EmitFormat::Header: return c_header(name, formula);
     case EmitFormat::LlvmIr:
-    case EmitFormat::Object: return llvm_backend::write_module(sources, name, format == EmitFormat::LlvmIr, path);
-    case EmitFormat::SharedLibrary: {
-      const fs::path object = path.string() + ".o";  // beside the temporary, removed in any case
-      try {
-        llvm_backend::write_module(sources, name, false, object);
-        run_program({"cc", "-shared", "-o", path.string(), object.string(), "-lm"}, "link a shared library");
-      } catch (...) {
-        fs::remove(object);
-        throw;
-      }
-      fs::remove(object);
-      return;
-    }
+    case EmitFormat::Object: return llvm_backend::module_bytes(sources, name, format == EmitFormat::LlvmIr);
+    case EmitFormat::SharedLibrary: break;
   }
+  throw std::logic_error("a shared library is linked, not written as text");
 }
 
 }  // namespace
@@ -58,14 +54,20 @@ void emit(ir::Graph& graph, ir::NodeId f, std::string_view name, std::string_vie
   std::string safe_formula(formula);
   for (std::size_t at; (at = safe_formula.find("*/")) != std::string::npos;) safe_formula.replace(at, 2, "* /");
   const KernelSources sources = kernel_sources(graph, f, every_kernel);
-  const fs::path temporary = temporary_beside(path);
+  if (format == EmitFormat::SharedLibrary && path == "-")
+    throw std::runtime_error("a shared library cannot be written to standard output (-o -): give it a file name");
+  OutputFile out(path);
   try {
-    write(sources, name, safe_formula, format, temporary);
-    fs::rename(temporary, path);
-  } catch (const std::exception& e) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw std::runtime_error("cannot write '" + path.string() + "': " + e.what());
+    if (format == EmitFormat::SharedLibrary) {
+      link_shared_library(sources, name, out.staging_path());
+    } else {
+      out.write(text_of(sources, name, safe_formula, format));
+    }
+    out.commit();
+  } catch (const OutputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    out.fail(e.what());
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "backends.h"
 #include "c_source.h"
+#include "isocloud/codegen/output_file.h"
 #include "system.h"
 
 namespace isocloud::codegen {
@@ -42,7 +43,7 @@ class PrivateFolder {
 std::shared_ptr<void> compile_and_load(const std::string& source) {
   const PrivateFolder folder;
   const fs::path c = folder.path() / "f.c", library = folder.path() / "f.so";
-  write_text(c, source);
+  write_output(c, source);
   run_program({"cc", "-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off", "-o", library.string(), c.string(),
                "-lm"},
               "compile emitted C");

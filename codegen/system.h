@@ -1,8 +1,7 @@
-// What codegen asks of the system: running a program (the C compiler) and
-// writing a file.
+// What codegen asks of the system: running a program (the C compiler).
+// Files are written by output_file.h.
 #pragma once
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -10,10 +9,8 @@ namespace isocloud::codegen {
 
 // Runs argv[0] (found on PATH) with the arguments argv and waits for it.
 // Throws std::runtime_error, naming `purpose` ("link a shared library"), if it
-// cannot be started or does not exit with status 0.
+// cannot be started or does not exit with status 0. A signal that ends this
+// process while the child runs kills the child first (temporaries.h).
 void run_program(const std::vector<std::string>& argv, const std::string& purpose);
-
-// Writes `text` to `path`. Throws std::runtime_error with the system's reason.
-void write_text(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace isocloud::codegen

@@ -1,13 +1,13 @@
 #include "isocloud/render/image.h"
 
-#include <unistd.h>
-
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include <OpenImageIO/imageio.h>
+
+#include "isocloud/codegen/output_file.h"
 
 namespace isocloud::render {
 
@@ -37,10 +37,10 @@ std::vector<float> channels_for(const Image& image, bool exr) {
   return out;
 }
 
-void write_with_oiio(const Image& image, const fs::path& path, const std::string& shown_name) {
+void write_with_oiio(const Image& image, const fs::path& path, const std::string& extension) {
   auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw std::runtime_error("cannot write '" + shown_name + "': no image format for its extension (try .png or .exr)");
-  const bool exr = path.extension() == ".exr";
+  if (!out) throw std::runtime_error("no image format for its extension (try .png or .exr)");
+  const bool exr = extension == ".exr";
   OIIO::ImageSpec spec(image.width, image.height, exr ? 5 : 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   if (exr) {
     spec.channelnames = {"R", "G", "B", "A", "Z"};
@@ -50,24 +50,22 @@ void write_with_oiio(const Image& image, const fs::path& path, const std::string
   spec.attribute("Software", "isocloud");
   const std::vector<float> pixels = channels_for(image, exr);
   if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close())
-    throw std::runtime_error("cannot write '" + shown_name + "': " + out->geterror());
+    throw std::runtime_error(out->geterror());
 }
 
 }  // namespace
 
 void write_image(const Image& image, const fs::path& path) {
-  const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  if (!fs::is_directory(directory)) throw std::runtime_error("cannot write '" + path.string() + "': no such folder");
-  // The temporary keeps the extension, which tells the library the format.
-  const fs::path temporary = directory / ("." + path.stem().string() + ".isocloud-" + std::to_string(getpid()) + path.extension().string());
+  // The library writes by name and reads the format from the extension: it
+  // writes the output's staging file, which keeps the extension.
+  const std::string extension = path == "-" ? ".png" : path.extension().string();
+  codegen::OutputFile out(path, extension);
   try {
-    write_with_oiio(image, temporary, path.string());
-    fs::rename(temporary, path);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw;
+    write_with_oiio(image, out.staging_path(), extension);
+  } catch (const std::runtime_error& e) {
+    out.fail(e.what());
   }
+  out.commit();
 }
 
 }  // namespace isocloud::render

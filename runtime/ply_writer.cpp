@@ -1,17 +1,15 @@
 #include "isocloud/runtime/ply_writer.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <cstddef>
 #include <cstring>
-#include <fstream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "isocloud/codegen/output_file.h"
 
 namespace isocloud::runtime {
 
@@ -70,17 +68,25 @@ void check_field(std::span<const CloudPoint> points, std::span<const float> fiel
   if (!field.empty() && field.size() != points.size()) throw std::invalid_argument("a field value is needed for every point");
 }
 
-// The whole PLY to a stream; binary records are packed a block at a time,
-// one write per block rather than per value (most of a large cloud's time).
-void write_to(std::ostream& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field) {
-  write_header(out, points.size(), ascii, !field.empty());
-  if (ascii) return write_ascii_records(out, points, field);
+// The whole PLY, a block of records at a time (binary: packed, one write per
+// block rather than per value, which was most of a large cloud's time).
+void write_to(codegen::OutputFile& out, std::span<const CloudPoint> points, bool ascii, std::span<const float> field) {
+  std::ostringstream header;
+  write_header(header, points.size(), ascii, !field.empty());
+  out.write(std::move(header).str());
   constexpr std::size_t block = 16384;
   std::vector<char> bytes(block * record_size(field));
   for (std::size_t first = 0; first < points.size(); first += block) {
     const std::size_t n = std::min(block, points.size() - first);
-    pack_records(bytes.data(), points, field, first, n);
-    out.write(bytes.data(), static_cast<std::streamsize>(n * record_size(field)));
+    if (ascii) {
+      std::ostringstream text;
+      text.precision(9);
+      write_ascii_records(text, points.subspan(first, n), field.empty() ? field : field.subspan(first, n));
+      out.write(std::move(text).str());
+    } else {
+      pack_records(bytes.data(), points, field, first, n);
+      out.write({bytes.data(), n * record_size(field)});
+    }
   }
 }
 
@@ -99,19 +105,9 @@ std::string ply_bytes(std::span<const CloudPoint> points, std::span<const float>
 
 void write_ply(std::span<const CloudPoint> points, const fs::path& path, bool ascii, std::span<const float> field) {
   check_field(points, field);
-  const fs::path temporary = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(getpid()));
-  std::ofstream out(temporary, std::ios::binary);
-  if (out) {
-    out.precision(9);
-    write_to(out, points, ascii, field);
-    out.close();
-  }
-  std::error_code error;
-  if (!out || (fs::rename(temporary, path, error), error)) {
-    const std::string why = error ? error.message() : std::strerror(errno);
-    fs::remove(temporary, error);
-    throw std::runtime_error("cannot write '" + path.string() + "': " + why);
-  }
+  codegen::OutputFile out(path);
+  write_to(out, points, ascii, field);
+  out.commit();
 }
 
 }  // namespace isocloud::runtime

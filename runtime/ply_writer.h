@@ -11,8 +11,9 @@
 
 namespace isocloud::runtime {
 
-// Writes the file whole or not at all (a temporary beside it is renamed).
-// Throws std::runtime_error naming the path.
+// Writes the PLY to `path`, an output as codegen/output_file.h takes it ("-"
+// is standard output; a file appears whole or not at all). Throws
+// std::runtime_error naming the path.
 // `field`: empty, or one value per point.
 void write_ply(std::span<const CloudPoint> points, const std::filesystem::path& path, bool ascii,
                std::span<const float> field = {});

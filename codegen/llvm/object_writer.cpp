@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
+#include <llvm/ADT/SmallVector.h>
 #include <llvm/IR/LegacyPassManager.h>
-#include <llvm/Support/FileSystem.h>
 #include <llvm/Support/raw_ostream.h>
 
 #include "kernel_builder.h"
@@ -11,16 +11,15 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-void write_module(const KernelSources& sources, std::string_view name, bool as_text, const std::filesystem::path& path) {
+std::string module_bytes(const KernelSources& sources, std::string_view name, bool as_text) {
   auto machine = host_target_machine(true);
   llvm::LLVMContext context;
   llvm::Module module(std::string(name), context);
   prepare_module(module, *machine);
   build_kernels(module, sources, name, every_kernel);
   optimize(module, *machine);
-  std::error_code error;
-  llvm::raw_fd_ostream out(path.string(), error, llvm::sys::fs::OF_None);
-  if (error) throw std::runtime_error(error.message());
+  llvm::SmallVector<char, 0> bytes;
+  llvm::raw_svector_ostream out(bytes);
   if (as_text) {
     module.print(out, nullptr);
   } else {
@@ -29,8 +28,7 @@ void write_module(const KernelSources& sources, std::string_view name, bool as_t
       throw std::runtime_error("LLVM cannot write object files for this host");
     passes.run(module);
   }
-  out.close();
-  if (out.has_error()) throw std::runtime_error(out.error().message());
+  return {bytes.data(), bytes.size()};
 }
 
 }  // namespace isocloud::codegen::llvm_backend

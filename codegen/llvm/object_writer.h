@@ -2,16 +2,18 @@
 // for `isocloud compile`.
 #pragma once
 
-#include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "isocloud/codegen/kernels.h"
 
 namespace isocloud::codegen::llvm_backend {
 
-// Builds every kernel (every_kernel) of `sources`, named from `name`, and writes LLVM IR
-// (as_text) or a position-independent object file. Throws std::runtime_error
-// with the reason (the caller names the file).
-void write_module(const KernelSources& sources, std::string_view name, bool as_text, const std::filesystem::path& path);
+// Builds every kernel (every_kernel) of `sources`, named from `name`, and
+// returns LLVM IR (as_text) or a position-independent object file. Built in
+// memory: the caller writes the file (output_file.h), so that a failed write
+// is reported as our error, never as LLVM's "IO failure on output stream"
+// abort (issue 15, item 9). Throws std::runtime_error with the reason.
+std::string module_bytes(const KernelSources& sources, std::string_view name, bool as_text);
 
 }  // namespace isocloud::codegen::llvm_backend
