@@ -57,8 +57,9 @@ void write_with_oiio(const Image& image, const fs::path& path, const std::string
 
 void write_image(const Image& image, const fs::path& path) {
   // The library writes by name and reads the format from the extension: it
-  // writes the output's staging file, which keeps the extension.
-  const std::string extension = path == "-" ? ".png" : path.extension().string();
+  // writes the output's staging file, which keeps the extension. No extension
+  // ("-", /dev/stdout, a FIFO) is PNG.
+  const std::string extension = path.has_extension() ? path.extension().string() : ".png";
   codegen::OutputFile out(path, extension);
   try {
     write_with_oiio(image, out.staging_path(), extension);

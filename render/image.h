@@ -23,8 +23,8 @@ struct Image {
 
 // Writes the image in the format its extension names (EXR: float RGBA,
 // premultiplied, and a Z channel; PNG and the others: 8-bit RGB over the
-// background). `path` is an output as codegen/output_file.h takes it; "-",
-// standard output, gets PNG. Throws std::runtime_error naming the path and the reason.
+// background; a path without an extension, such as "-" for standard output,
+// gets PNG). `path` is an output as codegen/output_file.h takes it. Throws std::runtime_error naming the path and the reason.
 void write_image(const Image& image, const std::filesystem::path& path);
 
 }  // namespace isocloud::render

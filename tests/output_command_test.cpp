@@ -51,6 +51,14 @@ int terminated_while_writing(const std::string& arguments, const fs::path& folde
   return status;
 }
 
+// A full device (as /dev/full, c 1 7) of the test's own where mknod is
+// permitted (as root), so that a writer that replaced devices would replace
+// only this one; else /dev/full itself, which a user other than root cannot replace.
+std::string full_device(const TempFolder& dir) {
+  const fs::path own = dir.path / "full";
+  return mknod(own.c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0 ? own.string() : "/dev/full";
+}
+
 }  // namespace
 
 TEST_CASE("-o - writes the PLY, the image and emitted C to standard output, the summary to stderr") {
@@ -93,13 +101,15 @@ TEST_CASE("a device given as -o stays a device (mknod c 1 3, as the issue showed
 }
 
 TEST_CASE("a full disk (/dev/full) gives our own message for ll, obj, png and ply") {
+  TempFolder dir("output-full");
+  const std::string full = full_device(dir);
   for (const std::string command :
        {"compile 'x-1' --name f --emit ll", "compile 'x-1' --name f --emit obj", "render sphere --depth 4 --size 16",
         "points sphere --depth 5", "points sphere --depth 5 --ascii"}) {
-    const auto r = run_isocloud(command + " -o /dev/full");
+    const auto r = run_isocloud(command + " -o " + shell_quote(full));
     CAPTURE(command);
     CHECK(r.status == 1);
-    CHECK(r.err.find("isocloud: error: cannot write '/dev/full': No space left on device") != std::string::npos);
+    CHECK(r.err.find("isocloud: error: cannot write '" + full + "': No space left on device") != std::string::npos);
     CHECK(r.err.find("LLVM ERROR") == std::string::npos);
   }
 }

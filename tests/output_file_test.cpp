@@ -140,9 +140,15 @@ TEST_CASE("an output refuses a folder, and an unfinished one leaves nothing behi
 }
 
 TEST_CASE("a full device (/dev/full) gives our own error with the system's reason") {
-  OutputFile out("/dev/full");
-  CHECK_THROWS_WITH_AS(out.write(std::string(100000, 'x')), "cannot write '/dev/full': No space left on device",
-                       OutputError);
+  // One of the test's own where mknod is permitted (root), so that a regression
+  // would replace only it; else /dev/full, which others than root cannot replace.
+  TempFolder dir("output-full");
+  fs::path full = dir.path / "full";
+  if (mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0) full = "/dev/full";
+  OutputFile out(full);
+  CHECK_THROWS_WITH_AS(out.write(std::string(100000, 'x')),
+                       ("cannot write '" + full.string() + "': No space left on device").c_str(), OutputError);
+  CHECK(S_ISCHR(status_of(full).st_mode));
 }
 
 TEST_CASE("a write past the file size limit fails with EFBIG (not SIGXFSZ) and removes the temporary") {
