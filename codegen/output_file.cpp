@@ -58,6 +58,7 @@ OutputFile::OutputFile(const fs::path& target, std::string_view extension)
   owner_ = s.st_uid;
   group_ = s.st_gid;
   const fs::path folder = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
+  if (std::error_code ignored; !fs::is_directory(folder, ignored)) fail("no such folder");
   try {
     temporary_ = std::make_unique<TemporaryFile>(folder, final_.filename().string(), extension_);
   } catch (const std::exception& e) {
