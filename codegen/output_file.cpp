@@ -92,8 +92,6 @@ const fs::path& OutputFile::staging_path() {
   return temporary_->path();
 }
 
-bool OutputFile::is_standard_output() const { return through_ == STDOUT_FILENO; }
-
 void OutputFile::copy_staged_through() {
   const int in = open(temporary_->path().c_str(), O_RDONLY | O_CLOEXEC);
   if (in < 0) fail(std::strerror(errno));

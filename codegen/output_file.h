@@ -53,10 +53,6 @@ class OutputFile {
   // Throws OutputError with `why` (the output is not made final).
   [[noreturn]] void fail(const std::string& why) const;
 
-  bool is_standard_output() const;
-  // The target as given, for messages.
-  const std::filesystem::path& target() const { return target_; }
-
  private:
   void copy_staged_through();
 

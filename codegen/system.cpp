@@ -23,7 +23,7 @@ void run_program(const std::vector<std::string>& argv, const std::string& purpos
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  set_running_child(0);
+  clear_running_child(pid);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("'" + argv[0] + "' failed to " + purpose);
 }

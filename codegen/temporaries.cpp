@@ -143,6 +143,8 @@ SignalGuard::~SignalGuard() {
 
 void set_running_child(pid_t child) { running_child.store(child); }
 
+void clear_running_child(pid_t child) { running_child.compare_exchange_strong(child, 0); }
+
 int write_all(int fd, std::string_view bytes) {
   while (!bytes.empty()) {
     const ssize_t n = ::write(fd, bytes.data(), bytes.size());

@@ -47,8 +47,10 @@ class SignalGuard {
 };
 
 // The child that the handler kills (SIGKILL) and waits for before removing
-// the temporaries, so that it cannot write one after; 0 for none.
+// the temporaries, so that it cannot write one after (one at a time: the
+// latest started). Cleared once it has ended, unless another took its place.
 void set_running_child(pid_t child);
+void clear_running_child(pid_t child);
 
 // Writes all of `bytes` to `fd`. Returns 0 or the errno of the failure.
 int write_all(int fd, std::string_view bytes);

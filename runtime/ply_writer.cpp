@@ -75,7 +75,7 @@ void write_to(codegen::OutputFile& out, std::span<const CloudPoint> points, bool
   write_header(header, points.size(), ascii, !field.empty());
   out.write(std::move(header).str());
   constexpr std::size_t block = 16384;
-  std::vector<char> bytes(block * record_size(field));
+  std::vector<char> bytes(ascii ? 0 : block * record_size(field));
   for (std::size_t first = 0; first < points.size(); first += block) {
     const std::size_t n = std::min(block, points.size() - first);
     if (ascii) {
