@@ -50,19 +50,22 @@ std::optional<EmitFormat> parse_emit_format(std::string_view name) {
 
 void emit(ir::Graph& graph, ir::NodeId f, std::string_view name, std::string_view formula, EmitFormat format,
           const fs::path& path) {
-  if (!is_c_identifier(name)) throw std::runtime_error("'" + std::string(name) + "' is not a C identifier");
+  if (const std::string problem = kernel_name_problem(name); !problem.empty())
+    throw std::runtime_error(problem);
   std::string safe_formula(formula);
   for (std::size_t at; (at = safe_formula.find("*/")) != std::string::npos;) safe_formula.replace(at, 2, "* /");
   const KernelSources sources = kernel_sources(graph, f, every_kernel);
   if (format == EmitFormat::SharedLibrary && path == "-")
     throw std::runtime_error("a shared library cannot be written to standard output (-o -): give it a file name");
+  if (format != EmitFormat::SharedLibrary) {
+    // Made before the file is opened: a formula the JIT refuses is no write error.
+    const std::string bytes = text_of(sources, name, safe_formula, format);
+    write_output(path, bytes);
+    return;
+  }
   OutputFile out(path);
   try {
-    if (format == EmitFormat::SharedLibrary) {
-      link_shared_library(sources, name, out.staging_path());
-    } else {
-      out.write(text_of(sources, name, safe_formula, format));
-    }
+    link_shared_library(sources, name, out.staging_path());
     out.commit();
   } catch (const OutputError&) {
     throw;

@@ -1,6 +1,11 @@
 #include "isocloud/codegen/kernels.h"
 
+#include <algorithm>
+#include <cctype>
+#include <iterator>
 #include <stdexcept>
+
+#include <dlfcn.h>
 
 #include "isocloud/ir/derivative.h"
 
@@ -50,22 +55,70 @@ std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
   return name;
 }
 
+namespace {
+
 bool is_c_identifier(std::string_view name) {
   static const char* const keywords[] = {
       "auto",    "break",  "case",     "char",   "const",   "continue", "default", "do",     "double",
       "else",    "enum",   "extern",   "float",  "for",     "goto",     "if",      "inline", "int",
       "long",    "register", "restrict", "return", "short", "signed",   "sizeof",  "static", "struct",
-      "switch",  "typedef", "union",   "unsigned", "void",  "volatile", "while",   "_Bool",  "bool"};
+      "switch",  "typedef", "union",   "unsigned", "void",  "volatile", "while",   "_Bool",  "bool",
+      // C23's, and the types of the headers emitted C includes
+      "true", "false", "nullptr", "constexpr", "typeof", "typeof_unqual", "alignas", "alignof", "static_assert",
+      "thread_local", "size_t", "ptrdiff_t", "max_align_t", "wchar_t", "float_t", "double_t"};
   if (name.empty() || name.size() > 200) return false;
   for (std::size_t i = 0; i < name.size(); ++i) {
     const char c = name[i];
     const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
     if (!(letter || (i > 0 && c >= '0' && c <= '9'))) return false;
   }
-  for (const char* k : keywords) {
-    if (name == k) return false;
+  return std::find(std::begin(keywords), std::end(keywords), name) == std::end(keywords);
+}
+
+// The macros of the headers that emitted C includes (<math.h>, <stddef.h>).
+bool is_header_macro(std::string_view name) {
+  static const char* const macros[] = {
+      "NAN", "INFINITY", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "NULL", "offsetof", "math_errhandling", "MATH_ERRNO",
+      "MATH_ERREXCEPT", "FP_INFINITE", "FP_NAN", "FP_NORMAL", "FP_SUBNORMAL", "FP_ZERO", "FP_ILOGB0", "FP_ILOGBNAN",
+      "FP_FAST_FMA", "FP_FAST_FMAF", "FP_FAST_FMAL", "isnan", "isinf", "isfinite", "isnormal", "signbit",
+      "fpclassify", "isgreater", "isgreaterequal", "isless", "islessequal", "islessgreater", "isunordered"};
+  return std::find(std::begin(macros), std::end(macros), name) != std::end(macros) ||
+         (name.size() > 2 && name.substr(0, 2) == "M_");
+}
+
+// Whether a C library that emitted code links with defines `symbol`: libm
+// and libc by name, and whatever this process has loaded.
+bool is_library_symbol(const std::string& symbol) {
+  if (dlsym(RTLD_DEFAULT, symbol.c_str()) != nullptr) return true;
+  for (const char* library : {"libc.so.6", "libm.so.6"}) {
+    void* handle = dlopen(library, RTLD_LAZY);
+    if (handle == nullptr) continue;
+    const bool found = dlsym(handle, symbol.c_str()) != nullptr;
+    dlclose(handle);
+    if (found) return true;
   }
-  return true;
+  return false;
+}
+
+}  // namespace
+
+std::string kernel_name_problem(std::string_view name) {
+  const std::string quoted = "the name '" + std::string(name) + "'";
+  if (!is_c_identifier(name)) return quoted + " is not a C identifier, or is a keyword or type name of C";
+  if (name == "main") return quoted + " would define main, a program's entry point";
+  if (name[0] == '_' || name.find("__") != std::string_view::npos)
+    return quoted + " is reserved in C (it begins with an underscore or holds two)";
+  std::string lower(name.substr(0, 8));
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower == "isocloud") return quoted + " begins with isocloud, the prefix of the emitted code's own names";
+  if (is_header_macro(name)) return quoted + " is a macro of <math.h> or <stddef.h>, which emitted C includes";
+  for (const KernelInfo& k : kernel_table) {
+    const std::string symbol = kernel_symbol(name, k.kernel);
+    if (is_library_symbol(symbol))
+      return quoted + " would define " + symbol + ", a function of the C library, and replace it in every program "
+             "linked with the result";
+  }
+  return {};
 }
 
 std::string interval_function(ir::Op op) {

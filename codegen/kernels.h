@@ -118,8 +118,12 @@ std::string kernel_symbol(std::string_view prefix, Kernel kernel);
 // The C declaration of a kernel, without the final ';'.
 std::string kernel_prototype(std::string_view prefix, Kernel kernel);
 
-// Whether `name` can name emitted functions: a C identifier, not a keyword.
-bool is_c_identifier(std::string_view name);
+// Why `name` cannot name emitted functions (NAME, NAME_batch, ...), or empty
+// where it can: it must be a C identifier that is not a keyword, not
+// reserved, not a macro of the headers emitted C includes, and none of its
+// functions may be one of the C library's (an object defining `sin` would
+// replace libm's in every program linked with it).
+std::string kernel_name_problem(std::string_view name);
 
 // The name of the evaluator_ops.h function that encloses `op` (isocloud_iv_add, ...).
 std::string interval_function(ir::Op op);

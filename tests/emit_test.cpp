@@ -123,3 +123,32 @@ TEST_CASE("every emitted format is written, and bad requests write nothing") {
   CHECK(same.err.find("-o and --header name the same file") != std::string::npos);
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path), {}) == 5);  // nothing half-written
 }
+
+TEST_CASE("names that would clash with C, its library or the emitted header are refused") {
+  TemporaryFolder dir;
+  const std::pair<const char*, const char*> refused[] = {
+      {"sin", "a function of the C library"},  {"sqrt", "a function of the C library"},
+      {"exp2", "a function of the C library"}, {"cosf", "a function of the C library"},
+      {"NAN", "a macro of <math.h>"},          {"M_PI", "a macro of <math.h>"},
+      {"isocloud_interval", "prefix"},         {"ISOCLOUD_IV", "prefix"},
+      {"_f", "reserved"},                      {"f__g", "reserved"},
+      {"while", "not a C identifier"},         {"main", "a program's entry point"},
+      {"size_t", "not a C identifier"}};
+  for (const auto& [name, why] : refused) {
+    CAPTURE(std::string(name));
+    for (const char* format : {"c", "so"}) {
+      const std::string out = dir / (std::string("k.") + format);
+      const auto r = run_command(isocloud_command("compile steiner --name " + std::string(name) + " --emit " + format +
+                                                  " -o " + shell_quote(out)));
+      CHECK(r.status == 1);
+      CHECK(r.err.find(why) != std::string::npos);
+      CHECK_FALSE(std::filesystem::exists(out));
+    }
+  }
+  for (const char* name : {"sphere", "sin_surface", "steiner2", "Boy"}) {
+    CAPTURE(std::string(name));
+    CHECK(run_command(isocloud_command("compile steiner --name " + std::string(name) + " --emit c -o " +
+                                       shell_quote(dir / "ok.c"))).status == 0);
+  }
+}
+
