@@ -42,11 +42,29 @@ void collect_terms(const Graph& g, NodeId id, bool negative, std::vector<Term>& 
   }
 }
 
-// The first term's non-negative denominator, if any.
+// Whether `id` is 0 wherever it is defined, by its construction alone (the
+// simplifier keeps 0 * sqrt(y), which is partial).
+bool zero_where_defined(const Graph& g, NodeId id) {
+  const Node& n = g.node(id);
+  switch (n.op) {
+    case Op::Const: return n.value == 0;
+    case Op::Mul: return zero_where_defined(g, n.a) || zero_where_defined(g, n.b);
+    case Op::Div: return zero_where_defined(g, n.a);
+    case Op::PowInt: return n.n > 0 && zero_where_defined(g, n.a);
+    case Op::Neg:
+    case Op::Abs:
+    case Op::Sqrt: return zero_where_defined(g, n.a);
+    default: return false;
+  }
+}
+
+// The first term's non-negative denominator, if any. A denominator that is
+// zero wherever it is defined is not one: f is undefined everywhere, and
+// clearing it would make f zero everywhere (0/0 would fill the box).
 std::optional<NodeId> clearable_denominator(const Graph& g, const std::vector<Term>& terms) {
   for (const Term& t : terms) {
     const Node& n = g.node(t.node);
-    if (n.op == Op::Div && non_negative(g, n.b)) return n.b;
+    if (n.op == Op::Div && non_negative(g, n.b) && !zero_where_defined(g, n.b)) return n.b;
   }
   return std::nullopt;
 }

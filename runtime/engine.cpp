@@ -6,6 +6,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
 #include <stdexcept>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -72,6 +76,36 @@ void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena
   });
 }
 
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+// Points have float coordinates: the box must lie within their range, and a
+// node at the plot depth must span a few of their steps where the box lies
+// farthest from the origin, or neighbouring nodes' points would coincide
+// (a box of +-2^-160 put every point at the origin).
+void check_representable(const Box& box, int depth) {
+  constexpr int steps_per_node = 4;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double farthest = std::max(std::fabs(box.lo[a]), std::fabs(box.hi[a]));
+    if (farthest > std::numeric_limits<float>::max())
+      throw std::invalid_argument("the box reaches " + number(farthest) + ", beyond " +
+                                  number(std::numeric_limits<float>::max()) +
+                                  ", the range of the float coordinates that points have");
+    const auto far = static_cast<float>(farthest);
+    const double step = std::max<double>(std::nextafter(far, std::numeric_limits<float>::infinity()) - far,
+                                         std::numeric_limits<float>::min());
+    const double node = std::ldexp(box.hi[a] - box.lo[a], -depth);
+    if (node < steps_per_node * step)
+      throw std::invalid_argument("at depth " + std::to_string(depth) + " the box's nodes are " + number(node) +
+                                  " wide along " + "xyz"[a] + ", less than " + std::to_string(steps_per_node) +
+                                  " steps of a float coordinate near " + number(farthest) + " (" + number(step) +
+                                  "): use a lower depth or a wider box");
+  }
+}
+
 void check(const ImplicitSet& set, const EngineOptions& options) {
   check_set(set);
   if (options.depth < min_plot_depth || options.depth > max_plot_depth)
@@ -81,6 +115,7 @@ void check(const ImplicitSet& set, const EngineOptions& options) {
     if (!(options.box.lo[a] < options.box.hi[a]))
       throw std::invalid_argument("each lower bound of the box must be below its upper bound");
   }
+  check_representable(options.box, options.depth);
 }
 
 int thread_count(const EngineOptions& options) {

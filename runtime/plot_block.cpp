@@ -106,12 +106,13 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
   ++stats.plotting_nodes;
   PendingPoint point{};
   rules::Corners first{};
-  bool sign_change = true;
+  bool sign_change = true, sampled = true;
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
     const rules::Corners corner = corners(k, u, v, w);
     if (k == 0) first = corner;
     point.corner_spread[k] = rules::corner_spread(corner);
     sign_change = sign_change && rules::changes_sign(corner);
+    sampled = sampled && rules::some_finite(corner);
   }
   const bool surface = set_.functions.size() == 1;
   if (sign_change) {
@@ -120,6 +121,11 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
                          ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
                          : rules::node_centre(lo(u, v, w), hi(u, v, w));
     point.flags = SignChange;
+  } else if (!sampled) {
+    // No finite value at any corner (f overflows there, or has a pole):
+    // nothing says where in the node a zero would be, so it holds no point.
+    ++stats.pruned;
+    return;
   } else if (!options_.prune || !pruned(u, v, w, stats)) {
     // The paper's quandary: no sign change, yet the test cannot exclude it.
     // On a surface, f does not cross zero there, so no normal is meaningful.

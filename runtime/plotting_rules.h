@@ -31,6 +31,10 @@ using Corners = std::array<double, 8>;
 // and infinite values").
 inline bool changes_sign(const Corners& corner);
 
+// Whether some corner value is finite: a node without one, and without a
+// sign change, holds no point.
+inline bool some_finite(const Corners& corner);
+
 // The largest |f| over the corners (0 when all are NaN).
 inline double corner_spread(const Corners& corner);
 
@@ -80,6 +84,10 @@ inline bool changes_sign(const Corners& corner) {
     positive = positive || (v >= 0 && v != INFINITY);
   }
   return negative && positive;
+}
+
+inline bool some_finite(const Corners& corner) {
+  return std::any_of(corner.begin(), corner.end(), [](double v) { return std::isfinite(v); });
 }
 
 inline double corner_spread(const Corners& corner) {

@@ -70,3 +70,14 @@ TEST_CASE("a division by what may be negative, and a formula without division, a
   CHECK_FALSE(has_division(g, s));
   check_same_sign(g, bump, s);
 }
+
+TEST_CASE("a division by zero is not cleared: f undefined everywhere stays so") {
+  ir::Graph g;
+  for (const ir::NodeId f : {g.div(g.constant(0), g.constant(0)), g.add(g.div(g.constant(0), g.constant(0)), g.x()),
+                             g.sub(g.div(g.y(), g.constant(0)), g.constant(1)),
+                             g.div(g.x(), g.mul(g.constant(0), g.apply(ir::Op::Sqrt, g.y())))}) {
+    const ir::NodeId s = ir::sign_form(g, f);
+    CHECK(std::isnan(ir::evaluate(g, s, 0.25, 0.5, -0.5)) == std::isnan(ir::evaluate(g, f, 0.25, 0.5, -0.5)));
+    CHECK(has_division(g, s));
+  }
+}

@@ -100,11 +100,44 @@ TEST_CASE("points refuses bad requests and writes nothing") {
   CHECK(r.err.find("cannot write '/nonexistent/x.ply'") != std::string::npos);
 }
 
+TEST_CASE("boxes that float coordinates cannot represent at the depth are refused, naming the limit (issue 15, item 6)") {
+  TempFolder dir("points");
+  const std::pair<const char*, const char*> refused[] = {
+      {"--box -1e308,1e308 --depth 4", "the range of the float coordinates"},
+      {"--box -2^130,2^130 --depth 4", "the range of the float coordinates"},
+      {"--box -2^-160,2^-160 --depth 4", "steps of a float coordinate"},
+      {"--box 1000,1000.001 --depth 12", "steps of a float coordinate"}};
+  for (const auto& [box, why] : refused) {
+    CAPTURE(std::string(box));
+    const auto r = run_isocloud(std::string("points sphere ") + box + " -o " + dir / "x.ply");
+    CHECK(r.status == 1);
+    CHECK(r.err.find(why) != std::string::npos);
+  }
+  CHECK(std::filesystem::is_empty(dir.path));
+  // Far from the origin but coarse enough, and tiny but within float range, are fine.
+  CHECK(run_isocloud("points 'x - 1000.5' --box 999,1002 --depth 5 -o " + dir / "far.ply").status == 0);
+  CHECK(run_isocloud("points 'x^2+y^2+z^2-1e-60' --box -2e-30,2e-30 --depth 4 -o " + dir / "tiny.ply").status == 0);
+}
+
+TEST_CASE("formulas undefined everywhere give no points, through the plotted sign form too (issue 15, item 5)") {
+  TempFolder dir("points");
+  for (const char* formula : {"0/0", "0/0 + x", "sqrt(-1) + x", "log(-1 - x^2)"}) {
+    CAPTURE(std::string(formula));
+    const auto r = run_isocloud(std::string("points '") + formula + "' --box -1,1 --depth 4 -o " + dir / "x.ply" +
+                                " --stats " + dir / "s.json");
+    CHECK(r.status == 0);
+    CHECK(read_file(dir.path / "s.json").find("\"points\": 0,") != std::string::npos);
+  }
+}
+
 TEST_CASE("a point budget gives a partial cloud and says so") {
   TempFolder dir("points");
   const auto r = run_isocloud("points sphere --depth 8 --max-points 500 -o " + dir / "s.ply");
   CHECK(r.status == 0);
+  CHECK(r.err.find("the point budget was reached (--max-points sets it)") != std::string::npos);
   CHECK(r.err.find("the cloud is partial") != std::string::npos);
+  // The default budget is the documented 50 million, and --help says so.
+  CHECK(run_isocloud("points --help").out.find("=50000000") != std::string::npos);
 }
 
 TEST_CASE("points writes the same cloud with every back end, and refuses an unknown one") {
