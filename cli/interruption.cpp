@@ -39,7 +39,7 @@ std::string stop_reason_text(runtime::StopReason reason) {
   switch (reason) {
     case runtime::StopReason::Finished: return "";
     case runtime::StopReason::Cancelled: return "cancelled";
-    case runtime::StopReason::PointBudget: return "--max-points reached";
+    case runtime::StopReason::PointBudget: return "the point budget was reached (--max-points sets it)";
   }
   return "";
 }

@@ -61,6 +61,7 @@ void parse_size(const std::string& text, scene::View& view) {
   if (!fits(*w) || !fits(*h))
     throw std::runtime_error("--size '" + text + "': each side must be from " + std::to_string(render::min_image_side) +
                              " to " + std::to_string(render::max_image_side) + " pixels");
+  render::check_picture_memory(*w, *h);
   view.width = *w;
   view.height = *h;
 }
@@ -262,6 +263,7 @@ void add_run_options(CLI::App& command, scene::Run& run, int& threads) {
   add_choice(command, "--render-point", run.render_point, render_points, "render point: node center or polygon centroid");
   add_choice(command, "--closeness", run.closeness, closenesses, "pruning's measure of closeness: |f| (value) or |f|/|grad f| (distance)");
   command.add_option("--max-points", run.max_points, "stop with a partial cloud beyond this many points")
+      ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, runtime::max_point_budget));
   add_backend_option(command, run.backend);
   command.add_option("--threads", threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -271,21 +273,30 @@ void add_view_options(CLI::App& command, scene::View& view) {
   command.add_option_function<std::string>("--size", [&view](const std::string& t) { parse_size(t, view); },
                                            "image size in pixels: W or WxH (default 1200)")
       ->type_name("W[xH]");
-  add_parsed(command, "--view", view.direction, parse_direction, "azimuth and elevation in degrees (default: the surface's)")
-      ->type_name("AZ,EL");
-  add_parsed(command, "--look-from", view.look_from, [](const std::string& t) { return parse_point(t, "--look-from"); },
-             "the eye's position, instead of --view")
-      ->type_name("X,Y,Z");
-  add_parsed(command, "--look-at", view.look_at, [](const std::string& t) { return parse_point(t, "--look-at"); },
-             "the point looked at, instead of the framed centre; the view is not fitted: --fov spans the image's height")
-      ->type_name("X,Y,Z");
+  CLI::Option* view_direction =
+      add_parsed(command, "--view", view.direction, parse_direction, "azimuth and elevation in degrees (default: the surface's)")
+          ->type_name("AZ,EL");
+  CLI::Option* look_from =
+      add_parsed(command, "--look-from", view.look_from, [](const std::string& t) { return parse_point(t, "--look-from"); },
+                 "the eye's position, instead of --view")
+          ->type_name("X,Y,Z");
+  CLI::Option* look_at =
+      add_parsed(command, "--look-at", view.look_at, [](const std::string& t) { return parse_point(t, "--look-at"); },
+                 "the point looked at, instead of the framed centre; the view is not fitted: --fov spans the image's height")
+          ->type_name("X,Y,Z");
   command.add_flag("--orthographic", view.orthographic, "orthographic instead of perspective projection");
   command.add_option("--fov", view.fov, "field of view in degrees: sets the eye's distance (perspective)")->check(CLI::Range(1.0, 150.0));
-  add_parsed(command, "--distance", view.distance, [](const std::string& t) { return positive_constant("--distance", t); },
-             "the eye's distance from the framed centre, instead of --fov")
-      ->type_name("D");
-  add_parsed(command, "--frame", view.framing, render::parse_framing, "what fills the picture: the drawn points, or the whole box")
-      ->type_name("points|box");
+  CLI::Option* distance =
+      add_parsed(command, "--distance", view.distance, [](const std::string& t) { return positive_constant("--distance", t); },
+                 "the eye's distance from the framed centre, instead of --fov")
+          ->type_name("D");
+  CLI::Option* framing =
+      add_parsed(command, "--frame", view.framing, render::parse_framing, "what fills the picture: the drawn points, or the whole box")
+          ->type_name("points|box");
+  // Options that say the same thing two ways are refused together, rather than one silently winning.
+  view_direction->excludes(look_from);
+  distance->excludes(look_from);
+  look_at->excludes(framing);
   command.add_option("--aa", view.antialias, "jittered passes averaged (antialiasing)")->check(CLI::Range(1, render::max_antialias));
   add_parsed(command, "--front", view.front, parse_color, "colour where the normal faces the viewer");
   add_parsed(command, "--back", view.back, parse_color, "colour where it faces away");

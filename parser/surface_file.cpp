@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -80,6 +81,9 @@ class HeaderReader {
     const Span key_span = trim(text_, {line.begin, colon});
     const Span value = trim(text_, {colon + 1, line.end});
     const std::string key = text(key_span);
+    // Every key but param says one thing once: a second would silently win.
+    if (key != "param" && !given_.insert(key).second)
+      throw FormulaError(source_, key_span, "'" + key + "' is given twice in the header");
     if (key == "name") {
       surface_.name = text(value);
       if (!valid_surface_name(surface_.name))
@@ -128,7 +132,21 @@ class HeaderReader {
   const SourcePtr& source_;
   const std::string& text_;
   Surface& surface_;
+  std::set<std::string> given_;
 };
+
+// Refuses a second `---` line, which the formula would read as minus signs.
+void check_single_separator(const SourcePtr& source, std::size_t formula_begin) {
+  const std::string& text = source->text;
+  for (std::size_t line = formula_begin; line < text.size();) {
+    std::size_t stop = text.find('\n', line);
+    if (stop == std::string::npos) stop = text.size();
+    const Span content = trim(text, {line, stop});
+    if (std::string_view(text).substr(content.begin, content.end - content.begin) == "---")
+      throw FormulaError(source, content, "a second '---' line: a surface file has one header, then its formula");
+    line = stop + 1;
+  }
+}
 
 }  // namespace
 
@@ -150,6 +168,7 @@ Surface parse_surface_file(const SourcePtr& text, const std::string& default_nam
   Surface surface;
   surface.text = text;
   const std::size_t formula_begin = HeaderReader(text, surface).run();
+  check_single_separator(text, formula_begin);
   surface.formula = {formula_begin, text->text.size()};
   if (surface.name.empty()) surface.name = default_name;
   return surface;

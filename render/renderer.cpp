@@ -2,17 +2,37 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
 #include "isocloud/render/frame_buffer.h"
 #include "isocloud/render/splatting.h"
 
 namespace isocloud::render {
+
+std::size_t picture_memory_bytes(int width, int height) {
+  const std::size_t frame = sizeof(float) + 2 * sizeof(std::array<float, 3>) + 4 * sizeof(std::uint8_t) + sizeof(std::uint32_t);
+  const std::size_t image = 5 * sizeof(float);  // RGBA and depth
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * (frame + 2 * image);
+}
+
+void check_picture_memory(int width, int height) {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;
+  const double have = static_cast<double>(pages) * static_cast<double>(page);
+  const double need = static_cast<double>(picture_memory_bytes(width, height));
+  if (need <= 0.75 * have) return;
+  char text[160];
+  std::snprintf(text, sizeof text, "a %dx%d picture needs about %.1f GB of memory, more than three quarters of this machine's %.1f GB",
+                width, height, need / 1e9, have / 1e9);
+  throw std::runtime_error(text);
+}
 
 namespace {
 

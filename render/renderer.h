@@ -20,6 +20,15 @@ namespace isocloud::render {
 inline constexpr int max_antialias = 64;  // jittered passes
 inline constexpr int min_image_side = 16, max_image_side = 16384;
 
+// The most memory rendering a width x height picture takes: the frame
+// buffer's planes, the image and the sum of antialiased passes.
+std::size_t picture_memory_bytes(int width, int height);
+
+// Throws std::runtime_error, saying what it needs and what there is, where
+// that is more than three quarters of this machine's memory: such a picture
+// would fail far into its work, or make the machine swap.
+void check_picture_memory(int width, int height);
+
 struct RenderOptions {
   ViewOptions view;
   int antialias = 1;  // jittered passes averaged

@@ -96,6 +96,19 @@ TEST_CASE("errors in a surface file point into the file") {
   CHECK(error_of([] { surface_from("param: x = 1\n---\nx"); }).message().find("built-in") != std::string::npos);
 }
 
+TEST_CASE("a key given twice and a second '---' line are refused where they are (issue 15, item 12)") {
+  const parser::FormulaError twice = error_of([] { surface_from("box: -1 1\ntitle: t\nbox: -2 2\n---\nx"); });
+  CHECK(twice.message() == "'box' is given twice in the header");
+  CHECK(twice.position().line == 3);
+  CHECK(twice.position().column == 1);
+  CHECK_NOTHROW(surface_from("param: a = 1\nparam: b = 2\n---\na x + b"));
+  const parser::FormulaError second = error_of([] { surface_from("title: t\n---\nx^2\n  ---  \n+ y"); });
+  CHECK(second.message().find("a second '---' line") != std::string::npos);
+  CHECK(second.position().line == 4);
+  CHECK(second.position().column == 3);
+  CHECK_NOTHROW(surface_from("title: t\n---\nx - - - y\n"));
+}
+
 TEST_CASE("a parameter value must be constant") {
   const parser::FormulaError e = error_of([] {
     ir::Graph g;

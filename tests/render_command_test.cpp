@@ -1,6 +1,8 @@
 // isocloud render and isocloud repl, run as a user runs them.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "support/program.h"
@@ -18,7 +20,7 @@ TEST_CASE("render writes the image and a one-line summary") {
   CHECK(std::filesystem::file_size(dir.path / "s.png") > 1000);
   for (const char* options : {"--color-by gauss --clip 'x + y + z'", "--color-by 'x*y' --orthographic --front red --back '#2040ff'",
                               "--look-from 3,2,1 --clip-box -1,1,-1,1,-1,0 --test interval --no-prune -D r=1.5",
-                              "--distance 6 --fov 50 --singular black --background 0.1,0.1,0.1"}) {
+                              "--distance 6 --singular black --background 0.1,0.1,0.1"}) {
     CAPTURE(std::string(options));
     const auto c = run_isocloud("render steiner --depth 6 --size 120 " + std::string(options) + " -o " + dir / "c.exr");
     CHECK(c.status == 0);
@@ -45,6 +47,8 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
       {"render nosuchsurface", "nosuchsurface"},
       {"render sphere --renderer splats", "--renderer"},
       {"render sphere --distance 0", "--distance '0': must be a positive number"},
+      {"render sphere --view 30,20 --look-from 3,2,1", "--view excludes --look-from"},
+      {"render sphere --look-at 0,0,0 --frame box", "--look-at excludes --frame"},
       {"render sphere --renderer raycast --eps 0", "--eps"},
       {"render sphere --renderer raycast --eps=-1e-9", "--eps"},
       {"render sphere --renderer raycast --intersect z", "--intersect needs --renderer points"},
@@ -54,6 +58,13 @@ TEST_CASE("render refuses bad requests with a clear message and writes nothing")
     const auto r = run_isocloud(std::string(c.arguments) + " --depth 4" + out);
     CHECK(r.status != 0);
     CHECK(r.err.find(c.message) != std::string::npos);
+  }
+  // A picture larger than the machine's memory allows is refused before any work (76 bytes a pixel).
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (16384.0 * 16384.0 * 76 > 0.75 * memory) {
+    const auto huge = run_isocloud("render sphere --depth 4 --size 16384" + out);
+    CHECK(huge.status == 1);
+    CHECK(huge.err.find("of memory, more than three quarters of this machine's") != std::string::npos);
   }
   const auto unwritable = run_isocloud("render sphere --depth 4 -o /nonexistent/x.png");
   CHECK(unwritable.status != 0);
