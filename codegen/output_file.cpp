@@ -39,6 +39,13 @@ OutputFile::OutputFile(const fs::path& target, std::string_view extension)
     through_ = STDOUT_FILENO;
     return;
   }
+  // A device or FIFO is opened by the name given: /dev/stdout and -o >(cmd)
+  // are links to pipes, whose link text ("pipe:[123]") is no path.
+  if (struct stat given {}; stat(target.c_str(), &given) == 0 && is_written_through(given.st_mode)) {
+    through_ = open(target.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (through_ < 0) fail(std::strerror(errno));
+    return;
+  }
   try {
     final_ = follow_links(target);
   } catch (const std::exception& e) {
@@ -48,11 +55,6 @@ OutputFile::OutputFile(const fs::path& target, std::string_view extension)
   if (stat(final_.c_str(), &s) != 0 && errno != ENOENT) fail(std::strerror(errno));
   existed_ = s.st_mode != 0;
   if (S_ISDIR(s.st_mode)) fail("it is a folder");
-  if (is_written_through(s.st_mode)) {
-    through_ = open(final_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
-    if (through_ < 0) fail(std::strerror(errno));
-    return;
-  }
   if (existed_ && !S_ISREG(s.st_mode)) fail("it is neither a file, a device nor a FIFO");
   mode_ = s.st_mode & 07777;
   owner_ = s.st_uid;

@@ -11,8 +11,9 @@
 //   gets the umask's default;
 // - a folder, a socket or anything else: refused.
 // Until the output is destroyed, SIGINT, SIGTERM and SIGHUP (where their action
-// is the default) remove the temporary and end the process; SIGXFSZ is ignored,
-// so that a write past the size limit fails as any write does.
+// is the default) remove the temporary and end the process; SIGXFSZ and
+// SIGPIPE are ignored, so that a write past the size limit or to a pipe whose
+// reader has gone fails as any write does.
 #pragma once
 
 #include <sys/types.h>

@@ -65,9 +65,12 @@ extern "C" void remove_temporaries_and_die(int signal) {
 }
 
 constexpr int fatal_signals[] = {SIGINT, SIGTERM, SIGHUP};
+// Ignored while writing, so that a write past the size limit (SIGXFSZ) or to
+// a pipe whose reader has gone (SIGPIPE) fails as any write does.
+constexpr int ignored_signals[] = {SIGXFSZ, SIGPIPE};
 std::mutex guard_mutex;
 int guard_depth = 0;
-struct sigaction saved_actions[std::size(fatal_signals) + 1];  // the fatal signals', then SIGXFSZ's
+struct sigaction saved_actions[std::size(fatal_signals) + std::size(ignored_signals)];  // in that order
 
 void install_guard() {
   struct sigaction ours {};
@@ -79,13 +82,15 @@ void install_guard() {
   }
   struct sigaction ignore {};
   ignore.sa_handler = SIG_IGN;
-  sigaction(SIGXFSZ, &ignore, &saved_actions[std::size(fatal_signals)]);
+  for (std::size_t i = 0; i < std::size(ignored_signals); ++i)
+    sigaction(ignored_signals[i], &ignore, &saved_actions[std::size(fatal_signals) + i]);
 }
 
 void remove_guard() {
   for (std::size_t i = 0; i < std::size(fatal_signals); ++i)
     if (saved_actions[i].sa_handler == SIG_DFL) sigaction(fatal_signals[i], &saved_actions[i], nullptr);
-  sigaction(SIGXFSZ, &saved_actions[std::size(fatal_signals)], nullptr);
+  for (std::size_t i = 0; i < std::size(ignored_signals); ++i)
+    sigaction(ignored_signals[i], &saved_actions[std::size(fatal_signals) + i], nullptr);
 }
 
 std::string unique_word() {

@@ -36,8 +36,9 @@ class TemporaryFile {
 
 // While alive, the signal handler above is installed for each of SIGINT,
 // SIGTERM and SIGHUP whose action is the default (a program's own handling,
-// or ignoring, is kept), and SIGXFSZ is ignored, so that a write past the file
-// size limit fails with EFBIG instead of killing the process. Nests, across threads.
+// or ignoring, is kept), and SIGXFSZ and SIGPIPE are ignored, so that a write
+// past the file size limit or to a pipe without a reader fails (EFBIG, EPIPE)
+// instead of killing the process. Nests, across threads.
 class SignalGuard {
  public:
   SignalGuard();

@@ -71,6 +71,7 @@ class KernelBuilder {
 
   void build(const KernelSources& s, const KernelSet& set) {
     refuse_past_limit(s, set);
+    vectorized_intervals_ = set.vectorized_intervals;
     point(s.value_program);
     batch(s.value_program);
     if (set.contains(Kernel::Gradient)) {
@@ -96,7 +97,7 @@ class KernelBuilder {
     if (n > max_compiled_instructions)
       throw std::runtime_error("the formula is too long to compile: its kernels have " + std::to_string(n) +
                                " instructions, over the limit of " + std::to_string(max_compiled_instructions) +
-                               " (--backend interpreter evaluates it without compiling)");
+                               "; the interpreter back end evaluates it without compiling");
   }
 
   using IntervalBody = std::function<IntervalValue(const std::vector<IntervalValue>&)>;
@@ -186,6 +187,10 @@ class KernelBuilder {
     }
   }
 
+  // The doubles of the preferred 512-bit vector: the width batch loops are
+  // vectorised at, and the block a long program's parts run over.
+  static constexpr std::size_t vector_width = 8;
+
   // A value as the kernels hold it: one double in a scalar program, two (lo,
   // hi) in an interval tape.
   using Lanes = llvm::SmallVector<llvm::Value*, 2>;
@@ -227,7 +232,7 @@ class KernelBuilder {
               const IntervalValue r = call_interval(f, args);
               return {r.lo, r.hi};
             },
-            true};
+            vectorized_intervals_};
   }
 
   // `vectorized` as Program::vectorized, for a long p.
@@ -261,7 +266,10 @@ class KernelBuilder {
   // batch kernels of long programs are still vectorised.
   static constexpr std::size_t max_one_function_length = 512;
   static constexpr std::size_t part_length = 256;
-  static constexpr std::size_t block = 8;  // the doubles of a 512-bit vector
+  static constexpr std::size_t block = vector_width;
+  // The mean-value kernels' single and batch forms agree only if a program
+  // the form applies to is built in one piece.
+  static_assert(max_mean_value_instructions <= max_one_function_length);
 
   static bool fits_one_function(std::span<const ir::Instruction> code) { return code.size() <= max_one_function_length; }
 
@@ -332,7 +340,7 @@ class KernelBuilder {
 
   // Built once per program, so that all kernels of one program share them.
   const Parts& parts_of(const Program& p) {
-    auto [entry, is_new] = parts_.try_emplace(p.code.data());
+    auto [entry, is_new] = parts_.try_emplace(std::pair{p.code.data(), p.vectorized});
     Parts& parts = entry->second;
     if (!is_new) return parts;
     parts.slot = spill_slots(p, parts.slots);
@@ -427,10 +435,29 @@ class KernelBuilder {
     llvm::Function* f = b_.GetInsertBlock()->getParent();
     llvm::BasicBlock& entry = f->getEntryBlock();
     llvm::IRBuilder<> at_entry(&entry, entry.getFirstInsertionPt());
-    auto malloc = module_.getOrInsertFunction("malloc", llvm::FunctionType::get(ptr_, {i64_}, false));
-    llvm::Value* array = at_entry.CreateCall(malloc, {llvm::ConstantInt::get(i64_, spill_bytes(parts, width))});
+    llvm::Value* array = at_entry.CreateCall(checked_malloc(), {llvm::ConstantInt::get(i64_, spill_bytes(parts, width))});
     heap_arrays_.push_back({f, array});
     return array;
+  }
+
+  // ptr checked_malloc(i64 bytes): malloc, stopping the process at once
+  // where it fails (as std::bad_alloc would) rather than writing through null.
+  llvm::Function* checked_malloc() {
+    if (llvm::Function* made = module_.getFunction(prefix_ + "_malloc")) return made;
+    auto* f = llvm::Function::Create(llvm::FunctionType::get(ptr_, {i64_}, false), llvm::GlobalValue::InternalLinkage,
+                                     prefix_ + "_malloc", module_);
+    auto malloc = module_.getOrInsertFunction("malloc", llvm::FunctionType::get(ptr_, {i64_}, false));
+    llvm::IRBuilder<> b(llvm::BasicBlock::Create(context_, "entry", f));
+    llvm::Value* p = b.CreateCall(malloc, {f->getArg(0)});
+    auto* fails = llvm::BasicBlock::Create(context_, "fails", f);
+    auto* done = llvm::BasicBlock::Create(context_, "done", f);
+    b.CreateCondBr(b.CreateIsNull(p), fails, done);
+    b.SetInsertPoint(fails);
+    b.CreateIntrinsic(llvm::Intrinsic::trap, {}, {});
+    b.CreateUnreachable();
+    b.SetInsertPoint(done);
+    b.CreateRet(p);
+    return f;
   }
 
   void free_spill_arrays() {
@@ -481,14 +508,13 @@ class KernelBuilder {
         llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.interleave.count"),
                                      llvm::ConstantAsMetadata::get(b_.getInt32(1))}),
         llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.width"),
-                                     llvm::ConstantAsMetadata::get(b_.getInt32(vector_width))})};
+                                     llvm::ConstantAsMetadata::get(b_.getInt32(static_cast<std::uint32_t>(vector_width)))})};
     llvm::SmallVector<llvm::Metadata*, 4> operands = {nullptr, options[0], options[1], options[2]};
     llvm::MDNode* loop = llvm::MDNode::getDistinct(context_, operands);
     loop->replaceOperandWith(0, loop);
     return loop;
   }
 
-  static constexpr int vector_width = 8;
 
   // Loop metadata that keeps the loop scalar.
   llvm::MDNode* no_vectorization() {
@@ -672,7 +698,8 @@ class KernelBuilder {
   llvm::Type* i64_;
   llvm::PointerType* ptr_;
   llvm::StructType* interval_;
-  std::map<const void*, Parts> parts_;
+  std::map<std::pair<const void*, bool>, Parts> parts_;  // by program and Program::vectorized
+  bool vectorized_intervals_ = false;  // KernelSet::vectorized_intervals
   unsigned part_count_ = 0;
   std::vector<std::pair<llvm::Function*, llvm::Value*>> heap_arrays_;
   bool calls_not_inlined_ = false;
