@@ -1,8 +1,8 @@
 // isocloud-bench compile: the cost of getting from formula text to kernels as
 // the formula grows from 1 KB to 1 MB, for machine-generated polynomials (the
 // input that made compiling hang: issue 15, item 2). Each row is one
-// formula; the exponent column is the growth from the row above, as in
-// t ~ n^k, so k near 1 is linear.
+// formula; the growth columns are the exponent k of t ~ n^k from the row
+// above (k near 1 is linear), the us/i columns the cost per instruction.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,8 +88,8 @@ double growth(double t, double previous_t, double n, double previous_n) {
 
 int run_compile_bench() {
   std::printf("Formula text to kernels, random polynomials (one run each, seconds)\n");
-  std::printf("%-8s %12s %8s %10s %9s %11s %8s %12s %8s\n", "size", "instructions", "parse", "diff+tape", "JIT",
-              "JIT growth", "interp", "interp growth", "JIT us/i");
+  std::printf("%-8s %12s %8s %10s %9s %11s %9s %8s %13s %9s\n", "size", "instructions", "parse", "diff+tape", "JIT",
+              "JIT growth", "JIT us/i", "interp", "interp growth", "interp us/i");
   double previous_jit = 0, previous_interp = 0, previous_n = 0;
   for (std::size_t kb : {1, 4, 16, 64, 256, 1024}) {
     const Row r = measure(random_polynomial(kb * 1024, 7));
@@ -99,8 +99,8 @@ int run_compile_bench() {
     if (previous_n > 0 && !r.refused && previous_jit > 0)
       std::snprintf(jit_growth, sizeof jit_growth, "n^%.2f", growth(r.jit, previous_jit, n, previous_n));
     if (previous_n > 0) std::snprintf(interp_growth, sizeof interp_growth, "n^%.2f", growth(r.interpreter, previous_interp, n, previous_n));
-    std::printf("%5zu KB %12zu %8.3f %10.3f %9s %11s %8.3f %12s %8.0f\n", kb, r.instructions, r.parse, r.sources, jit,
-                jit_growth, r.interpreter, interp_growth, r.refused ? 0.0 : 1e6 * r.jit / n);
+    std::printf("%5zu KB %12zu %8.3f %10.3f %9s %11s %9.0f %8.3f %13s %11.2f\n", kb, r.instructions, r.parse, r.sources, jit,
+                jit_growth, r.refused ? 0.0 : 1e6 * r.jit / n, r.interpreter, interp_growth, 1e6 * r.interpreter / n);
     previous_jit = r.refused ? 0 : r.jit;
     previous_interp = r.interpreter;
     previous_n = n;
