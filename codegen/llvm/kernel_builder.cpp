@@ -97,7 +97,7 @@ class KernelBuilder {
     if (n > max_compiled_instructions)
       throw std::runtime_error("the formula is too long to compile: its kernels have " + std::to_string(n) +
                                " instructions, over the limit of " + std::to_string(max_compiled_instructions) +
-                               "; the interpreter back end evaluates it without compiling");
+                               "; the interpreter back end (--backend interpreter) evaluates it without compiling");
   }
 
   using IntervalBody = std::function<IntervalValue(const std::vector<IntervalValue>&)>;
