@@ -25,7 +25,8 @@ isocloud_layer(codegen
   SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp system.cpp
     temporaries.cpp output_file.cpp
     evaluator.cpp native_evaluator.cpp interpreter_backend.cpp interval_interpreter.cpp emitted_c_backend.cpp
-    llvm/target.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp llvm/object_writer.cpp
+    llvm/target.cpp llvm/loops.cpp llvm/program_builder.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp
+    llvm/object_writer.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir

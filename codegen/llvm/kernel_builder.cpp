@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <map>
-#include <span>
-#include <unordered_map>
 #include <stdexcept>
 #include <vector>
 
@@ -15,6 +12,9 @@
 #include <llvm/IR/Intrinsics.h>
 #include <llvm/Linker/Linker.h>
 #include <llvm/Support/MemoryBuffer.h>
+
+#include "loops.h"
+#include "program_builder.h"
 
 extern const unsigned char isocloud_evaluator_ops_bitcode[];
 extern const std::size_t isocloud_evaluator_ops_bitcode_size;
@@ -67,7 +67,8 @@ class KernelBuilder {
   KernelBuilder(llvm::Module& module, const llvm::Module& ops, std::string_view prefix)
       : module_(module), ops_(ops), context_(module.getContext()), b_(context_), prefix_(prefix),
         f64_(llvm::Type::getDoubleTy(context_)), i64_(llvm::Type::getInt64Ty(context_)),
-        ptr_(llvm::PointerType::getUnqual(context_)), interval_(llvm::StructType::get(context_, {f64_, f64_})) {}
+        ptr_(llvm::PointerType::getUnqual(context_)), interval_(llvm::StructType::get(context_, {f64_, f64_})),
+        programs_(module, b_, prefix_) {}
 
   void build(const KernelSources& s, const KernelSet& set) {
     refuse_past_limit(s, set);
@@ -83,9 +84,9 @@ class KernelBuilder {
     if (set.contains(Kernel::RayBatch)) {
       // A loop that calls a long program's parts once an element is not vectorised.
       const ir::Tape& used = s.use_ray_form ? s.with_gradient : s.value;
-      ray_batch(s, set.vectorized_intervals && fits_one_function(used.instructions()));
+      ray_batch(s, set.vectorized_intervals && ProgramBuilder::fits_one_function(used.instructions()));
     }
-    free_spill_arrays();
+    programs_.free_spill_arrays();
   }
 
   // See max_compiled_instructions.
@@ -112,7 +113,7 @@ class KernelBuilder {
       return mean_value_form ? mean_value(s, box) : interval_tape(s.value, box)[0];
     };
     // Where the mean-value form applies, with_gradient is no longer than max_mean_value_instructions.
-    if (!fits_one_function(s.value.instructions())) {
+    if (!ProgramBuilder::fits_one_function(s.value.instructions())) {
       single_kernel(single, body);
       long_interval_batch(batch, s.value);
     } else if (set.vectorized_intervals) {
@@ -159,7 +160,7 @@ class KernelBuilder {
     const llvm::Function* definition = ops_.getFunction(name);
     if (definition == nullptr) throw std::logic_error("evaluator bitcode lacks " + name);
     llvm::CallInst* call = b_.CreateCall(module_.getOrInsertFunction(name, definition->getFunctionType()), args);
-    if (calls_not_inlined_) call->setIsNoInline();
+    if (programs_.keeps_calls()) call->setIsNoInline();
     return call;
   }
 
@@ -186,27 +187,6 @@ class KernelBuilder {
       default: throw std::logic_error("not a scalar operation");
     }
   }
-
-  // The doubles of the preferred 512-bit vector: the width batch loops are
-  // vectorised at, and the block a long program's parts run over.
-  static constexpr std::size_t vector_width = 8;
-
-  // A value as the kernels hold it: one double in a scalar program, two (lo,
-  // hi) in an interval tape.
-  using Lanes = llvm::SmallVector<llvm::Value*, 2>;
-  // Appends one instruction's code, given its operands' values and the
-  // program's inputs x, y, z (all valid in the function being built).
-  using InstructionCode = std::function<Lanes(const ir::Instruction&, llvm::ArrayRef<Lanes>, llvm::ArrayRef<Lanes>)>;
-  struct Program {
-    std::span<const ir::Instruction> code;
-    std::span<const std::uint32_t> outputs;
-    unsigned width;  // doubles per value
-    InstructionCode emit;
-    // Whether its parts run in vectorised loops, with the interval operations
-    // inlined: compiling them costs about five times more, so only the
-    // programs of the engine's inner loops (f's values and enclosures) are.
-    bool vectorized;
-  };
 
   Program scalar(const ScalarProgram& p, bool vectorized) {
     return {p.instructions, p.outputs, 1,
@@ -239,7 +219,7 @@ class KernelBuilder {
   std::vector<llvm::Value*> scalar_program(const ScalarProgram& p, bool vectorized, llvm::Value* x, llvm::Value* y,
                                            llvm::Value* z) {
     std::vector<llvm::Value*> out;
-    for (const Lanes& v : lower(scalar(p, vectorized), {{x}, {y}, {z}})) out.push_back(v[0]);
+    for (const Lanes& v : programs_.lower(scalar(p, vectorized), {{x}, {y}, {z}})) out.push_back(v[0]);
     return out;
   }
 
@@ -252,278 +232,15 @@ class KernelBuilder {
 
   std::vector<IntervalValue> interval_tape(const ir::Tape& tape, const std::vector<IntervalValue>& box) {
     std::vector<IntervalValue> out;
-    for (const Lanes& v : lower(intervals(tape), {lanes(box[0]), lanes(box[1]), lanes(box[2])})) out.push_back({v[0], v[1]});
+    for (const Lanes& v : programs_.lower(intervals(tape), {lanes(box[0]), lanes(box[1]), lanes(box[2])})) out.push_back({v[0], v[1]});
     return out;
-  }
-
-  // Programs up to max_one_function_length instructions are built straight
-  // into the kernel. Longer ones become a chain of functions ("parts") of
-  // part_length instructions that pass values through an array: LLVM's
-  // optimisers and code generator take time that grows faster than linearly
-  // in a function's length (a 16 KB polynomial took 80 s in one piece, 9 s in
-  // parts), while bounded parts keep compiling linear in the formula's
-  // length. Each part runs over a block of up to `block` elements, so the
-  // batch kernels of long programs are still vectorised.
-  static constexpr std::size_t max_one_function_length = 512;
-  static constexpr std::size_t part_length = 256;
-  static constexpr std::size_t block = vector_width;
-  // The mean-value kernels' single and batch forms agree only if a program
-  // the form applies to is built in one piece.
-  static_assert(max_mean_value_instructions <= max_one_function_length);
-
-  static bool fits_one_function(std::span<const ir::Instruction> code) { return code.size() <= max_one_function_length; }
-
-  // The program's outputs at one point or box.
-  std::vector<Lanes> lower(const Program& p, const std::vector<Lanes>& inputs) {
-    if (fits_one_function(p.code)) {
-      std::vector<Lanes> slots;
-      slots.reserve(p.code.size());
-      for (const ir::Instruction& in : p.code) slots.push_back(p.emit(in, operand_values(in, slots), inputs));
-      std::vector<Lanes> out;
-      for (std::uint32_t o : p.outputs) out.push_back(slots[o]);
-      return out;
-    }
-    const Parts& parts = parts_of(p);
-    llvm::Value* spill = spill_array(parts, p.width);
-    llvm::Value* first = llvm::ConstantInt::get(i64_, 0);
-    for (unsigned a = 0; a < 3; ++a) store_spilled(inputs[a], spill, a, first);
-    for (llvm::Function* part : parts.functions) b_.CreateCall(part, {llvm::ConstantInt::get(i64_, 1), spill});
-    std::vector<Lanes> out;
-    for (std::uint32_t o : p.outputs) out.push_back(load_spilled(spill, parts.slot[o], first, p.width));
-    return out;
-  }
-
-  using ElementInputs = std::function<std::vector<Lanes>(llvm::Value*)>;
-  using ElementOutputs = std::function<void(llvm::Value*, const std::vector<Lanes>&)>;
-
-  // The body of a long program's batch kernel: for blocks of elements i < n,
-  // its inputs(i) go into the spill array, the parts run over the block, and
-  // outputs(i, values) takes the results.
-  void block_loop(const Program& p, llvm::Value* n, const ElementInputs& inputs, const ElementOutputs& outputs) {
-    const Parts& parts = parts_of(p);
-    llvm::Value* spill = spill_array(parts, p.width);
-    llvm::Value* const size = llvm::ConstantInt::get(i64_, block);
-    llvm::Value* blocks = b_.CreateUDiv(b_.CreateAdd(n, llvm::ConstantInt::get(i64_, block - 1)), size);
-    counted_loop(blocks, [&](llvm::Value* k) {
-      llvm::Value* first = b_.CreateMul(k, size);
-      llvm::Value* m = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, size, b_.CreateSub(n, first));
-      counted_loop(m, [&](llvm::Value* j) {
-        const std::vector<Lanes> in = inputs(b_.CreateAdd(first, j));
-        for (unsigned a = 0; a < 3; ++a) store_spilled(in[a], spill, a, j);
-      }, no_vectorization());
-      for (llvm::Function* part : parts.functions) b_.CreateCall(part, {m, spill});
-      counted_loop(m, [&](llvm::Value* j) {
-        std::vector<Lanes> out;
-        for (std::uint32_t o : p.outputs) out.push_back(load_spilled(spill, parts.slot[o], j, p.width));
-        outputs(b_.CreateAdd(first, j), out);
-      }, no_vectorization());
-    }, no_vectorization());
-  }
-
-  static std::vector<Lanes> operand_values(const ir::Instruction& in, const std::vector<Lanes>& slots) {
-    const int arity = ir::arity(in.op);
-    if (arity == 0) return {};
-    if (arity == 1) return {slots[in.a]};
-    return {slots[in.a], slots[in.b]};
-  }
-
-  // A long program's parts, and the slot of each value in the spill array:
-  // slots 0 to 2 hold the inputs; then come the values that a part passes to
-  // a later one and the outputs. Other values have slot -1: those used only
-  // in the part that makes them, and constants and inputs, which every part
-  // makes again.
-  struct Parts {
-    std::vector<llvm::Function*> functions;
-    std::vector<std::int64_t> slot;
-    std::size_t slots = 0;
-  };
-
-  // Built once per program, so that all kernels of one program share them.
-  const Parts& parts_of(const Program& p) {
-    auto [entry, is_new] = parts_.try_emplace(std::pair{p.code.data(), p.vectorized});
-    Parts& parts = entry->second;
-    if (!is_new) return parts;
-    parts.slot = spill_slots(p, parts.slots);
-    const std::size_t length = part_length;
-    for (std::size_t begin = 0; begin < p.code.size(); begin += length)
-      parts.functions.push_back(part(p, parts.slot, begin, std::min(p.code.size(), begin + length)));
-    return parts;
-  }
-
-  static std::size_t spill_bytes(const Parts& parts, unsigned width) { return parts.slots * block * width * sizeof(double); }
-
-  static bool made_anywhere(const ir::Instruction& in) { return in.op == Op::Const || in.op == Op::Var; }
-
-  static std::vector<std::int64_t> spill_slots(const Program& p, std::size_t& count) {
-    const std::size_t length = part_length;
-    std::vector<bool> passed(p.code.size(), false);
-    for (std::size_t k = 0; k < p.code.size(); ++k) {
-      const ir::Instruction& in = p.code[k];
-      const int arity = ir::arity(in.op);
-      if (arity >= 1 && in.a / length != k / length) passed[in.a] = !made_anywhere(p.code[in.a]);
-      if (arity == 2 && in.b / length != k / length) passed[in.b] = !made_anywhere(p.code[in.b]);
-    }
-    for (std::uint32_t o : p.outputs) passed[o] = true;
-    std::vector<std::int64_t> slot(p.code.size(), -1);
-    count = 3;
-    for (std::size_t k = 0; k < p.code.size(); ++k) {
-      if (passed[k]) slot[k] = static_cast<std::int64_t>(count++);
-    }
-    return slot;
-  }
-
-  // void part(i64 m, double* spill): instructions [begin, end) of p, for the
-  // m < block elements of the spill array, in a vectorised loop.
-  llvm::Function* part(const Program& p, const std::vector<std::int64_t>& slot, std::size_t begin, std::size_t end) {
-    auto* f = llvm::Function::Create(llvm::FunctionType::get(llvm::Type::getVoidTy(context_), {i64_, ptr_}, false),
-                                     llvm::GlobalValue::InternalLinkage, prefix_ + "_part" + std::to_string(part_count_++),
-                                     module_);
-    f->addFnAttr(llvm::Attribute::NoUnwind);
-    f->addFnAttr(llvm::Attribute::NoInline);
-    f->addFnAttr("prefer-vector-width", "512");
-    f->addParamAttr(1, llvm::Attribute::NoAlias);
-    const llvm::IRBuilderBase::InsertPointGuard resume(b_);
-    b_.SetInsertPoint(llvm::BasicBlock::Create(context_, "entry", f));
-    calls_not_inlined_ = !p.vectorized;
-    llvm::Value* spill = f->getArg(1);
-    counted_loop(f->getArg(0), [&](llvm::Value* j) {
-      std::vector<Lanes> inputs;
-      for (unsigned a = 0; a < 3; ++a) inputs.push_back(load_spilled(spill, a, j, p.width));
-      std::vector<Lanes> local(end - begin);
-      std::unordered_map<std::uint32_t, Lanes> earlier;  // values made before this part, as used here
-      auto value = [&](std::uint32_t k) -> const Lanes& {
-        if (k >= begin) return local[k - begin];
-        auto [known, is_new] = earlier.try_emplace(k);
-        if (is_new) known->second = slot[k] < 0 ? p.emit(p.code[k], {}, inputs) : load_spilled(spill, slot[k], j, p.width);
-        return known->second;
-      };
-      for (std::size_t k = begin; k < end; ++k) {
-        const ir::Instruction& in = p.code[k];
-        std::vector<Lanes> operands;
-        if (ir::arity(in.op) >= 1) operands.push_back(value(in.a));
-        if (ir::arity(in.op) == 2) operands.push_back(value(in.b));
-        local[k - begin] = p.emit(in, operands, inputs);
-        if (slot[k] >= 0) store_spilled(local[k - begin], spill, slot[k], j);
-      }
-    }, p.vectorized ? vectorize_with_masked_tail() : no_vectorization());
-    calls_not_inlined_ = false;
-    b_.CreateRetVoid();
-    return f;
-  }
-
-  // Element j's lane of `slot` in a spill array: each slot's lanes are runs
-  // of `block` doubles, so that a part's loop reads and writes every array
-  // with unit stride, which the vectoriser proves independent.
-  llvm::Value* spilled_at(llvm::Value* spill, std::int64_t slot, llvm::Value* j, unsigned width, unsigned lane) {
-    const std::uint64_t run = static_cast<std::uint64_t>(slot) * width + lane;
-    return b_.CreateGEP(f64_, spill, b_.CreateAdd(llvm::ConstantInt::get(i64_, run * block), j));
-  }
-  Lanes load_spilled(llvm::Value* spill, std::int64_t slot, llvm::Value* j, unsigned width) {
-    Lanes v;
-    for (unsigned lane = 0; lane < width; ++lane) v.push_back(b_.CreateLoad(f64_, spilled_at(spill, slot, j, width, lane)));
-    return v;
-  }
-  void store_spilled(const Lanes& v, llvm::Value* spill, std::int64_t slot, llvm::Value* j) {
-    const auto width = static_cast<unsigned>(v.size());
-    for (unsigned lane = 0; lane < width; ++lane) b_.CreateStore(v[lane], spilled_at(spill, slot, j, width, lane));
-  }
-
-  // A spill array on the heap (a long program's may pass megabytes), taken
-  // in the entry block of the function being built and freed at its returns
-  // (free_spill_arrays, once the function is complete).
-  llvm::Value* spill_array(const Parts& parts, unsigned width) {
-    llvm::Function* f = b_.GetInsertBlock()->getParent();
-    llvm::BasicBlock& entry = f->getEntryBlock();
-    llvm::IRBuilder<> at_entry(&entry, entry.getFirstInsertionPt());
-    llvm::Value* array = at_entry.CreateCall(checked_malloc(), {llvm::ConstantInt::get(i64_, spill_bytes(parts, width))});
-    heap_arrays_.push_back({f, array});
-    return array;
-  }
-
-  // ptr checked_malloc(i64 bytes): malloc, stopping the process at once
-  // where it fails (as std::bad_alloc would) rather than writing through null.
-  llvm::Function* checked_malloc() {
-    if (llvm::Function* made = module_.getFunction(prefix_ + "_malloc")) return made;
-    auto* f = llvm::Function::Create(llvm::FunctionType::get(ptr_, {i64_}, false), llvm::GlobalValue::InternalLinkage,
-                                     prefix_ + "_malloc", module_);
-    auto malloc = module_.getOrInsertFunction("malloc", llvm::FunctionType::get(ptr_, {i64_}, false));
-    llvm::IRBuilder<> b(llvm::BasicBlock::Create(context_, "entry", f));
-    llvm::Value* p = b.CreateCall(malloc, {f->getArg(0)});
-    auto* fails = llvm::BasicBlock::Create(context_, "fails", f);
-    auto* done = llvm::BasicBlock::Create(context_, "done", f);
-    b.CreateCondBr(b.CreateIsNull(p), fails, done);
-    b.SetInsertPoint(fails);
-    b.CreateIntrinsic(llvm::Intrinsic::trap, {}, {});
-    b.CreateUnreachable();
-    b.SetInsertPoint(done);
-    b.CreateRet(p);
-    return f;
-  }
-
-  void free_spill_arrays() {
-    auto free = module_.getOrInsertFunction("free", llvm::FunctionType::get(llvm::Type::getVoidTy(context_), {ptr_}, false));
-    for (auto [f, array] : heap_arrays_) {
-      for (llvm::BasicBlock& bb : *f) {
-        if (auto* ret = llvm::dyn_cast<llvm::ReturnInst>(bb.getTerminator())) llvm::IRBuilder<>(ret).CreateCall(free, {array});
-      }
-    }
-    heap_arrays_.clear();
   }
 
   // for (i = 0; i < n; ++i) body(i), with n the first argument of f;
   // vectorised unless told not to.
   void loop(llvm::Function* f, const std::function<void(llvm::Value*)>& body, bool vectorize = true) {
-    counted_loop(f->getArg(0), body, vectorize ? vectorize_with_masked_tail() : no_vectorization());
+    counted_loop(b_, f->getArg(0), body, vectorize ? vectorize_with_masked_tail(context_) : no_vectorization(context_));
     b_.CreateRetVoid();
-  }
-
-  // for (i = 0; i < count; ++i) body(i), with the loop metadata `hints`;
-  // the builder goes on after the loop.
-  void counted_loop(llvm::Value* count, const std::function<void(llvm::Value*)>& body, llvm::MDNode* hints) {
-    llvm::Function* f = b_.GetInsertBlock()->getParent();
-    llvm::BasicBlock* before = b_.GetInsertBlock();
-    auto* header = llvm::BasicBlock::Create(context_, "loop", f);
-    auto* exit = llvm::BasicBlock::Create(context_, "exit", f);
-    b_.CreateCondBr(b_.CreateICmpEQ(count, llvm::ConstantInt::get(i64_, 0)), exit, header);
-    b_.SetInsertPoint(header);
-    llvm::PHINode* i = b_.CreatePHI(i64_, 2);
-    i->addIncoming(llvm::ConstantInt::get(i64_, 0), before);
-    body(i);
-    llvm::Value* next = b_.CreateAdd(i, llvm::ConstantInt::get(i64_, 1), "", true, true);
-    i->addIncoming(next, b_.GetInsertBlock());
-    b_.CreateCondBr(b_.CreateICmpULT(next, count), header, exit)->setMetadata(llvm::LLVMContext::MD_loop, hints);
-    b_.SetInsertPoint(exit);
-  }
-
-  // Loop metadata: vectorise without interleaving, and run the remainder
-  // iterations as one masked vector iteration rather than one by one, since
-  // the engine calls the batch kernels on a few to a few dozen elements. The
-  // width is given (the doubles of the preferred 512-bit vector), so the
-  // vectoriser plans one width instead of costing each: for a long interval
-  // kernel, K = -1 on Boy's surface, that took compiling from 1.9 to 1.1 s.
-  llvm::MDNode* vectorize_with_masked_tail() {
-    llvm::Metadata* const options[] = {
-        llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.predicate.enable"),
-                                     llvm::ConstantAsMetadata::get(b_.getTrue())}),
-        llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.interleave.count"),
-                                     llvm::ConstantAsMetadata::get(b_.getInt32(1))}),
-        llvm::MDNode::get(context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.width"),
-                                     llvm::ConstantAsMetadata::get(b_.getInt32(static_cast<std::uint32_t>(vector_width)))})};
-    llvm::SmallVector<llvm::Metadata*, 4> operands = {nullptr, options[0], options[1], options[2]};
-    llvm::MDNode* loop = llvm::MDNode::getDistinct(context_, operands);
-    loop->replaceOperandWith(0, loop);
-    return loop;
-  }
-
-
-  // Loop metadata that keeps the loop scalar.
-  llvm::MDNode* no_vectorization() {
-    llvm::Metadata* const option = llvm::MDNode::get(
-        context_, {llvm::MDString::get(context_, "llvm.loop.vectorize.enable"), llvm::ConstantAsMetadata::get(b_.getFalse())});
-    llvm::SmallVector<llvm::Metadata*, 2> operands = {nullptr, option};
-    llvm::MDNode* loop = llvm::MDNode::getDistinct(context_, operands);
-    loop->replaceOperandWith(0, loop);
-    return loop;
   }
 
   llvm::Value* load(llvm::Value* array, llvm::Value* i) { return b_.CreateLoad(f64_, b_.CreateGEP(f64_, array, i)); }
@@ -536,8 +253,8 @@ class KernelBuilder {
 
   void batch(const ScalarProgram& p) {
     llvm::Function* f = define(Kernel::Batch, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
-    if (!fits_one_function(p.instructions)) {
-      block_loop(scalar(p, true), f->getArg(0), scalar_inputs(f), [&](llvm::Value* i, const std::vector<Lanes>& v) {
+    if (!ProgramBuilder::fits_one_function(p.instructions)) {
+      programs_.block_loop(scalar(p, true), f->getArg(0), scalar_inputs(f), [&](llvm::Value* i, const std::vector<Lanes>& v) {
         store(v[0][0], f->getArg(4), i);
       });
       b_.CreateRetVoid();
@@ -566,8 +283,8 @@ class KernelBuilder {
   void gradient_batch(const ScalarProgram& p) {
     llvm::Function* f = define(Kernel::GradientBatch, llvm::Type::getVoidTy(context_),
                                {i64_, ptr_, ptr_, ptr_, ptr_, ptr_, ptr_, ptr_});
-    if (!fits_one_function(p.instructions)) {
-      block_loop(scalar(p, false), f->getArg(0), scalar_inputs(f), [&](llvm::Value* i, const std::vector<Lanes>& v) {
+    if (!ProgramBuilder::fits_one_function(p.instructions)) {
+      programs_.block_loop(scalar(p, false), f->getArg(0), scalar_inputs(f), [&](llvm::Value* i, const std::vector<Lanes>& v) {
         for (unsigned k = 0; k < 4; ++k) store(v[k][0], f->getArg(4 + k), i);
       });
       b_.CreateRetVoid();
@@ -647,7 +364,7 @@ class KernelBuilder {
     const ElementInputs boxes = [&](llvm::Value* i) -> std::vector<Lanes> {
       return {lanes(load_interval(f->getArg(1), i)), lanes(load_interval(f->getArg(2), i)), lanes(load_interval(f->getArg(3), i))};
     };
-    block_loop(intervals(tape), f->getArg(0), boxes, [&](llvm::Value* i, const std::vector<Lanes>& v) {
+    programs_.block_loop(intervals(tape), f->getArg(0), boxes, [&](llvm::Value* i, const std::vector<Lanes>& v) {
       store_interval({v[0][0], v[0][1]}, f->getArg(4), i);
     });
     b_.CreateRetVoid();
@@ -698,11 +415,8 @@ class KernelBuilder {
   llvm::Type* i64_;
   llvm::PointerType* ptr_;
   llvm::StructType* interval_;
-  std::map<std::pair<const void*, bool>, Parts> parts_;  // by program and Program::vectorized
+  ProgramBuilder programs_;
   bool vectorized_intervals_ = false;  // KernelSet::vectorized_intervals
-  unsigned part_count_ = 0;
-  std::vector<std::pair<llvm::Function*, llvm::Value*>> heap_arrays_;
-  bool calls_not_inlined_ = false;
 };
 
 }  // namespace
