@@ -1,6 +1,7 @@
 // Node storage and hash-consing; the simplifying constructors are in simplify.cpp.
 #include "isocloud/ir/graph.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -9,13 +10,37 @@
 
 namespace isocloud::ir {
 
-std::size_t Graph::KeyHash::operator()(const Key& k) const {
+// Mixed to the last bit (murmur3's finaliser), since the index keeps only
+// the low bits, and constants' bits end in zeros.
+std::size_t Graph::hash(const Key& k) {
   std::uint64_t h = static_cast<std::uint64_t>(k.op);
   for (std::uint64_t part : {std::uint64_t{k.a}, std::uint64_t{k.b},
                              static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.n)), k.bits}) {
     h ^= part + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
   }
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ULL;
+  h ^= h >> 33;
   return static_cast<std::size_t>(h);
+}
+
+Graph::Key Graph::key_of(const Node& node) {
+  const int ops = arity(node.op);
+  return {node.op, ops >= 1 ? node.a : 0, ops >= 2 ? node.b : 0, node.n,
+          node.op == Op::Const ? std::bit_cast<std::uint64_t>(node.value) : 0};
+}
+
+void Graph::grow_index() {
+  std::vector<NodeId> bigger(std::max<std::size_t>(64, 2 * index_.size()), no_node);
+  const std::size_t mask = bigger.size() - 1;
+  for (std::size_t id = 0; id < nodes_.size(); ++id) {
+    std::size_t i = hash(key_of(nodes_[id])) & mask;
+    while (bigger[i] != no_node) i = (i + 1) & mask;
+    bigger[i] = static_cast<NodeId>(id);
+  }
+  index_ = std::move(bigger);
 }
 
 Graph::Graph() {
@@ -23,15 +48,18 @@ Graph::Graph() {
 }
 
 NodeId Graph::intern(const Node& node) {
-  const int ops = arity(node.op);
-  const Key key{node.op, ops >= 1 ? node.a : 0, ops >= 2 ? node.b : 0, node.n,
-                node.op == Op::Const ? std::bit_cast<std::uint64_t>(node.value) : 0};
-  const auto [it, inserted] = index_.try_emplace(key, static_cast<NodeId>(nodes_.size()));
-  if (inserted) {
-    nodes_.push_back(Node{key.op, key.a, key.b, key.n, node.op == Op::Const ? node.value : 0.0});
-    total_.push_back(total_operation(nodes_.back()));
+  const Key key = key_of(node);
+  if (2 * (nodes_.size() + 1) > index_.size()) grow_index();
+  const std::size_t mask = index_.size() - 1;
+  for (std::size_t i = hash(key) & mask;; i = (i + 1) & mask) {
+    if (index_[i] == no_node) {
+      index_[i] = static_cast<NodeId>(nodes_.size());
+      nodes_.push_back(Node{key.op, key.a, key.b, key.n, node.op == Op::Const ? node.value : 0.0});
+      total_.push_back(total_operation(nodes_.back()));
+      return index_[i];
+    }
+    if (key_of(nodes_[index_[i]]) == key) return index_[i];
   }
-  return it->second;
 }
 
 // Whether the node is defined everywhere, given its operands' totality.

@@ -2,8 +2,8 @@
 // subexpressions are one node.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "isocloud/ir/op.h"
@@ -87,13 +87,17 @@ class Graph {
     std::uint64_t bits;
     bool operator==(const Key&) const = default;
   };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const;
-  };
+  static Key key_of(const Node& node);
+  static std::size_t hash(const Key& k);
+  void grow_index();
 
   std::vector<Node> nodes_;
   std::vector<bool> total_;  // is_total, by id
-  std::unordered_map<Key, NodeId, KeyHash> index_;
+  // The nodes by key: open addressing over node ids, a power of two of
+  // slots at most half full. A node-based hash map's lookups missed the
+  // caches on formulas of a megabyte (half the front end's time).
+  static constexpr NodeId no_node = UINT32_MAX;
+  std::vector<NodeId> index_;
   NodeId vars_[3];
 };
 

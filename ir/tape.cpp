@@ -1,7 +1,6 @@
 #include "isocloud/ir/tape.h"
 
 #include <algorithm>
-#include <unordered_map>
 
 namespace isocloud::ir {
 
@@ -26,18 +25,18 @@ std::vector<NodeId> reachable(const Graph& graph, std::span<const NodeId> roots)
 
 Tape::Tape(const Graph& graph, std::span<const NodeId> roots) {
   const std::vector<NodeId> order = reachable(graph, roots);
-  std::unordered_map<NodeId, std::uint32_t> slot;
-  slot.reserve(order.size());
+  // Indexed by node id, as reachable() already is: a hash map's lookups
+  // missed the caches on formulas of a megabyte.
+  std::vector<std::uint32_t> slot(graph.size());
   instructions_.reserve(order.size());
   for (NodeId id : order) {
     const Node& node = graph.node(id);
     const int ops = arity(node.op);
-    instructions_.push_back(Instruction{node.op, ops >= 1 ? slot.at(node.a) : 0,
-                                        ops >= 2 ? slot.at(node.b) : 0, node.n, node.value});
-    slot.emplace(id, static_cast<std::uint32_t>(instructions_.size() - 1));
+    instructions_.push_back(Instruction{node.op, ops >= 1 ? slot[node.a] : 0, ops >= 2 ? slot[node.b] : 0, node.n, node.value});
+    slot[id] = static_cast<std::uint32_t>(instructions_.size() - 1);
   }
   outputs_.reserve(roots.size());
-  for (NodeId root : roots) outputs_.push_back(slot.at(root));
+  for (NodeId root : roots) outputs_.push_back(slot[root]);
 }
 
 }  // namespace isocloud::ir
