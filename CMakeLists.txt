@@ -13,6 +13,7 @@ option(ISOCLOUD_FUZZ "Build the parser fuzzer with clang-19 (libFuzzer) as part 
 set(ISOCLOUD_INSTALL ON)
 
 include(GNUInstallDirs)
+set(ISOCLOUD_MODULE_DIR ${CMAKE_BINARY_DIR}/lib/isocloud)
 include(cmake/isocloud_layer.cmake)
 
 if(ISOCLOUD_SANITIZE)

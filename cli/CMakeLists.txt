@@ -36,4 +36,5 @@ target_compile_definitions(isocloud PRIVATE
   ISOCLOUD_VERSION="${PROJECT_VERSION}"
   ISOCLOUD_SOURCE_SURFACES="${PROJECT_SOURCE_DIR}/examples/surfaces")
 isocloud_warnings(isocloud)
+isocloud_needs_modules(isocloud)
 install(TARGETS isocloud RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "isocloud/codegen/kernel_cache.h"
+
 namespace isocloud::cli {
 
 namespace fs = std::filesystem;
@@ -37,6 +39,16 @@ std::string format_seconds(double seconds) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f s", seconds);
   return buffer;
+}
+
+std::string compile_text() {
+  const codegen::CompileStats stats = codegen::compile_stats();
+  std::string text = "compile " + format_seconds(stats.seconds);
+  if (stats.cache_hits > 0 && stats.compiled == 0) return text + " (from the kernel cache)";
+  if (stats.cache_hits > 0)
+    return text + " (" + std::to_string(stats.cache_hits) + " of " + std::to_string(stats.cache_hits + stats.compiled) +
+           " from the kernel cache)";
+  return text;
 }
 
 std::string ray_stats_text(const render::RayStats& rays) {

@@ -21,6 +21,11 @@ std::string format_value(double value);
 
 // Durations as the commands report them: milliseconds' precision.
 std::string format_seconds(double seconds);
+
+// What compiling cost this process (codegen/kernel_cache.h), for summaries:
+// "compile 0.150 s", with "(from the kernel cache)" where the cache served
+// every kernel set, or "(1 of 3 from the kernel cache)".
+std::string compile_text();
 // Throws, naming both options, where two outputs of one command would be
 // the same file (the second would replace the first).
 void refuse_same_output(const std::string& first_option, const std::string& first, const std::string& second_option,

@@ -5,12 +5,18 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "isocloud/codegen/kernel_cache.h"
 #include "isocloud/parser/source.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"isocloud: implicit surfaces, from formula to point cloud and picture"};
   app.set_version_flag("--version", std::string("isocloud ") + ISOCLOUD_VERSION);
   app.require_subcommand(1);
+  // Options of the whole program, given before or after the command.
+  app.fallthrough();
+  app.add_flag_callback("--no-cache", [] { isocloud::codegen::set_kernel_cache_enabled(false); },
+                        "compile every kernel afresh, neither using nor filling the kernel cache "
+                        "(also: ISOCLOUD_NO_CACHE=1)");
   isocloud::cli::add_eval_command(app);
   isocloud::cli::add_diff_command(app);
   isocloud::cli::add_print_command(app);

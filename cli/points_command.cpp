@@ -7,6 +7,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "interruptible.h"
+#include "isocloud/codegen/kernel_cache.h"
 #include "isocloud/codegen/output_file.h"
 #include "isocloud/runtime/ply_writer.h"
 #include "points_request.h"
@@ -22,6 +23,15 @@ struct PointsOptions {
   std::string stats;
 };
 
+nlohmann::json compile_json() {
+  const codegen::CompileStats stats = codegen::compile_stats();
+  const codegen::KernelCacheSettings cache = codegen::kernel_cache_settings();
+  return {{"seconds", stats.seconds},
+          {"kernel_sets_from_cache", stats.cache_hits},
+          {"kernel_sets_compiled", stats.compiled},
+          {"cache", cache.enabled ? cache.folder.string() : "off: " + cache.why_disabled}};
+}
+
 void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
   nlohmann::json depths = nlohmann::json::array();
   for (std::size_t d = 0; d < cloud.stats.depths.size(); ++d) {
@@ -34,6 +44,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
                             {"plotting_nodes", cloud.stats.plotting_nodes},
                             {"pruned", cloud.stats.pruned},
                             {"stopped", stop_reason_text(cloud.stats.stopped)},
+                            {"compile", compile_json()},
                             {"depths", depths}};
   codegen::write_output(path, j.dump(2) + "\n");
 }

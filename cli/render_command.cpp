@@ -38,6 +38,7 @@ void run_render(const RenderCommandOptions& o) {
     said << cloud.points.size() << " points, engine " << format_seconds(cloud.stats.seconds) << ", render "
          << format_seconds(result.seconds + writing);
   }
+  said << ", " << compile_text();
   if (o.scene.color_by) said << ", " << o.scene.color_by->text << " saturates at +-" << result.field_range;
   if (!result.rays && cloud.stats.stopped != runtime::StopReason::Finished)
     said << "; stopped early: " << stop_reason_text(cloud.stats.stopped) << ", the cloud is partial";

@@ -45,3 +45,26 @@ function(isocloud_layer layer)
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   endif()
 endfunction()
+
+# isocloud_module(<name> SOURCES ... DEPENDS ...) defines a module that
+# codegen/module_loader.h opens on first use: lib/isocloud/<name>.so in the
+# build tree and once installed. It exports its entry points only (marked
+# visibility("default")), so the static layers it links stay private to it.
+function(isocloud_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEPENDS")
+  add_library(${name} MODULE ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${ISOCLOUD_MODULE_DIR}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS})
+  target_link_options(${name} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  isocloud_warnings(${name})
+  set_property(GLOBAL APPEND PROPERTY ISOCLOUD_MODULES ${name})
+  if(ISOCLOUD_INSTALL)
+    install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/isocloud)
+  endif()
+endfunction()
+
+# The modules are built with every program, which opens them at run time.
+function(isocloud_needs_modules target)
+  add_dependencies(${target} isocloud_jit isocloud_images)
+endfunction()

@@ -23,19 +23,28 @@ isocloud_embed(${ops} isocloud_evaluator_ops_text)
 
 isocloud_layer(codegen
   SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp system.cpp
-    temporaries.cpp output_file.cpp
+    temporaries.cpp output_file.cpp module_loader.cpp jit_module.cpp kernel_cache.cpp cached_kernels.cpp
     evaluator.cpp native_evaluator.cpp interpreter_backend.cpp interval_interpreter.cpp emitted_c_backend.cpp
-    llvm/target.cpp llvm/loops.cpp llvm/program_builder.cpp llvm/kernel_builder.cpp llvm/jit_engine.cpp
-    llvm/object_writer.cpp
-    ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir
-  PRIVATE_DEPENDS LLVM
-  INTERNAL_HEADERS backends.h c_source.h interval_interpreter.h system.h temporaries.h)
-separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
-target_include_directories(isocloud_codegen SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
-target_compile_definitions(isocloud_codegen PRIVATE ${llvm_definitions})
+  INTERNAL_HEADERS backends.h cached_kernels.h c_source.h interval_interpreter.h jit_module.h system.h temporaries.h)
 target_link_libraries(isocloud_codegen PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(isocloud_codegen PRIVATE
+  ISOCLOUD_MODULE_BUILD_DIR="${ISOCLOUD_MODULE_DIR}"
+  ISOCLOUD_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/isocloud"
+  ISOCLOUD_VERSION_TEXT="${PROJECT_VERSION}" ISOCLOUD_LLVM_VERSION="${LLVM_PACKAGE_VERSION}")
 # The interpreter must round as the JIT does: no fused multiply-adds.
 set_source_files_properties(interpreter_backend.cpp interval_interpreter.cpp scalar_program.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# codegen's LLVM half, a module opened on first use (module_loader.h). Only
+# its entry point is exported: the copies of codegen and ir it links stay
+# its own.
+isocloud_module(isocloud_jit
+  SOURCES llvm/module_entry.cpp llvm/target.cpp llvm/loops.cpp llvm/program_builder.cpp llvm/kernel_builder.cpp
+    llvm/jit_engine.cpp llvm/object_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
+  DEPENDS isocloud_codegen LLVM)
+separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
+target_include_directories(isocloud_jit SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
+target_include_directories(isocloud_jit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(isocloud_jit PRIVATE ${llvm_definitions})

@@ -1,14 +1,12 @@
 #include "isocloud/codegen/emit.h"
 
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include "c_source.h"
 #include "isocloud/codegen/output_file.h"
-#include "llvm/object_writer.h"
+#include "jit_module.h"
 #include "system.h"
-#include "temporaries.h"
 
 namespace isocloud::codegen {
 
@@ -16,14 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A shared library is linked by cc from an object file in $TMPDIR, straight
-// into the output's staging file (which cc replaces).
 void link_shared_library(const KernelSources& sources, std::string_view name, const fs::path& library) {
-  TemporaryFile object(fs::temp_directory_path(), "isocloud-" + std::string(name), ".o");
-  if (const int error = write_all(object.descriptor(), llvm_backend::module_bytes(sources, name, false)); error != 0)
-    throw std::runtime_error(std::strerror(error));
-  object.close();
-  run_program({"cc", "-shared", "-o", library.string(), object.path().string(), "-lm"}, "link a shared library");
+  link_object(jit_module().module_bytes(sources, every_kernel, name, false, ""), library);
 }
 
 std::string text_of(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format) {
@@ -31,7 +23,7 @@ std::string text_of(const KernelSources& sources, std::string_view name, std::st
     case EmitFormat::C: return c_source(sources, name, formula, every_kernel);
     case EmitFormat::Header: return c_header(name, formula);
     case EmitFormat::LlvmIr:
-    case EmitFormat::Object: return llvm_backend::module_bytes(sources, name, format == EmitFormat::LlvmIr);
+    case EmitFormat::Object: return jit_module().module_bytes(sources, every_kernel, name, format == EmitFormat::LlvmIr, "");
     case EmitFormat::SharedLibrary: break;
   }
   throw std::logic_error("a shared library is linked, not written as text");

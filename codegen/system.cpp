@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 #include "temporaries.h"
@@ -26,6 +27,13 @@ void run_program(const std::vector<std::string>& argv, const std::string& purpos
   clear_running_child(pid);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("'" + argv[0] + "' failed to " + purpose);
+}
+
+void link_object(std::string_view object, const std::filesystem::path& library) {
+  TemporaryFile file(std::filesystem::temp_directory_path(), "isocloud-" + library.stem().string(), ".o");
+  if (const int error = write_all(file.descriptor(), object); error != 0) throw std::runtime_error(std::strerror(error));
+  file.close();
+  run_program({"cc", "-shared", "-o", library.string(), file.path().string(), "-lm"}, "link a shared library");
 }
 
 }  // namespace isocloud::codegen

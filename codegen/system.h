@@ -2,7 +2,9 @@
 // Files are written by output_file.h.
 #pragma once
 
+#include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace isocloud::codegen {
@@ -12,5 +14,10 @@ namespace isocloud::codegen {
 // cannot be started or does not exit with status 0. A signal that ends this
 // process while the child runs kills the child first (temporaries.h).
 void run_program(const std::vector<std::string>& argv, const std::string& purpose);
+
+// Links the object file `object` (its bytes) into the shared library
+// `library` with cc, through a temporary file in $TMPDIR. Throws
+// std::runtime_error with the reason.
+void link_object(std::string_view object, const std::filesystem::path& library);
 
 }  // namespace isocloud::codegen

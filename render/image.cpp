@@ -1,12 +1,16 @@
 #include "isocloud/render/image.h"
 
+#include <algorithm>
+#include <bit>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
-#include <OpenImageIO/imageio.h>
+#include <png.h>
 
+#include "image_module.h"
+#include "isocloud/codegen/module_loader.h"
 #include "isocloud/codegen/output_file.h"
 
 namespace isocloud::render {
@@ -19,50 +23,61 @@ Image::Image(int w, int h)
 
 namespace {
 
-// EXR keeps the premultiplied RGBA and the depth; the other formats get
-// the colour over the background, opaque.
-std::vector<float> channels_for(const Image& image, bool exr) {
-  std::vector<float> out;
-  out.reserve(image.depth.size() * (exr ? 5 : 3));
+// 8-bit sRGB over the background, as OpenImageIO converted floats: clamped,
+// times 255, rounded.
+std::vector<unsigned char> opaque_rgb8(const Image& image) {
+  std::vector<unsigned char> out(3 * image.depth.size());
   const float background[3] = {image.background.r, image.background.g, image.background.b};
   for (std::size_t i = 0; i < image.depth.size(); ++i) {
     const float* px = &image.rgba[4 * i];
-    if (exr) {
-      out.insert(out.end(), px, px + 4);
-      out.push_back(image.depth[i]);
-    } else {
-      for (int c = 0; c < 3; ++c) out.push_back(px[c] + (1 - px[3]) * background[c]);
+    for (int c = 0; c < 3; ++c) {
+      const float v = std::clamp(px[c] + (1 - px[3]) * background[c], 0.0F, 1.0F);
+      out[3 * i + c] = static_cast<unsigned char>(v * 255 + 0.5F);
     }
   }
   return out;
 }
 
-void write_with_oiio(const Image& image, const fs::path& path, const std::string& extension) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw std::runtime_error("no image format for its extension (try .png or .exr)");
-  const bool exr = extension == ".exr";
-  OIIO::ImageSpec spec(image.width, image.height, exr ? 5 : 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (exr) {
-    spec.channelnames = {"R", "G", "B", "A", "Z"};
-    spec.alpha_channel = 3;
-    spec.z_channel = 4;
-  }
-  spec.attribute("Software", "isocloud");
-  const std::vector<float> pixels = channels_for(image, exr);
-  if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close())
-    throw std::runtime_error(out->geterror());
+// PNG, the usual output, through libpng's simplified API: linking it costs
+// nothing at start-up, unlike OpenImageIO (image_module.h).
+std::string png_bytes(const Image& image) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = PNG_FORMAT_RGB;
+  png.flags = PNG_IMAGE_FLAG_FAST;
+  const std::vector<unsigned char> pixels = opaque_rgb8(image);
+  png_alloc_size_t size = 0;
+  if (!png_image_write_get_memory_size(png, size, 0, pixels.data(), 0, nullptr))
+    throw std::runtime_error(png.message);
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, pixels.data(), 0, nullptr))
+    throw std::runtime_error(png.message);
+  bytes.resize(size);
+  return bytes;
 }
 
 }  // namespace
+
+const ImageModule& image_module() {
+  using Entry = const ImageModule* (*)();
+  static const ImageModule* module = std::bit_cast<Entry>(codegen::module_entry("isocloud_images", image_module_entry))();
+  return *module;
+}
 
 void write_image(const Image& image, const fs::path& path) {
   // The library writes by name and reads the format from the extension: it
   // writes the output's staging file, which keeps the extension. No extension
   // ("-", /dev/stdout, a FIFO) is PNG.
   const std::string extension = path.has_extension() ? path.extension().string() : ".png";
+  if (extension == ".png" || extension == ".PNG") {
+    codegen::write_output(path, png_bytes(image));
+    return;
+  }
   codegen::OutputFile out(path, extension);
   try {
-    write_with_oiio(image, out.staging_path(), extension);
+    image_module().write(image, out.staging_path(), extension);
   } catch (const std::runtime_error& e) {
     out.fail(e.what());
   }

@@ -5,9 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
+#include "image_module.h"
 #include "isocloud/render/color.h"
 
 namespace isocloud::render {
@@ -37,14 +35,11 @@ struct Layout {
   bool fits() const { return x0 >= 0 && y1 > y0; }
 };
 
-constexpr const char* font = "DejaVuSans";
-
 // "label: c1, c2, ..." with each level to three significant digits, as
 // many levels as fit in `room` pixels (then "...").
 std::string key_text(const ContourLines& lines, int font_size, int room) {
   const auto fits = [&](const std::string& t) {
-    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(t, font_size, font);
-    return !size.defined() || size.width() <= room;
+    return image_module().text_width(t, font_size) <= room;
   };
   std::string text = lines.label + ":";
   for (std::size_t k = 0; k < lines.levels.size(); ++k) {
@@ -63,8 +58,8 @@ int legend_margin(int width, int height, const Legend& legend) {
   if (!layout.fits()) return 0;
   int left = layout.x0;
   for (const Layout::Text& t : layout.texts) {
-    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(t.s, layout.font_size, font);
-    if (size.defined()) left = std::min(left, layout.text_right - size.width());
+    if (const int text = image_module().text_width(t.s, layout.font_size); text >= 0)
+      left = std::min(left, layout.text_right - text);
   }
   return std::clamp(width - left + layout.unit, 0, width / 2);
 }
@@ -79,10 +74,9 @@ void draw_legend(Image& image, const Legend& legend) {
       px[0] = c.r, px[1] = c.g, px[2] = c.b, px[3] = 1;
     }
   }
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
   for (const Layout::Text& t : layout.texts)
-    OIIO::ImageBufAlgo::render_text(buffer, layout.text_right, t.y, t.s, layout.font_size, font, ink, OIIO::ImageBufAlgo::TextAlignX::Right);
+    image_module().draw_text(image, layout.text_right, t.y, t.s, layout.font_size, ink, true);
 }
 
 // Veils the rows from `top` down in the background colour, so that a key
@@ -103,20 +97,18 @@ void draw_contour_key(Image& image, std::span<const ContourLines> contours) {
   if (contours.empty()) return;
   const int unit = std::max(1, std::min(image.width, image.height) / 60), font_size = std::max(8, 3 * unit / 2);
   const int stroke = 3 * unit, x = unit + stroke + unit / 2;
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
   const float ink[4] = {0.1F, 0.1F, 0.1F, 1};
   int y = image.height - unit - static_cast<int>(contours.size() - 1) * font_size * 3 / 2;
   std::vector<std::string> texts;
   int right = 0;
   for (const ContourLines& lines : contours) {
     texts.push_back(key_text(lines, font_size, image.width - x - unit));
-    const OIIO::ROI size = OIIO::ImageBufAlgo::text_size(texts.back(), font_size, font);
-    right = std::max(right, x + (size.defined() ? size.width() : 0) + unit);
+    right = std::max(right, x + std::max(0, image_module().text_width(texts.back(), font_size)) + unit);
   }
   veil(image, y - font_size - unit / 2, right);
   for (std::size_t k = 0; k < contours.size(); ++k) {
     const ContourLines& lines = contours[k];
-    if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, texts[k], font_size, font, ink)) return;
+    if (!image_module().draw_text(image, x, y, texts[k], font_size, ink, false)) return;
     const int thick = std::max(1, static_cast<int>(std::lround(lines.width)));
     for (int sy = y - font_size / 3 - thick / 2; sy < y - font_size / 3 - thick / 2 + thick; ++sy) {
       for (int sx = unit; sx < unit + stroke && sy >= 0 && sx < image.width; ++sx) {

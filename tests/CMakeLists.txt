@@ -25,7 +25,10 @@ function(isocloud_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE isocloud_test_support)
   isocloud_warnings(${name})
-  doctest_discover_tests(${name} TEST_PREFIX "${name}: ")
+  isocloud_needs_modules(${name})
+  # The tests' kernel cache is the build's own, not the user's.
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: "
+    PROPERTIES ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp ir_sign_form_test.cpp
@@ -55,7 +58,7 @@ target_link_libraries(emit_tests PRIVATE isocloud::codegen)
 target_compile_definitions(emit_tests PRIVATE ISOCLOUD_CONSUMER_C="${PROJECT_SOURCE_DIR}/examples/consumer/consumer.c")
 add_dependencies(emit_tests isocloud)
 isocloud_test(cli_tests cli_test.cpp points_command_test.cpp render_command_test.cpp curves_command_test.cpp
-              contour_command_test.cpp output_command_test.cpp)
+              contour_command_test.cpp output_command_test.cpp kernel_cache_test.cpp)
 add_dependencies(cli_tests isocloud)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json 3 CONFIG REQUIRED)

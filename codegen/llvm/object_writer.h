@@ -9,11 +9,13 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-// Builds every kernel (every_kernel) of `sources`, named from `name`, and
-// returns LLVM IR (as_text) or a position-independent object file. Built in
+// Builds the kernels of `sources` in `set`, named from `name`, and returns
+// LLVM IR (as_text) or a position-independent object file; a non-empty
+// `tag` is defined as the C string <name>_tag (see jit_module.h). Built in
 // memory: the caller writes the file (output_file.h), so that a failed write
 // is reported as our error, never as LLVM's "IO failure on output stream"
 // abort (issue 15, item 9). Throws std::runtime_error with the reason.
-std::string module_bytes(const KernelSources& sources, std::string_view name, bool as_text);
+std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
+                         std::string_view tag);
 
 }  // namespace isocloud::codegen::llvm_backend
