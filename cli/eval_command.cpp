@@ -15,7 +15,8 @@ struct EvalOptions {
   scene::SurfaceSource formula;
   std::string at;
   bool gradient = false;
-  codegen::Backend backend = codegen::Backend::Jit;
+  // One point: interpreting it takes microseconds, compiling it milliseconds.
+  codegen::Backend backend = codegen::Backend::Interpreter;
 };
 
 void run_eval(const EvalOptions& options) {
