@@ -21,6 +21,9 @@ int run_raycast_bench(const parser::SurfaceLibrary& library, const std::vector<s
 // Formula to PNG per formula, with the JIT's compile time per kernel group.
 int run_curvature_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& formulas);
 
+// The program as users run it: start-up, formula to PNG against POV-Ray, compiling with the kernel cache.
+int run_startup_bench();
+
 // Formula text to kernels for polynomials from 1 KB to 1 MB.
 int run_compile_bench();
 

@@ -2,11 +2,14 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#include "isocloud/codegen/kernel_cache.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"isocloud-bench: measured tables for isocloud's targets"};
   app.require_subcommand(1);
   const isocloud::parser::SurfaceLibrary library({ISOCLOUD_SOURCE_SURFACES});
+  // Compile times are measured afresh: the kernel cache would serve them.
+  isocloud::codegen::set_kernel_cache_enabled(false);
   int status = 0;
   app.add_subcommand("ir", "parse, differentiate and print every library surface")->callback([&] {
     status = isocloud::bench::run_ir_bench(library);
@@ -32,6 +35,9 @@ int main(int argc, char** argv) {
   CLI::App* curvature = app.add_subcommand("curvature", "curvature surfaces: compile time per kernel, engine, render");
   curvature->add_option("formulas", formulas, "the formulas to measure");
   curvature->callback([&] { status = isocloud::bench::run_curvature_bench(library, formulas); });
+  app.add_subcommand("startup", "start-up, formula to PNG against POV-Ray, and the kernel cache, as users run isocloud")->callback([&] {
+    status = isocloud::bench::run_startup_bench();
+  });
   app.add_subcommand("compile", "formula text to kernels as formulas grow from 1 KB to 1 MB")->callback([&] {
     status = isocloud::bench::run_compile_bench();
   });
