@@ -29,7 +29,7 @@ std::string scalar_expression(const ir::Instruction& in) {
     case Op::Var: return std::string(1, "xyz"[in.n]);
     case Op::Add: return a + " + " + b;
     case Op::Sub: return a + " - " + b;
-    case Op::Mul: return a + " * " + b;
+    case Op::Mul: return is_fused_multiply_add(in) ? "fma(" + a + ", " + b + ", " + slot(addend_slot(in)) + ")" : a + " * " + b;
     case Op::Div: return a + " / " + b;
     case Op::Neg: return "-" + a;
     case Op::Abs: return "fabs(" + a + ")";

@@ -36,6 +36,8 @@ isocloud_test(codegen_tests codegen_jit_test.cpp codegen_interval_test.cpp codeg
 target_link_libraries(codegen_tests PRIVATE isocloud::codegen)
 isocloud_test(conformance_tests codegen_conformance_test.cpp)
 target_link_libraries(conformance_tests PRIVATE isocloud::codegen)
+isocloud_test(polynomial_tests codegen_polynomial_test.cpp)
+target_link_libraries(polynomial_tests PRIVATE isocloud::codegen)
 isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp
   runtime_undefined_values_test.cpp)
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)

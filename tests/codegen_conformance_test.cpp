@@ -13,6 +13,7 @@
 #include <string>
 
 #include "isocloud/codegen/evaluator.h"
+#include "isocloud/codegen/scalar_program.h"
 #include "isocloud/ir/derivative.h"
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
@@ -44,6 +45,16 @@ bool same(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
 }
 bool same(isocloud_interval a, isocloud_interval b) { return same(a.lo, b.lo) && same(a.hi, b.hi); }
+
+// A point value against ir::Interpreter's, which evaluates f as written:
+// polynomial subexpressions in Horner form round differently
+// (codegen/scalar_program.h), within value_tolerance of the sum of |terms|,
+// which functions of them may amplify; these cases stay within 2^10 times
+// value_tolerance of max(1, |f|).
+bool close(double v, double reference) {
+  return same(v, reference) ||
+         std::fabs(v - reference) <= 0x1p10 * codegen::value_tolerance * std::max(1.0, std::fabs(reference));
+}
 
 std::vector<Point> random_points(std::mt19937& rng, double spread, int n) {
   std::uniform_real_distribution<double> t(-spread, spread);
@@ -169,7 +180,7 @@ TEST_CASE_TEMPLATE("batch kernels give the single kernels' results to the bit", 
   }
 }
 
-TEST_CASE_TEMPLATE("point values are the interpreter's, and gradients match finite differences", T, EVERY_BACKEND) {
+TEST_CASE_TEMPLATE("point values are the interpreter's within the stated tolerance, and gradients match finite differences", T, EVERY_BACKEND) {
   ir::Graph g;
   std::mt19937 rng(21);
   long long compared = 0;
@@ -181,7 +192,7 @@ TEST_CASE_TEMPLATE("point values are the interpreter's, and gradients match fini
     for (const Point& p : random_points(rng, c.spread, 50)) {
       double grad[3];
       const double v = e->gradient(p[0], p[1], p[2], grad);
-      wrong += !same(v, reference(p[0], p[1], p[2]));
+      wrong += !close(v, reference(p[0], p[1], p[2]));
       for (int a = 0; a < 3; ++a) {
         const std::optional<double> d = testing::central_difference(field, p, a, 1e-3);
         if (!d || !std::isfinite(grad[a])) continue;

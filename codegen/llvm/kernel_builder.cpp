@@ -193,6 +193,9 @@ class KernelBuilder {
             [this](const ir::Instruction& in, llvm::ArrayRef<Lanes> operands, llvm::ArrayRef<Lanes> inputs) -> Lanes {
               if (in.op == Op::Const) return {constant(in.value)};
               if (in.op == Op::Var) return inputs[static_cast<std::size_t>(in.n)];
+              // llvm.fma rather than fmuladd: fused everywhere, as the interpreter and emitted C fuse it.
+              if (is_fused_multiply_add(in))
+                return {b_.CreateIntrinsic(llvm::Intrinsic::fma, {f64_}, {operands[0][0], operands[1][0], operands[2][0]})};
               return {scalar_op(in, operands[0][0], operands.size() == 2 ? operands[1][0] : nullptr)};
             },
             vectorized};

@@ -10,10 +10,10 @@ namespace {
 using ir::Op;
 
 std::vector<Lanes> operand_values(const ir::Instruction& in, const std::vector<Lanes>& slots) {
-  const int arity = ir::arity(in.op);
-  if (arity == 0) return {};
-  if (arity == 1) return {slots[in.a]};
-  return {slots[in.a], slots[in.b]};
+  const OperandSlots ops = operand_slots(in);
+  std::vector<Lanes> values;
+  for (int i = 0; i < ops.count; ++i) values.push_back(slots[ops.slot[i]]);
+  return values;
 }
 
 bool made_anywhere(const ir::Instruction& in) { return in.op == Op::Const || in.op == Op::Var; }
@@ -26,10 +26,11 @@ std::vector<std::int64_t> spill_slots(const Program& p, std::size_t& count) {
   const std::size_t length = ProgramBuilder::part_length;
   std::vector<bool> passed(p.code.size(), false);
   for (std::size_t k = 0; k < p.code.size(); ++k) {
-    const ir::Instruction& in = p.code[k];
-    const int arity = ir::arity(in.op);
-    if (arity >= 1 && in.a / length != k / length) passed[in.a] = !made_anywhere(p.code[in.a]);
-    if (arity == 2 && in.b / length != k / length) passed[in.b] = !made_anywhere(p.code[in.b]);
+    const OperandSlots ops = operand_slots(p.code[k]);
+    for (int i = 0; i < ops.count; ++i) {
+      const std::uint32_t s = ops.slot[i];
+      if (s / length != k / length && !made_anywhere(p.code[s])) passed[s] = true;
+    }
   }
   for (std::uint32_t o : p.outputs) passed[o] = true;
   std::vector<std::int64_t> slot(p.code.size(), -1);
@@ -129,9 +130,9 @@ llvm::Function* ProgramBuilder::part(const Program& p, const std::vector<std::in
     };
     for (std::size_t k = begin; k < end; ++k) {
       const ir::Instruction& in = p.code[k];
+      const OperandSlots ops = operand_slots(in);
       std::vector<Lanes> operands;
-      if (ir::arity(in.op) >= 1) operands.push_back(value(in.a));
-      if (ir::arity(in.op) == 2) operands.push_back(value(in.b));
+      for (int i = 0; i < ops.count; ++i) operands.push_back(value(ops.slot[i]));
       local[k - begin] = p.emit(in, operands, inputs);
       if (slot[k] >= 0) store_spilled(local[k - begin], spill, slot[k], j);
     }
