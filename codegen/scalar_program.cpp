@@ -118,12 +118,29 @@ Expanded chebyshev(const Polynomial& a, int n) {
   return h;
 }
 
+bool is_sum(const Expanded& p) { return p && p->size() > 1; }
+
+// Expanding a product of sums can lose digits that the written form keeps:
+// (x - 1)^6 near x = 1 expands into terms a million times its value. So
+// products, powers and T_n of sums stay as the formula writes them (their
+// sums are rewritten apart), and Horner's form only regroups sums of terms
+// the formula writes out, whose error bound is then that of the sum itself.
+bool keeps_conditioning(const Instruction& in, const Expanded* a, const Expanded* b) {
+  switch (in.op) {
+    case Op::Mul: return !(is_sum(*a) && is_sum(*b));
+    case Op::PowInt:
+    case Op::Cheb: return !is_sum(*a) || in.n <= 1;
+    default: return true;
+  }
+}
+
 // The expansion of one instruction from its operands' (absent where an
-// operand has none), or none where it is not a polynomial of x, y and z.
+// operand has none), or none where it is not a polynomial of x, y and z or
+// would not keep the written form's accuracy.
 Expanded expand(const Instruction& in, const std::vector<Expanded>& poly) {
   const Expanded* a = ir::arity(in.op) >= 1 ? &poly[in.a] : nullptr;
   const Expanded* b = ir::arity(in.op) == 2 ? &poly[in.b] : nullptr;
-  if ((a && !*a) || (b && !*b)) return std::nullopt;
+  if ((a && !*a) || (b && !*b) || !keeps_conditioning(in, a, b)) return std::nullopt;
   switch (in.op) {
     case Op::Const: return constant_polynomial(in.value);
     case Op::Var: return Polynomial{{Key{1} << (16 * in.n), 1.0}};

@@ -1,4 +1,7 @@
-// The JIT's point, batch and gradient kernels against the interpreter.
+// The JIT's point, batch and gradient kernels against the interpreter back
+// end, which runs the same scalar programs one instruction at a time: equal
+// to the bit (docs/backends.md). How close those programs are to the
+// formula as written is tests/codegen_polynomial_test.cpp's matter.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -7,8 +10,7 @@
 #include <tuple>
 
 #include "isocloud/codegen/compiled.h"
-#include "isocloud/ir/derivative.h"
-#include "isocloud/ir/interpreter.h"
+#include "isocloud/codegen/evaluator.h"
 #include "isocloud/ir/printer.h"
 #include "support/library.h"
 #include "support/random_expressions.h"
@@ -17,20 +19,16 @@ using namespace isocloud;
 
 namespace {
 
-// Equal as the issue asks: relative difference below 1e-12, an absolute one
-// near zero, or both undefined.
 bool agree(double jit, double reference) {
-  if (std::isnan(reference) || std::isnan(jit)) return std::isnan(reference) && std::isnan(jit);
-  if (std::isinf(reference) || std::isinf(jit)) return jit == reference;
-  return std::fabs(jit - reference) <= 1e-12 * std::max(1.0, std::fabs(reference));
+  return std::isnan(reference) ? std::isnan(jit) : jit == reference;
 }
 
 // Checks every scalar kernel of f at `points` against the interpreter.
 void check_scalar_kernels(ir::Graph& g, ir::NodeId f, const std::vector<std::array<double, 3>>& points) {
   const auto compiled = codegen::compile(g, f);
   const codegen::Kernels& k = compiled->kernels();
-  const ir::Gradient grad = ir::gradient(g, f);
-  ir::Interpreter reference(ir::Tape(g, std::vector<ir::NodeId>{f, grad[0], grad[1], grad[2]}));
+  const auto reference =
+      codegen::make_evaluator(g, f, {.gradient = true, .interval = false, .mean_value = false}, codegen::Backend::Interpreter);
   const std::size_t n = points.size();
   std::vector<double> x(n), y(n), z(n), batch(n), value(n), gx(n), gy(n), gz(n);
   for (std::size_t i = 0; i < n; ++i) std::tie(x[i], y[i], z[i]) = std::tuple(points[i][0], points[i][1], points[i][2]);
@@ -38,7 +36,7 @@ void check_scalar_kernels(ir::Graph& g, ir::NodeId f, const std::vector<std::arr
   k.gradient_batch()(n, x.data(), y.data(), z.data(), value.data(), gx.data(), gy.data(), gz.data());
   for (std::size_t i = 0; i < n; ++i) {
     double expected[4];
-    reference.evaluate(x[i], y[i], z[i], expected);
+    expected[0] = reference->gradient(x[i], y[i], z[i], expected + 1);
     double g3[3];
     const double v = k.gradient()(x[i], y[i], z[i], g3);
     const bool ok = agree(k.point()(x[i], y[i], z[i]), expected[0]) && agree(batch[i], expected[0]) &&
