@@ -101,8 +101,8 @@ std::optional<CachedKernels> load_cached(const std::string& tag, const KernelSet
 
 std::optional<CachedKernels> compile_cached(const std::string& tag, const KernelSources& sources,
                                            const KernelSet& set) {
-  const std::string object =
-      jit_module().module_bytes(sources, set, symbol_prefix, false, held_text(tag, !sources.use_mean_value));
+  const std::vector<std::string> objects =
+      jit_module().object_files(sources, set, symbol_prefix, held_text(tag, !sources.use_mean_value));
   const KernelCacheSettings settings = kernel_cache_settings();
   std::error_code error;
   fs::create_directories(settings.folder.parent_path(), error);
@@ -113,7 +113,7 @@ std::optional<CachedKernels> compile_cached(const std::string& tag, const Kernel
   try {
     TemporaryFile staging(settings.folder, ".staging", ".so");
     staging.close();
-    link_object(object, staging.path());
+    link_objects(objects, staging.path());
     if (std::rename(staging.path().c_str(), file.c_str()) != 0) return std::nullopt;
     staging.release();
   } catch (const std::runtime_error&) {

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void link_shared_library(const KernelSources& sources, std::string_view name, const fs::path& library) {
-  link_object(jit_module().module_bytes(sources, every_kernel, name, false, ""), library);
+  link_objects({jit_module().module_bytes(sources, every_kernel, name, false, "")}, library);
 }
 
 std::string text_of(const KernelSources& sources, std::string_view name, std::string_view formula, EmitFormat format) {

@@ -20,6 +20,12 @@ struct JitCode {
 struct JitModule {
   // Compiles the kernels of `set` into the process's JIT. Thread-safe.
   JitCode (*load)(const KernelSources& sources, const KernelSet& set);
+  // The kernels of `set` as position-independent object files, one per
+  // group of kernels that call only each other, compiled at once on the
+  // machine's cores (what load links); the first defines the tag as
+  // module_bytes does.
+  std::vector<std::string> (*object_files)(const KernelSources& sources, const KernelSet& set, std::string_view name,
+                                           std::string_view tag);
   // The kernels of `set`, named from `name`, optimised for the host, as LLVM
   // IR text or a position-independent object file. A non-empty `tag` is
   // also defined as the C string constant <name>_tag (the kernel cache's

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 
 #include "temporaries.h"
@@ -29,11 +30,19 @@ void run_program(const std::vector<std::string>& argv, const std::string& purpos
     throw std::runtime_error("'" + argv[0] + "' failed to " + purpose);
 }
 
-void link_object(std::string_view object, const std::filesystem::path& library) {
-  TemporaryFile file(std::filesystem::temp_directory_path(), "isocloud-" + library.stem().string(), ".o");
-  if (const int error = write_all(file.descriptor(), object); error != 0) throw std::runtime_error(std::strerror(error));
-  file.close();
-  run_program({"cc", "-shared", "-o", library.string(), file.path().string(), "-lm"}, "link a shared library");
+void link_objects(const std::vector<std::string>& objects, const std::filesystem::path& library) {
+  std::vector<std::unique_ptr<TemporaryFile>> files;
+  std::vector<std::string> argv = {"cc", "-shared", "-o", library.string()};
+  for (const std::string& object : objects) {
+    files.push_back(std::make_unique<TemporaryFile>(std::filesystem::temp_directory_path(),
+                                                    "isocloud-" + library.stem().string(), ".o"));
+    if (const int error = write_all(files.back()->descriptor(), object); error != 0)
+      throw std::runtime_error(std::strerror(error));
+    files.back()->close();
+    argv.push_back(files.back()->path().string());
+  }
+  argv.push_back("-lm");
+  run_program(argv, "link a shared library");
 }
 
 }  // namespace isocloud::codegen

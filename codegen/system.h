@@ -15,9 +15,9 @@ namespace isocloud::codegen {
 // process while the child runs kills the child first (temporaries.h).
 void run_program(const std::vector<std::string>& argv, const std::string& purpose);
 
-// Links the object file `object` (its bytes) into the shared library
-// `library` with cc, through a temporary file in $TMPDIR. Throws
+// Links the object files `objects` (their bytes) into the shared library
+// `library` with cc, through temporary files in $TMPDIR. Throws
 // std::runtime_error with the reason.
-void link_object(std::string_view object, const std::filesystem::path& library);
+void link_objects(const std::vector<std::string>& objects, const std::filesystem::path& library);
 
 }  // namespace isocloud::codegen

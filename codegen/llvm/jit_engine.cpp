@@ -5,6 +5,7 @@
 
 #include <llvm/ExecutionEngine/Orc/ExecutionUtils.h>
 #include <llvm/ExecutionEngine/Orc/LLJIT.h>
+#include <llvm/Support/MemoryBuffer.h>
 
 #include "target.h"
 
@@ -12,7 +13,6 @@ namespace isocloud::codegen::llvm_backend {
 
 struct JitEngine::State {
   std::mutex mutex;
-  std::unique_ptr<llvm::TargetMachine> machine;  // for the IR pipeline; the JIT has its own for code generation
   std::unique_ptr<llvm::orc::LLJIT> jit;
   unsigned long long modules = 0;
 };
@@ -48,7 +48,7 @@ JitEngine& JitEngine::instance() {
 }
 
 JitEngine::JitEngine() : state_(std::make_unique<State>()) {
-  state_->machine = host_target_machine(false);
+  host_target_machine(false);  // initialises LLVM's native target
   auto builder = checked(llvm::orc::JITTargetMachineBuilder::detectHost(), "LLVM cannot describe the host");
   builder.setCodeGenOptLevel(llvm::CodeGenOptLevel::Aggressive);
   state_->jit = checked(llvm::orc::LLJITBuilder().setJITTargetMachineBuilder(std::move(builder)).create(),
@@ -60,29 +60,21 @@ JitEngine::JitEngine() : state_(std::make_unique<State>()) {
                              "cannot search the process for symbols"));
 }
 
-std::pair<std::unique_ptr<llvm::LLVMContext>, std::unique_ptr<llvm::Module>> JitEngine::new_module(
-    const std::string& name) {
-  auto context = std::make_unique<llvm::LLVMContext>();
-  auto module = std::make_unique<llvm::Module>(name, *context);
-  prepare_module(*module, *state_->machine);
-  return {std::move(context), std::move(module)};
-}
-
 std::string JitEngine::unique_prefix() {
   std::lock_guard lock(state_->mutex);
   return "isocloud_jit" + std::to_string(state_->modules++);
 }
 
-std::shared_ptr<LoadedCode> JitEngine::load(std::unique_ptr<llvm::LLVMContext> context,
-                                            std::unique_ptr<llvm::Module> module,
+std::shared_ptr<LoadedCode> JitEngine::load(const std::vector<std::string>& objects,
                                             const std::vector<std::string>& symbols, std::vector<void*>& addresses) {
   std::lock_guard lock(state_->mutex);
-  optimize(*module, *state_->machine);
   auto tracker = state_->jit->getMainJITDylib().createResourceTracker();
-  if (auto error = state_->jit->addIRModule(tracker, llvm::orc::ThreadSafeModule(std::move(module), std::move(context))))
-    throw std::runtime_error("cannot add code to the JIT: " + llvm::toString(std::move(error)));
   addresses.clear();
   try {
+    for (const std::string& object : objects) {
+      if (auto error = state_->jit->addObjectFile(tracker, llvm::MemoryBuffer::getMemBufferCopy(object)))
+        throw std::runtime_error("cannot add code to the JIT: " + llvm::toString(std::move(error)));
+    }
     for (const std::string& symbol : symbols)
       addresses.push_back(checked(state_->jit->lookup(symbol), "cannot compile").toPtr<void*>());
   } catch (...) {

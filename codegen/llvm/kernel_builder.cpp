@@ -70,23 +70,31 @@ class KernelBuilder {
         ptr_(llvm::PointerType::getUnqual(context_)), interval_(llvm::StructType::get(context_, {f64_, f64_})),
         programs_(module, b_, prefix_) {}
 
-  void build(const KernelSources& s, const KernelSet& set) {
+  void build(const KernelSources& s, const KernelSet& set, const std::vector<KernelGroup>& groups) {
     refuse_past_limit(s, set);
     vectorized_intervals_ = set.vectorized_intervals;
-    point(s.value_program);
-    batch(s.value_program);
-    if (set.contains(Kernel::Gradient)) {
-      gradient(s.gradient_program);
-      gradient_batch(s.gradient_program);
-    }
-    if (set.contains(Kernel::Interval)) interval_kernels(Kernel::Interval, Kernel::IntervalBatch, s, set, false);
-    if (set.contains(Kernel::MeanValue)) interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, s, set, true);
-    if (set.contains(Kernel::RayBatch)) {
-      // A loop that calls a long program's parts once an element is not vectorised.
-      const ir::Tape& used = s.use_ray_form ? s.with_gradient : s.value;
-      ray_batch(s, set.vectorized_intervals && ProgramBuilder::fits_one_function(used.instructions()));
-    }
+    for (KernelGroup group : groups) build_group(s, set, group);
     programs_.free_spill_arrays();
+  }
+
+  void build_group(const KernelSources& s, const KernelSet& set, KernelGroup group) {
+    switch (group) {
+      case KernelGroup::Values:
+        point(s.value_program);
+        batch(s.value_program);
+        return;
+      case KernelGroup::Gradient:
+        gradient(s.gradient_program);
+        gradient_batch(s.gradient_program);
+        return;
+      case KernelGroup::Interval: return interval_kernels(Kernel::Interval, Kernel::IntervalBatch, s, set, false);
+      case KernelGroup::MeanValue: return interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, s, set, true);
+      case KernelGroup::Ray: {
+        // A loop that calls a long program's parts once an element is not vectorised.
+        const ir::Tape& used = s.use_ray_form ? s.with_gradient : s.value;
+        return ray_batch(s, set.vectorized_intervals && ProgramBuilder::fits_one_function(used.instructions()));
+      }
+    }
   }
 
   // See max_compiled_instructions.
@@ -424,11 +432,34 @@ class KernelBuilder {
 
 }  // namespace
 
+namespace {
+
+void build_groups(llvm::Module& module, const KernelSources& sources, std::string_view prefix, const KernelSet& set,
+                  const std::vector<KernelGroup>& groups) {
+  std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
+  KernelBuilder(module, *ops, prefix).build(sources, set, groups);
+  link_used_evaluator_ops(module, std::move(ops));
+}
+
+}  // namespace
+
+std::vector<KernelGroup> kernel_groups(const KernelSet& set) {
+  std::vector<KernelGroup> groups = {KernelGroup::Values};
+  if (set.contains(Kernel::Gradient)) groups.push_back(KernelGroup::Gradient);
+  if (set.contains(Kernel::Interval)) groups.push_back(KernelGroup::Interval);
+  if (set.contains(Kernel::MeanValue)) groups.push_back(KernelGroup::MeanValue);
+  if (set.contains(Kernel::RayBatch)) groups.push_back(KernelGroup::Ray);
+  return groups;
+}
+
 void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
                    const KernelSet& set) {
-  std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
-  KernelBuilder(module, *ops, prefix).build(sources, set);
-  link_used_evaluator_ops(module, std::move(ops));
+  build_groups(module, sources, prefix, set, kernel_groups(set));
+}
+
+void build_kernel_group(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
+                        const KernelSet& set, KernelGroup group) {
+  build_groups(module, sources, prefix, set, {group});
 }
 
 }  // namespace isocloud::codegen::llvm_backend

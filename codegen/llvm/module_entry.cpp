@@ -5,7 +5,6 @@
 
 #include "jit_engine.h"
 #include "jit_module.h"
-#include "kernel_builder.h"
 #include "object_writer.h"
 
 namespace isocloud::codegen {
@@ -15,16 +14,14 @@ namespace {
 JitCode load(const KernelSources& sources, const KernelSet& set) {
   auto& engine = llvm_backend::JitEngine::instance();
   const std::string prefix = engine.unique_prefix();
-  auto [context, module] = engine.new_module(prefix);
-  llvm_backend::build_kernels(*module, sources, prefix, set);
   std::vector<std::string> symbols;
   for (Kernel k : set.kernels()) symbols.push_back(kernel_symbol(prefix, k));
   JitCode loaded;
-  loaded.code = engine.load(std::move(context), std::move(module), symbols, loaded.addresses);
+  loaded.code = engine.load(llvm_backend::object_files(sources, set, prefix, ""), symbols, loaded.addresses);
   return loaded;
 }
 
-const JitModule table{&load, &llvm_backend::module_bytes};
+const JitModule table{&load, &llvm_backend::object_files, &llvm_backend::module_bytes};
 
 }  // namespace
 

@@ -1,6 +1,9 @@
 #include "object_writer.h"
 
+#include <atomic>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 #include <llvm/ADT/SmallVector.h>
 #include <llvm/IR/Constants.h>
@@ -21,6 +24,30 @@ void define_tag(llvm::Module& module, std::string_view name, std::string_view ta
                            std::string(name) + "_tag");
 }
 
+std::string object_bytes(llvm::Module& module, llvm::TargetMachine& machine) {
+  llvm::SmallVector<char, 0> bytes;
+  llvm::raw_svector_ostream out(bytes);
+  llvm::legacy::PassManager passes;
+  if (machine.addPassesToEmitFile(passes, out, nullptr, llvm::CodeGenFileType::ObjectFile))
+    throw std::runtime_error("LLVM cannot write object files for this host");
+  passes.run(module);
+  return {bytes.data(), bytes.size()};
+}
+
+// One group's object, in a context and with a target machine of its own, so
+// that groups can be compiled on threads at once.
+std::string group_object(const KernelSources& sources, const KernelSet& set, std::string_view name, KernelGroup group,
+                         std::string_view tag) {
+  auto machine = host_target_machine(true);
+  llvm::LLVMContext context;
+  llvm::Module module(std::string(name), context);
+  prepare_module(module, *machine);
+  build_kernel_group(module, sources, name, set, group);
+  if (!tag.empty()) define_tag(module, name, tag);
+  optimize(module, *machine);
+  return object_bytes(module, *machine);
+}
+
 }  // namespace
 
 std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
@@ -32,17 +59,38 @@ std::string module_bytes(const KernelSources& sources, const KernelSet& set, std
   build_kernels(module, sources, name, set);
   if (!tag.empty()) define_tag(module, name, tag);
   optimize(module, *machine);
-  llvm::SmallVector<char, 0> bytes;
-  llvm::raw_svector_ostream out(bytes);
-  if (as_text) {
-    module.print(out, nullptr);
-  } else {
-    llvm::legacy::PassManager passes;
-    if (machine->addPassesToEmitFile(passes, out, nullptr, llvm::CodeGenFileType::ObjectFile))
-      throw std::runtime_error("LLVM cannot write object files for this host");
-    passes.run(module);
-  }
-  return {bytes.data(), bytes.size()};
+  if (!as_text) return object_bytes(module, *machine);
+  std::string text;
+  llvm::raw_string_ostream out(text);
+  module.print(out, nullptr);
+  return text;
+}
+
+std::vector<std::string> object_files(const KernelSources& sources, const KernelSet& set, std::string_view name,
+                                      std::string_view tag) {
+  const std::vector<KernelGroup> groups = kernel_groups(set);
+  std::vector<std::string> objects(groups.size());
+  std::vector<std::exception_ptr> errors(groups.size());
+  std::atomic<std::size_t> taken{0};
+  // The interval groups, last in the table, cost the most: they go first.
+  const auto work = [&] {
+    for (std::size_t k; (k = taken++) < groups.size();) {
+      const std::size_t g = groups.size() - 1 - k;
+      try {
+        objects[g] = group_object(sources, set, name, groups[g], g == 0 ? tag : "");
+      } catch (...) {
+        errors[g] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(groups.size(), std::max(1U, std::thread::hardware_concurrency()));
+  std::vector<std::thread> helpers;
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return objects;
 }
 
 }  // namespace isocloud::codegen::llvm_backend

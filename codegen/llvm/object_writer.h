@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "isocloud/codegen/kernels.h"
 
@@ -17,5 +18,12 @@ namespace isocloud::codegen::llvm_backend {
 // abort (issue 15, item 9). Throws std::runtime_error with the reason.
 std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
                          std::string_view tag);
+
+// The kernels of `set` as position-independent object files, one per
+// kernel group (kernel_builder.h), compiled at once on the machine's cores;
+// names and tag as module_bytes (the tag in the first). Throws
+// std::runtime_error with the reason.
+std::vector<std::string> object_files(const KernelSources& sources, const KernelSet& set, std::string_view name,
+                                      std::string_view tag);
 
 }  // namespace isocloud::codegen::llvm_backend
