@@ -28,7 +28,7 @@ bool gauss_newton_step(double f, const std::array<double, 3>& grad_f, double g, 
 }
 
 // Whether point i is within `reach` sides of its start on every axis.
-bool CurveProjector::within(const std::array<Column, 3>& points, std::size_t i, const std::array<double, 3>& sides,
+bool CurveProjector::within(const std::array<double*, 3>& points, std::size_t i, const std::array<double, 3>& sides,
                             double reach) const {
   for (std::size_t a = 0; a < 3; ++a) {
     if (!(std::fabs(points[a][i] - start_[a][i]) <= reach * sides[a])) return false;
@@ -37,8 +37,8 @@ bool CurveProjector::within(const std::array<Column, 3>& points, std::size_t i, 
 }
 
 std::uint64_t CurveProjector::project(const SurfaceFunctions& f, const SurfaceFunctions& g, std::size_t n,
-                                      const std::array<double, 3>& sides, std::array<Column, 3>& points,
-                                      std::array<bool, capacity>& on_curve) {
+                                      const std::array<double, 3>& sides, const std::array<double*, 3>& points,
+                                      bool* on_curve) {
   const double tolerance = 1e-6 * std::max({sides[0], sides[1], sides[2]});
   std::uint64_t evaluations = 0;
   std::size_t active = n;
@@ -51,7 +51,7 @@ std::uint64_t CurveProjector::project(const SurfaceFunctions& f, const SurfaceFu
     const SurfaceFunctions* both[2] = {&f, &g};
     for (std::size_t k = 0; k < 2; ++k) {
       auto& v = values_[k];
-      both[k]->gradient_batch(n, points[0].data(), points[1].data(), points[2].data(), v[0].data(), v[1].data(), v[2].data(),
+      both[k]->gradient_batch(n, points[0], points[1], points[2], v[0].data(), v[1].data(), v[2].data(),
                               v[3].data());
     }
     evaluations += 2 * n;

@@ -23,14 +23,14 @@ class CurveProjector {
   static constexpr std::size_t capacity = 64;
   using Column = std::array<double, capacity>;
 
-  // Moves each of the n points (x, y, z columns), each the centre of a node
+  // Moves each of the n <= capacity points (x, y, z columns), each the centre of a node
   // with the given sides, onto f = g = 0. on_curve[i]: the steps converged
   // (shorter than a millionth of the largest side) to a point within the
   // node enlarged by a quarter of a side all round. Afterwards f, g and their
   // gradients at the points are in value(0) and value(1) (f, fx, fy, fz).
   // Returns the number of points evaluated, for the statistics.
   std::uint64_t project(const SurfaceFunctions& f, const SurfaceFunctions& g, std::size_t n,
-                        const std::array<double, 3>& sides, std::array<Column, 3>& points, std::array<bool, capacity>& on_curve);
+                        const std::array<double, 3>& sides, const std::array<double*, 3>& points, bool* on_curve);
 
   const std::array<Column, 4>& value(std::size_t function) const { return values_[function]; }
 
@@ -41,7 +41,7 @@ class CurveProjector {
   // wander further, since the first from a centre off both surfaces can
   // overshoot where they meet at a small angle.
   static constexpr double accept = 0.75, wander = 4;
-  bool within(const std::array<Column, 3>& points, std::size_t i, const std::array<double, 3>& sides, double reach) const;
+  bool within(const std::array<double*, 3>& points, std::size_t i, const std::array<double, 3>& sides, double reach) const;
   std::array<std::array<Column, 4>, 2> values_{};
   std::array<Column, 3> start_{};
   std::array<bool, capacity> active_{};

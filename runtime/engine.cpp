@@ -58,20 +58,21 @@ std::vector<Cell> first_phase(OctreeWorker& worker, std::vector<Cell> level, int
   return level;
 }
 
-// The tasks' points, in task order (Morton order), copied in parallel; the
-// nodes they kept become the kept octree.
-void gather(std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena& arena) {
+// The tasks' points, in task order (Morton order), copied in parallel from
+// the workers' arenas; the nodes they kept become the kept octree.
+void gather(const std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena& arena) {
   std::vector<std::size_t> offset(results.size() + 1, 0);
   for (std::size_t t = 0; t < results.size(); ++t) {
-    offset[t + 1] = offset[t] + results[t].points.size();
+    offset[t + 1] = offset[t];
+    for (const auto& span : results[t].points) offset[t + 1] += span.size();
     merge(cloud.stats, results[t].stats);
     cloud.octree.cells.insert(cloud.octree.cells.end(), results[t].kept.begin(), results[t].kept.end());
   }
   cloud.points.resize(offset.back());
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, results.size(), [&](std::size_t t) {
-      std::copy(results[t].points.begin(), results[t].points.end(), cloud.points.begin() + static_cast<std::ptrdiff_t>(offset[t]));
-      results[t].points = {};
+      auto to = cloud.points.begin() + static_cast<std::ptrdiff_t>(offset[t]);
+      for (const auto& span : results[t].points) to = std::copy(span.begin(), span.end(), to);
     });
   });
 }

@@ -32,15 +32,18 @@ OctreeWorker::OctreeWorker(SharedRun& run)
              std::ldexp(options_.box.hi[2] - options_.box.lo[2], -options_.depth)},
       cell_size_(std::max({sides_[0], sides_[1], sides_[2]})) {}
 
-void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) { subdivide(cell, depth, out); }
+void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) {
+  pending_.clear();
+  subdivide(cell, depth, out);
+  emit_pending(out);
+}
 
 void OctreeWorker::subdivide(const Cell& cell, int depth, TaskResult& out) {
   if (run_.stopping()) return;
   if (depth == run_.kept_depth) out.kept.push_back(cell);
   if (depth + 2 == options_.depth) {
-    pending_.clear();
     plotter_.plot(cell, pending_, out.stats);
-    emit_pending(out);
+    if (set_.functions.size() == 2 || pending_.size() + 64 > normal_batch) emit_pending(out);
     return;
   }
   for (const Cell& child : surviving_children(cell, depth, out.stats)) subdivide(child, depth + 1, out);
@@ -74,8 +77,8 @@ bool OctreeWorker::in_region(const Cell& cell, int depth) const {
   return meets_region(options_, lo, hi);
 }
 
-// The pending points become cloud points: a surface's with normals from one
-// gradient batch, a curve's projected onto it first.
+// The pending points become cloud points in the arena: a surface's with
+// normals from one gradient batch, a curve's projected onto it first.
 void OctreeWorker::emit_pending(TaskResult& out) {
   std::size_t n = pending_.size();
   if (n == 0) return;
@@ -91,7 +94,20 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     set_.functions[0].get().gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), v[0].data(),
                                            v[1].data(), v[2].data(), v[3].data());
   }
-  for (std::size_t i = 0; i < n; ++i) out.points.push_back(curve ? curve_point(i) : surface_point(i));
+  if (n == 0) {
+    pending_.clear();
+    return;
+  }
+  CloudPoint* to = arena_.room(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (curve) {
+      curve_point(i, to[i]);
+    } else {
+      surface_point(i, to[i]);
+    }
+  }
+  arena_.keep(n, out.points);
+  pending_.clear();
 }
 
 // Projects the pending points onto the curve and keeps, in order, those that
@@ -99,7 +115,8 @@ void OctreeWorker::emit_pending(TaskResult& out) {
 std::size_t OctreeWorker::project_onto_curve(EngineStats& stats) {
   const std::size_t n = pending_.size();
   stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
-      projector_.project(set_.functions[0], set_.functions[1], n, sides_, points_, on_curve_);
+      projector_.project(set_.functions[0], set_.functions[1], n, sides_, {points_[0].data(), points_[1].data(), points_[2].data()},
+                         on_curve_.data());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!on_curve_[i]) continue;
@@ -122,11 +139,10 @@ std::size_t OctreeWorker::reserve_points(std::size_t n) {
   return before >= options_.max_points ? 0 : options_.max_points - before;
 }
 
-CloudPoint OctreeWorker::surface_point(std::size_t i) const {
+void OctreeWorker::surface_point(std::size_t i, CloudPoint& point) const {
   const auto& v = values_[0];
   const double g[3] = {v[1][i], v[2][i], v[3][i]};
   const double length = std::hypot(g[0], g[1], g[2]);
-  CloudPoint point{};
   point.flags = pending_[i].flags;
   point.depth = static_cast<std::uint8_t>(options_.depth);
   point.kind = set_.kind;
@@ -136,10 +152,9 @@ CloudPoint OctreeWorker::surface_point(std::size_t i) const {
     point.position[a] = static_cast<float>(pending_[i].position[a]);
     point.normal[a] = length > 0 && std::isfinite(length) ? static_cast<float>(g[a] / length) : 0.0F;
   }
-  return point;
 }
 
-CloudPoint OctreeWorker::curve_point(std::size_t i) const {
+void OctreeWorker::curve_point(std::size_t i, CloudPoint& point) const {
   std::array<std::array<double, 3>, 2> g{};
   bool singular = false;
   for (std::size_t k = 0; k < 2; ++k) {
@@ -150,7 +165,6 @@ CloudPoint OctreeWorker::curve_point(std::size_t i) const {
   const std::array<double, 3> t = {g[0][1] * g[1][2] - g[0][2] * g[1][1], g[0][2] * g[1][0] - g[0][0] * g[1][2],
                                    g[0][0] * g[1][1] - g[0][1] * g[1][0]};
   const double length = std::hypot(t[0], t[1], t[2]);
-  CloudPoint point{};
   point.flags = static_cast<std::uint8_t>(pending_[i].flags | (singular ? Singular : 0));
   point.depth = static_cast<std::uint8_t>(options_.depth);
   point.kind = set_.kind;
@@ -159,7 +173,6 @@ CloudPoint OctreeWorker::curve_point(std::size_t i) const {
     point.position[a] = static_cast<float>(pending_[i].position[a]);
     point.normal[a] = singular ? 0.0F : static_cast<float>(t[a] / length);
   }
-  return point;
 }
 
 // A side of a cell at `depth`, on the one lattice (rules::lattice_coordinate),

@@ -7,11 +7,13 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
+#include <span>
 #include <vector>
 
 #include "isocloud/runtime/curve_projection.h"
 #include "isocloud/runtime/engine.h"
 #include "plot_block.h"
+#include "point_arena.h"
 #include "set_exclusion.h"
 
 namespace isocloud::runtime {
@@ -34,7 +36,7 @@ struct SharedRun {
 
 // The output of one depth-first task.
 struct TaskResult {
-  PointList points;
+  std::vector<std::span<const CloudPoint>> points;  // in its worker's arena, in order
   EngineStats stats;
   std::vector<Cell> kept;  // the nodes at the kept depth it subdivided, in Morton order
 };
@@ -64,8 +66,8 @@ class OctreeWorker {
   void emit_pending(TaskResult& out);
   std::size_t project_onto_curve(EngineStats& stats);
   std::size_t reserve_points(std::size_t n);
-  CloudPoint surface_point(std::size_t i) const;
-  CloudPoint curve_point(std::size_t i) const;
+  void surface_point(std::size_t i, CloudPoint& point) const;
+  void curve_point(std::size_t i, CloudPoint& point) const;
   isocloud_interval side(std::int64_t i, int depth, int axis) const;
 
   SharedRun& run_;
@@ -79,12 +81,18 @@ class OctreeWorker {
   CurveProjector projector_;
   std::array<double, 3> sides_{};  // of a plotting node
   double cell_size_;               // of a plotting node: its largest side
+  // A surface's pending points wait for their normals until this many
+  // (less a block's worth) have gathered, across blocks, so that the gradient
+  // batch runs long; a curve's are projected block by block.
+  static constexpr std::size_t normal_batch = 1024;
+  using Column = std::array<double, normal_batch>;
   std::vector<PendingPoint> pending_;
+  PointArena arena_;
   std::array<std::array<isocloud_interval, 8>, 3> boxes_{};
   std::array<bool, 8> holds_{};
-  std::array<CurveProjector::Column, 3> points_{};
+  std::array<Column, 3> points_{};
   // Each function's value and gradient at points_ (one for a surface).
-  std::array<std::array<CurveProjector::Column, 4>, 2> values_{};
+  std::array<std::array<Column, 4>, 2> values_{};
   std::array<bool, CurveProjector::capacity> on_curve_{};
 };
 

@@ -28,6 +28,7 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
   }
   if (surviving_parents(stats) == 0) return;
   evaluate_lattice(stats);
+  sample_corners();
   settle_plotting_nodes(stats);
   for (int p = 0; p < 8; ++p) {
     if (!parent_holds_[static_cast<std::size_t>(p)]) continue;
@@ -53,14 +54,39 @@ std::size_t BlockPlotter::surviving_parents(EngineStats& stats) {
 
 // Each f_i at the 5x5x5 corners of the block's plotting nodes, in one batch.
 void BlockPlotter::evaluate_lattice(EngineStats& stats) {
-  for (std::size_t n = 0; n < 125; ++n) {
-    points_[0][n] = axis_[0][n % 5 + 1];
-    points_[1][n] = axis_[1][(n / 5) % 5 + 1];
-    points_[2][n] = axis_[2][n / 25 + 1];
+  std::size_t n = 0;
+  for (std::size_t w = 1; w <= 5; ++w) {
+    for (std::size_t v = 1; v <= 5; ++v) {
+      for (std::size_t u = 1; u <= 5; ++u, ++n) {
+        points_[0][n] = axis_[0][u];
+        points_[1][n] = axis_[1][v];
+        points_[2][n] = axis_[2][w];
+      }
+    }
   }
   for (std::size_t k = 0; k < set_.functions.size(); ++k)
     set_.functions[k].get().batch(125, points_[0].data(), points_[1].data(), points_[2].data(), lattice_[k].data());
   stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += 125 * set_.functions.size();
+}
+
+// Point sampling for all 64 plotting nodes at once: each corner's bits are
+// found once, and a node's are its eight corners' or'ed.
+void BlockPlotter::sample_corners() {
+  sampled_.fill(0xff);
+  std::array<std::uint8_t, 125> bits{};
+  for (std::size_t k = 0; k < set_.functions.size(); ++k) {
+    for (std::size_t n = 0; n < 125; ++n) bits[n] = rules::sample_bits(lattice_[k][n]);
+    for (std::size_t w = 0; w < 4; ++w) {
+      for (std::size_t v = 0; v < 4; ++v) {
+        for (std::size_t u = 0; u < 4; ++u) {
+          const std::size_t c = u + 5 * v + 25 * w;
+          const auto node = static_cast<std::uint8_t>(bits[c] | bits[c + 1] | bits[c + 5] | bits[c + 6] | bits[c + 25] |
+                                                      bits[c + 26] | bits[c + 30] | bits[c + 31]);
+          sampled_[u + 4 * v + 16 * w] &= node;
+        }
+      }
+    }
+  }
 }
 
 rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) const {
@@ -69,13 +95,6 @@ rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) 
     corner[static_cast<std::size_t>(k)] =
         lattice_[function][static_cast<std::size_t>((u + (k & 1)) + 5 * (v + ((k >> 1) & 1)) + 25 * (w + (k >> 2)))];
   return corner;
-}
-
-bool BlockPlotter::all_change_sign(int u, int v, int w) const {
-  for (std::size_t k = 0; k < set_.functions.size(); ++k) {
-    if (!rules::changes_sign(corners(k, u, v, w))) return false;
-  }
-  return true;
 }
 
 // Whether each plotting node holds the set: a sign change of every function
@@ -92,7 +111,7 @@ void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
       Presence& here = presence_[at(u, v, w)];
       if (!parent_holds_[static_cast<std::size_t>(p)]) {
         here = Presence::Absent;
-      } else if (all_change_sign(u, v, w) && !may_have_poles_) {
+      } else if (rules::changes_sign(sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
         here = Presence::Present;
       } else {
         cells_.push_back(at(u, v, w));
@@ -104,24 +123,19 @@ void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
 
 void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats) {
   ++stats.plotting_nodes;
+  const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   PendingPoint point{};
-  rules::Corners first{};
-  bool sign_change = true, sampled = true;
-  for (std::size_t k = 0; k < set_.functions.size(); ++k) {
-    const rules::Corners corner = corners(k, u, v, w);
-    if (k == 0) first = corner;
-    point.corner_spread[k] = rules::corner_spread(corner);
-    sign_change = sign_change && rules::changes_sign(corner);
-    sampled = sampled && rules::some_finite(corner);
-  }
   const bool surface = set_.functions.size() == 1;
-  if (sign_change) {
+  if (rules::changes_sign(sampled)) {
+    const rules::Corners first = corners(0, u, v, w);
+    point.corner_spread[0] = rules::corner_spread(first);
+    if (!surface) point.corner_spread[1] = rules::corner_spread(corners(1, u, v, w));
     // A curve's render point starts at the centre, to be projected onto it.
     point.position = surface && options_.render_point == RenderPoint::Centroid
                          ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
                          : rules::node_centre(lo(u, v, w), hi(u, v, w));
     point.flags = SignChange;
-  } else if (!sampled) {
+  } else if ((sampled & rules::Finite) == 0) {
     // No finite value at any corner (f overflows there, or has a pole):
     // nothing says where in the node a zero would be, so it holds no point.
     ++stats.pruned;
@@ -129,6 +143,7 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
   } else if (!options_.prune || !pruned(u, v, w, stats)) {
     // The paper's quandary: no sign change, yet the test cannot exclude it.
     // On a surface, f does not cross zero there, so no normal is meaningful.
+    for (std::size_t k = 0; k < set_.functions.size(); ++k) point.corner_spread[k] = rules::corner_spread(corners(k, u, v, w));
     point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
     point.flags = static_cast<std::uint8_t>(surface ? Quandary | Singular : Quandary);
   } else {

@@ -40,8 +40,8 @@ class BlockPlotter {
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
   std::size_t surviving_parents(EngineStats& stats);
   void evaluate_lattice(EngineStats& stats);
+  void sample_corners();
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
-  bool all_change_sign(int u, int v, int w) const;
   void settle_plotting_nodes(EngineStats& stats);
   void emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
@@ -64,6 +64,9 @@ class BlockPlotter {
   std::array<std::array<double, side + 1>, 3> axis_{};
   std::array<bool, 8> parent_holds_{};
   std::array<std::array<double, 125>, max_set_functions> lattice_{};  // f_i at the 5x5x5 corners
+  // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
+  // and'ed over the functions, so that changes_sign says every function does.
+  std::array<std::uint8_t, 64> sampled_{};
   std::array<Presence, cells> presence_{};
   std::array<double, cells> closeness_{};
   bool closeness_measured_ = false;

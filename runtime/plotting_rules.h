@@ -25,10 +25,17 @@ namespace isocloud::runtime::rules {
 // f at a node's eight corners, corner k at offset (k & 1, (k >> 1) & 1, k >> 2).
 using Corners = std::array<double, 8>;
 
-// Point sampling: some finite corner value <= 0 and some >= 0. NaN (f
-// undefined there) and an infinity (a pole, or an overflow) count as neither
-// sign: they say nothing of where f is zero (docs/algorithm.md, "Undefined
-// and infinite values").
+// What one value says for point sampling: AtMostZero and AtLeastZero for a
+// finite value <= 0 and >= 0 (NaN, f undefined there, and an infinity, a pole
+// or an overflow, count as neither sign: they say nothing of where f is zero;
+// docs/algorithm.md, "Undefined and infinite values"), Finite for a finite
+// value. A node's corners say what their bits or'ed together say.
+enum SampleBit : std::uint8_t { AtMostZero = 1, AtLeastZero = 2, Finite = 4 };
+inline std::uint8_t sample_bits(double v);
+inline std::uint8_t sample_bits(const Corners& corner);
+inline bool changes_sign(std::uint8_t bits) { return (bits & (AtMostZero | AtLeastZero)) == (AtMostZero | AtLeastZero); }
+
+// Point sampling: some finite corner value <= 0 and some >= 0.
 inline bool changes_sign(const Corners& corner);
 
 // Whether some corner value is finite: a node without one, and without a
@@ -77,18 +84,21 @@ inline double set_closeness(std::span<const double> per_function);
 inline bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 // The definitions, inline: they run for every plotting node.
-inline bool changes_sign(const Corners& corner) {
-  bool negative = false, positive = false;
-  for (double v : corner) {
-    negative = negative || (v <= 0 && v != -INFINITY);
-    positive = positive || (v >= 0 && v != INFINITY);
-  }
-  return negative && positive;
+inline std::uint8_t sample_bits(double v) {
+  const bool finite = std::isfinite(v);
+  return static_cast<std::uint8_t>((finite && v <= 0 ? AtMostZero : 0) | (finite && v >= 0 ? AtLeastZero : 0) |
+                                   (finite ? Finite : 0));
 }
 
-inline bool some_finite(const Corners& corner) {
-  return std::any_of(corner.begin(), corner.end(), [](double v) { return std::isfinite(v); });
+inline std::uint8_t sample_bits(const Corners& corner) {
+  std::uint8_t bits = 0;
+  for (double v : corner) bits = static_cast<std::uint8_t>(bits | sample_bits(v));
+  return bits;
 }
+
+inline bool changes_sign(const Corners& corner) { return changes_sign(sample_bits(corner)); }
+
+inline bool some_finite(const Corners& corner) { return (sample_bits(corner) & Finite) != 0; }
 
 inline double corner_spread(const Corners& corner) {
   double s = 0;

@@ -1,0 +1,31 @@
+// Where one thread's tasks write their points: large blocks filled in order
+// and never moved, so that a point is written once (no vector regrowth) and
+// a task's points are a few spans to copy into the cloud at the end.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "isocloud/runtime/engine.h"
+
+namespace isocloud::runtime {
+
+class PointArena {
+ public:
+  // Points per block: 14 MiB, backed by huge pages (LargeAllocator).
+  static constexpr std::size_t block_points = std::size_t{1} << 19;
+
+  // Room for n <= block_points points, contiguous; valid until the arena is
+  // destroyed. The caller writes them, then records them with `keep`.
+  CloudPoint* room(std::size_t n);
+  // Appends the first n points of the last room() to `spans` (merged with
+  // the last span when they adjoin).
+  void keep(std::size_t n, std::vector<std::span<const CloudPoint>>& spans);
+
+ private:
+  std::vector<PointList> blocks_;
+  std::size_t used_ = 0;  // of the last block
+};
+
+}  // namespace isocloud::runtime
