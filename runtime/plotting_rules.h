@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -107,31 +108,40 @@ inline double corner_spread(const Corners& corner) {
 }
 
 inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth) {
-  return lo + (hi - lo) * (static_cast<double>(i) * std::ldexp(1.0, -depth));  // i * 2^-depth is exact
+  // 2^-depth from its exponent bits (std::ldexp is a call): exact, as is i * 2^-depth.
+  const double step = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - depth) << 52);
+  return lo + (hi - lo) * (static_cast<double>(i) * step);
 }
 
 inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
 }
 
+// The twelve edges as (lower corner, axis), each once from its lower corner,
+// in the order of the centroid's sums.
+inline constexpr std::array<std::array<int, 2>, 12> node_edges = {
+    {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
+
+// Without branches on the corner signs, which a plotting node's corners make
+// unpredictable: every edge's root is computed, and an edge without one adds
+// +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner) {
   std::array<double, 3> sum{0, 0, 0};
   int roots = 0;
-  for (int a = 0; a < 8; ++a) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const int b = a | (1 << axis);
-      if (b == a) continue;  // each edge once, from its lower corner
-      const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
-      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb || !std::isfinite(fa) || !std::isfinite(fb)) continue;
-      const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
-      if (!std::isfinite(t)) continue;  // both halves underflowed to 0
-      for (std::size_t k = 0; k < 3; ++k) {
-        const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
-        sum[k] += static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
-      }
-      ++roots;
+  for (const auto& [a, axis] : node_edges) {
+    const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(a | (1 << axis))];
+    const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
+    // A root where the values are finite, of opposite signs (or one zero) and
+    // differ, and t is finite (not both halves underflowed to 0).
+    const bool root = ((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) && fa != fb && std::isfinite(fa) &&
+                      std::isfinite(fb) && std::isfinite(t);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+      const double at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+      sum[k] += root ? at : 0.0;
     }
+    roots += root ? 1 : 0;
   }
   if (roots == 0) return node_centre(lo, hi);
   for (double& s : sum) s /= roots;

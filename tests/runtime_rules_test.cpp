@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -29,7 +30,60 @@ rules::Corners linear_corners(const Vec& n, double c, const Vec& lo, const Vec& 
   return corner;
 }
 
+// The edge-root centroid as the definition reads, edge by edge with
+// branches: the oracle for the branch-free one.
+Vec centroid_by_definition(const Vec& lo, const Vec& hi, const rules::Corners& corner) {
+  Vec sum{0, 0, 0};
+  int roots = 0;
+  for (int a = 0; a < 8; ++a) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int b = a | (1 << axis);
+      if (b == a) continue;
+      const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
+      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb || !std::isfinite(fa) || !std::isfinite(fb)) continue;
+      const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);
+      if (!std::isfinite(t)) continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+        sum[k] += static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+      }
+      ++roots;
+    }
+  }
+  if (roots == 0) return rules::node_centre(lo, hi);
+  for (double& s : sum) s /= roots;
+  return sum;
+}
+
 }  // namespace
+
+TEST_CASE("property: the branch-free edge-root centroid is the definition's, bit for bit, on spicy corners") {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> value(-1, 1);
+  std::uniform_int_distribution<int> kind(0, 9);
+  const double spicy[] = {std::numeric_limits<double>::quiet_NaN(), INFINITY, -INFINITY, 0.0, -0.0,
+                          std::numeric_limits<double>::denorm_min(), -std::numeric_limits<double>::max()};
+  const Vec lo{-0.5, 0.0, -1e-3}, hi{-0.25, 0.125, 0.0};
+  for (int trial = 0; trial < 20000; ++trial) {
+    rules::Corners corner{};
+    for (double& v : corner) {
+      const int k = kind(rng);
+      v = k < 7 && trial % 2 == 0 ? spicy[k] : value(rng);
+    }
+    const Vec fast = rules::edge_root_centroid(lo, hi, corner), oracle = centroid_by_definition(lo, hi, corner);
+    for (std::size_t a = 0; a < 3; ++a) CHECK(std::bit_cast<std::uint64_t>(fast[a]) == std::bit_cast<std::uint64_t>(oracle[a]));
+  }
+}
+
+TEST_CASE("property: a value's sample bits: finite and <= 0, finite and >= 0, finite") {
+  const double values[] = {-2.0, -0.0, 0.0, 3.0, INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN()};
+  for (double v : values) {
+    const std::uint8_t bits = rules::sample_bits(v);
+    CHECK(((bits & rules::AtMostZero) != 0) == (std::isfinite(v) && v <= 0));
+    CHECK(((bits & rules::AtLeastZero) != 0) == (std::isfinite(v) && v >= 0));
+    CHECK(((bits & rules::Finite) != 0) == std::isfinite(v));
+  }
+}
 
 TEST_CASE("property: a sign change is a corner <= 0 and a corner >= 0, NaN corners counting as neither") {
   std::mt19937 rng(11);
