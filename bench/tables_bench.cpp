@@ -1,12 +1,15 @@
 // isocloud-bench tables: the paper's Tables I, II and III at plot depth 9,
 // measured here beside the paper's figures, with the brute-force time of
-// evaluating every corner of the depth-9 grid for scale.
+// evaluating every corner of the depth-9 grid, which the engine must beat.
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -147,23 +150,49 @@ void print_table_two(const std::vector<Measured>& rows) {
   }
 }
 
+// Table III's targets: the engine faster than the grid, and within a tenth
+// of the paper's CUDA time.
 void print_table_three(const std::vector<Measured>& rows) {
-  std::printf("\nTable III: mvf test with pruning, 2 threads, median of 5 runs; target: at most the paper's CUDA/5\n");
-  std::printf("%-14s %8s %6s %9s %8s %8s %5s | %7s\n", "surface", "ours s", "Mpt", "compile s", "CUDA s", "CUDA/5",
-              "met", "brute s");
+  std::printf("\nTable III: mvf test with pruning, 2 threads, median of 5 runs, against f at every corner of the\n"
+              "513^3 grid (batch kernel, 2 threads, median of 3), measured in this run; targets: below the grid,\n"
+              "and at most a tenth of the paper's CUDA time\n");
+  std::printf("%-14s %8s %6s %9s %8s %10s %8s %9s %5s\n", "surface", "ours s", "Mpt", "compile s", "grid s", "ours/grid",
+              "CUDA s", "CUDA/10", "met");
   for (const Measured& m : rows) {
-    const double target = paper.at(m.name).cuda_s / 5;
-    std::printf("%-14s %8.3f %6.3f %9.3f %8.2f %8.3f %5s | %7.3f\n", m.name.c_str(), m.mvf.seconds,
-                m.mvf.million_points, m.compile, paper.at(m.name).cuda_s, target, m.mvf.seconds <= target ? "yes" : "no",
-                m.brute);
+    const double target = paper.at(m.name).cuda_s / 10;
+    const bool met = m.mvf.seconds < m.brute && m.mvf.seconds <= target;
+    std::printf("%-14s %8.3f %6.3f %9.3f %8.3f %10.2f %8.2f %9.3f %5s\n", m.name.c_str(), m.mvf.seconds,
+                m.mvf.million_points, m.compile, m.brute, m.mvf.seconds / m.brute, paper.at(m.name).cuda_s, target,
+                met ? "yes" : "no");
   }
+}
+
+// The peak resident memory of a process that plots Chmutov's 14th at depth
+// 10 (mvf, pruning, 2 threads) and nothing else: a child forked before this
+// process starts any thread, so that its rusage is that run's alone.
+std::optional<double> chmutov14_depth10_peak_mb(const parser::SurfaceLibrary& library) {
+  const pid_t child = fork();
+  if (child == 0) {
+    scene::Session session(library, 2);
+    scene::Run r;
+    r.depth = 10;
+    const std::size_t points = session.fresh_cloud(scene::scene_of({{"surface", "chmutov14"}, {}}), r).points.size();
+    _exit(points > 0 ? 0 : 1);
+  }
+  int status = 0;
+  rusage usage{};
+  if (child < 0 || wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return std::nullopt;
+  return static_cast<double>(usage.ru_maxrss) / 1024;
 }
 
 }  // namespace
 
 int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<std::string>& only) {
-  std::printf("Plot depth 9, 2 threads, the surface files' boxes. Engine seconds (compiling is apart).\n");
-  std::printf("brute s: f at every corner of the 513^3 grid, for scale.\n\n");
+  // First, while this process has no thread to lose in a fork.
+  const bool chmutov14 = only.empty() || std::find(only.begin(), only.end(), "chmutov14") != only.end();
+  const std::optional<double> peak = chmutov14 ? chmutov14_depth10_peak_mb(library) : std::nullopt;
+  std::printf("Plot depth 9, 2 threads, the surface files' boxes. Engine seconds (compiling is apart).\n\n");
   std::vector<Measured> rows;
   for (const std::string& name : paper_surfaces()) {
     if (only.empty() || std::find(only.begin(), only.end(), name) != only.end()) rows.push_back(measure(library, name));
@@ -171,6 +200,7 @@ int run_tables_bench(const parser::SurfaceLibrary& library, const std::vector<st
   print_table_one(rows);
   print_table_two(rows);
   print_table_three(rows);
+  if (peak) std::printf("\nChmutov 14th at depth 10 (mvf, pruning, 2 threads), a process of its own: peak memory %.0f MB.\n", *peak);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("\nPeak memory of the whole run: %.0f MB.\n", static_cast<double>(usage.ru_maxrss) / 1024);
