@@ -52,21 +52,29 @@ std::size_t BlockPlotter::surviving_parents(EngineStats& stats) {
   return survivors;
 }
 
-// Each f_i at the 5x5x5 corners of the block's plotting nodes, in one batch.
+// Each f_i at the corners of the block's plotting nodes whose parents
+// survived (of the 5x5x5 lattice, the others are never read), in one batch.
 void BlockPlotter::evaluate_lattice(EngineStats& stats) {
-  std::size_t n = 0;
-  for (std::size_t w = 1; w <= 5; ++w) {
-    for (std::size_t v = 1; v <= 5; ++v) {
-      for (std::size_t u = 1; u <= 5; ++u, ++n) {
-        points_[0][n] = axis_[0][u];
-        points_[1][n] = axis_[1][v];
-        points_[2][n] = axis_[2][w];
-      }
-    }
+  std::array<bool, 125> needed{};
+  for (std::size_t p = 0; p < 8; ++p) {
+    if (!parent_holds_[p]) continue;
+    const std::size_t first = 2 * (p & 1) + 10 * ((p >> 1) & 1) + 50 * (p >> 2);
+    for (std::size_t c = 0; c < 27; ++c) needed[first + c % 3 + 5 * ((c / 3) % 3) + 25 * (c / 9)] = true;
   }
-  for (std::size_t k = 0; k < set_.functions.size(); ++k)
-    set_.functions[k].get().batch(125, points_[0].data(), points_[1].data(), points_[2].data(), lattice_[k].data());
-  stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += 125 * set_.functions.size();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < 125; ++i) {
+    if (!needed[i]) continue;
+    lattice_index_[n] = i;
+    points_[0][n] = axis_[0][i % 5 + 1];
+    points_[1][n] = axis_[1][(i / 5) % 5 + 1];
+    points_[2][n] = axis_[2][i / 25 + 1];
+    ++n;
+  }
+  for (std::size_t k = 0; k < set_.functions.size(); ++k) {
+    set_.functions[k].get().batch(n, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data());
+    for (std::size_t j = 0; j < n; ++j) lattice_[k][lattice_index_[j]] = values_[0][j];
+  }
+  stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += n * set_.functions.size();
 }
 
 // Point sampling for all 64 plotting nodes at once: each corner's bits are

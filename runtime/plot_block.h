@@ -64,6 +64,7 @@ class BlockPlotter {
   std::array<std::array<double, side + 1>, 3> axis_{};
   std::array<bool, 8> parent_holds_{};
   std::array<std::array<double, 125>, max_set_functions> lattice_{};  // f_i at the 5x5x5 corners
+  std::array<std::size_t, 125> lattice_index_{};  // scratch: the corners evaluated
   // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
   // and'ed over the functions, so that changes_sign says every function does.
   std::array<std::uint8_t, 64> sampled_{};
