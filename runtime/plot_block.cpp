@@ -55,20 +55,28 @@ std::size_t BlockPlotter::surviving_parents(EngineStats& stats) {
 // Each f_i at the corners of the block's plotting nodes whose parents
 // survived (of the 5x5x5 lattice, the others are never read), in one batch.
 void BlockPlotter::evaluate_lattice(EngineStats& stats) {
-  std::array<bool, 125> needed{};
+  // needed[w][v]: a bit per u. A surviving parent's corners are three rows
+  // of three on each of three planes.
+  std::array<std::array<std::uint8_t, 5>, 5> needed{};
   for (std::size_t p = 0; p < 8; ++p) {
     if (!parent_holds_[p]) continue;
-    const std::size_t first = 2 * (p & 1) + 10 * ((p >> 1) & 1) + 50 * (p >> 2);
-    for (std::size_t c = 0; c < 27; ++c) needed[first + c % 3 + 5 * ((c / 3) % 3) + 25 * (c / 9)] = true;
+    const std::size_t u = 2 * (p & 1), v = 2 * ((p >> 1) & 1), w = 2 * (p >> 2);
+    for (std::size_t dw = 0; dw < 3; ++dw) {
+      for (std::size_t dv = 0; dv < 3; ++dv) needed[w + dw][v + dv] = static_cast<std::uint8_t>(needed[w + dw][v + dv] | (7U << u));
+    }
   }
   std::size_t n = 0;
-  for (std::size_t i = 0; i < 125; ++i) {
-    if (!needed[i]) continue;
-    lattice_index_[n] = i;
-    points_[0][n] = axis_[0][i % 5 + 1];
-    points_[1][n] = axis_[1][(i / 5) % 5 + 1];
-    points_[2][n] = axis_[2][i / 25 + 1];
-    ++n;
+  for (std::size_t w = 0; w < 5; ++w) {
+    for (std::size_t v = 0; v < 5; ++v) {
+      for (std::size_t u = 0; u < 5; ++u) {
+        if (((needed[w][v] >> u) & 1) == 0) continue;
+        lattice_index_[n] = u + 5 * v + 25 * w;
+        points_[0][n] = axis_[0][u + 1];
+        points_[1][n] = axis_[1][v + 1];
+        points_[2][n] = axis_[2][w + 1];
+        ++n;
+      }
+    }
   }
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
     set_.functions[k].get().batch(n, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data());
