@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -25,10 +26,17 @@ namespace isocloud::runtime::rules {
 // f at a node's eight corners, corner k at offset (k & 1, (k >> 1) & 1, k >> 2).
 using Corners = std::array<double, 8>;
 
-// Point sampling: some finite corner value <= 0 and some >= 0. NaN (f
-// undefined there) and an infinity (a pole, or an overflow) count as neither
-// sign: they say nothing of where f is zero (docs/algorithm.md, "Undefined
-// and infinite values").
+// What one value says for point sampling: AtMostZero and AtLeastZero for a
+// finite value <= 0 and >= 0 (NaN, f undefined there, and an infinity, a pole
+// or an overflow, count as neither sign: they say nothing of where f is zero;
+// docs/algorithm.md, "Undefined and infinite values"), Finite for a finite
+// value. A node's corners say what their bits or'ed together say.
+enum SampleBit : std::uint8_t { AtMostZero = 1, AtLeastZero = 2, Finite = 4 };
+inline std::uint8_t sample_bits(double v);
+inline std::uint8_t sample_bits(const Corners& corner);
+inline bool changes_sign(std::uint8_t bits) { return (bits & (AtMostZero | AtLeastZero)) == (AtMostZero | AtLeastZero); }
+
+// Point sampling: some finite corner value <= 0 and some >= 0.
 inline bool changes_sign(const Corners& corner);
 
 // Whether some corner value is finite: a node without one, and without a
@@ -77,18 +85,21 @@ inline double set_closeness(std::span<const double> per_function);
 inline bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 // The definitions, inline: they run for every plotting node.
-inline bool changes_sign(const Corners& corner) {
-  bool negative = false, positive = false;
-  for (double v : corner) {
-    negative = negative || (v <= 0 && v != -INFINITY);
-    positive = positive || (v >= 0 && v != INFINITY);
-  }
-  return negative && positive;
+inline std::uint8_t sample_bits(double v) {
+  const bool finite = std::isfinite(v);
+  return static_cast<std::uint8_t>((finite && v <= 0 ? AtMostZero : 0) | (finite && v >= 0 ? AtLeastZero : 0) |
+                                   (finite ? Finite : 0));
 }
 
-inline bool some_finite(const Corners& corner) {
-  return std::any_of(corner.begin(), corner.end(), [](double v) { return std::isfinite(v); });
+inline std::uint8_t sample_bits(const Corners& corner) {
+  std::uint8_t bits = 0;
+  for (double v : corner) bits = static_cast<std::uint8_t>(bits | sample_bits(v));
+  return bits;
 }
+
+inline bool changes_sign(const Corners& corner) { return changes_sign(sample_bits(corner)); }
+
+inline bool some_finite(const Corners& corner) { return (sample_bits(corner) & Finite) != 0; }
 
 inline double corner_spread(const Corners& corner) {
   double s = 0;
@@ -97,31 +108,40 @@ inline double corner_spread(const Corners& corner) {
 }
 
 inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth) {
-  return lo + (hi - lo) * (static_cast<double>(i) * std::ldexp(1.0, -depth));  // i * 2^-depth is exact
+  // 2^-depth from its exponent bits (std::ldexp is a call): exact, as is i * 2^-depth.
+  const double step = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - depth) << 52);
+  return lo + (hi - lo) * (static_cast<double>(i) * step);
 }
 
 inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
 }
 
+// The twelve edges as (lower corner, axis), each once from its lower corner,
+// in the order of the centroid's sums.
+inline constexpr std::array<std::array<int, 2>, 12> node_edges = {
+    {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
+
+// Without branches on the corner signs, which a plotting node's corners make
+// unpredictable: every edge's root is computed, and an edge without one adds
+// +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner) {
   std::array<double, 3> sum{0, 0, 0};
   int roots = 0;
-  for (int a = 0; a < 8; ++a) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const int b = a | (1 << axis);
-      if (b == a) continue;  // each edge once, from its lower corner
-      const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(b)];
-      if (!((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) || fa == fb || !std::isfinite(fa) || !std::isfinite(fb)) continue;
-      const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
-      if (!std::isfinite(t)) continue;  // both halves underflowed to 0
-      for (std::size_t k = 0; k < 3; ++k) {
-        const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
-        sum[k] += static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
-      }
-      ++roots;
+  for (const auto& [a, axis] : node_edges) {
+    const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(a | (1 << axis))];
+    const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
+    // A root where the values are finite, of opposite signs (or one zero) and
+    // differ, and t is finite (not both halves underflowed to 0).
+    const bool root = ((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) && fa != fb && std::isfinite(fa) &&
+                      std::isfinite(fb) && std::isfinite(t);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+      const double at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+      sum[k] += root ? at : 0.0;
     }
+    roots += root ? 1 : 0;
   }
   if (roots == 0) return node_centre(lo, hi);
   for (double& s : sum) s /= roots;
