@@ -1,5 +1,6 @@
-// isocloud-bench render: the renderer's speed on a 2-million-point cloud,
-// and formula to PNG for each of the paper's surfaces at depth 9.
+// isocloud-bench render: the renderer's speed on the picture of `isocloud
+// render steiner`, on a 2-million-point cloud, and formula to PNG for each of
+// the paper's surfaces at depth 9.
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +19,28 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The renderer's part of `isocloud render steiner -o s.png` (issue 13): the
+// depth 9 cloud drawn as the command draws it, image writing apart.
+void render_steiner(const parser::SurfaceLibrary& library) {
+  scene::Session session(library, 2);
+  const scene::Scene steiner = scene::scene_of({{"surface", "steiner"}, {}});
+  const scene::CloudResult result = session.cloud(steiner, scene::Run{});
+  const render::Drawing drawing = render::drawing_of(result.cloud, result.box);
+  const parser::View& view = session.load(steiner.surfaces.front()).surface.view;
+  render::RenderOptions options;
+  options.view.azimuth = view.azimuth;
+  options.view.elevation = view.elevation;
+  options.threads = 2;
+  std::printf("Rendering Steiner's surface at depth 9 (%.2f million points) to 1200x1200, 2 threads, no writing\n",
+              static_cast<double>(result.cloud.points.size()) / 1e6);
+  std::printf("(median of 9 runs; target at most 0.08 s with --aa 1)\n%6s %10s\n", "aa", "seconds");
+  for (int aa : {1, 4}) {
+    options.antialias = aa;
+    std::printf("%6d %10.3f\n", aa, median_seconds(9, [&] { render::render(drawing, options); }));
+  }
+  std::printf("\n");
 }
 
 // A sphere whose cloud at depth 10 has about two million points.
@@ -75,6 +98,7 @@ void end_to_end(const parser::SurfaceLibrary& library) {
 }  // namespace
 
 int run_render_bench(const parser::SurfaceLibrary& library) {
+  render_steiner(library);
   render_two_million(library);
   end_to_end(library);
   return 0;

@@ -15,7 +15,6 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-glm::dvec3 vec(const std::array<float, 3>& v) { return {v[0], v[1], v[2]}; }
 glm::dvec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
 
 // Each surface pixel's point: its camera ray met with the source point's
@@ -26,7 +25,7 @@ glm::dvec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
 class SurfacePixels {
  public:
   SurfacePixels(const Drawing& drawing, const Camera& camera, const FrameBuffer& frame)
-      : frame_(frame), at_(frame.depth.size()), depth_(frame.depth.size(), nan) {
+      : frame_(frame), at_(frame.size()), depth_(frame.size(), nan) {
     tbb::parallel_for(0, frame.height, [&](int y) {
       for (int x = 0; x < frame.width; ++x) place(drawing, camera, x, y);
     });
@@ -41,12 +40,12 @@ class SurfacePixels {
     const std::size_t i = frame_.index(x, y);
     // Contours are drawn on the first surface alone, whose fields they are, and
     // not on its singular points: a ray or a crossing keeps its own colour.
-    if (frame_.empty_at(i) || frame_.kind[i] != runtime::ObjectKind::Surface || frame_.object[i] != 0 ||
-        (frame_.flags[i] & runtime::Singular) != 0)
-      return;
-    const glm::dvec3 p = vec(frame_.position[i]), n = vec(frame_.normal[i]);
+    if (frame_.empty_at(i)) return;
+    const runtime::CloudPoint& point = drawing.points[frame_.source(i)];
+    if (point.kind != runtime::ObjectKind::Surface || point.object != 0 || (point.flags & runtime::Singular) != 0) return;
+    const glm::dvec3 p = vec(point.position), n = vec(point.normal);
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    const double facing = glm::dot(ray.direction, n), reach = 2 * std::sqrt(3.0) * drawing.node_side(frame_.source[i]);
+    const double facing = glm::dot(ray.direction, n), reach = 2 * std::sqrt(3.0) * drawing.node_side(frame_.source(i));
     glm::dvec3 q = p;
     if (std::abs(facing) > 0.05 * std::sqrt(glm::dot(n, n))) {
       const glm::dvec3 hit = ray.origin + (glm::dot(p - ray.origin, n) / facing) * ray.direction;
@@ -64,7 +63,7 @@ class SurfacePixels {
 
 // The field at every surface pixel (NaN elsewhere), in batches of rows.
 std::vector<double> image_values(const ContourLines& lines, const SurfacePixels& pixels, const FrameBuffer& frame) {
-  std::vector<double> v(frame.depth.size(), nan);
+  std::vector<double> v(frame.size(), nan);
   tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const tbb::blocked_range<int>& rows) {
     std::vector<std::size_t> index;
     std::vector<double> x, y, z;
@@ -72,7 +71,7 @@ std::vector<double> image_values(const ContourLines& lines, const SurfacePixels&
       for (int col = 0; col < frame.width; ++col) {
         const std::size_t i = frame.index(col, row);
         if (!pixels.surface(i)) continue;
-        const bool copy = frame.source[i] >= lines.moved_from;
+        const bool copy = frame.source(i) >= lines.moved_from;
         index.push_back(i);
         x.push_back(pixels.at(i).x - (copy ? lines.moved_by[0] : 0));
         y.push_back(pixels.at(i).y - (copy ? lines.moved_by[1] : 0));
@@ -89,10 +88,10 @@ std::vector<double> image_values(const ContourLines& lines, const SurfacePixels&
 // The node's linear model at every surface pixel.
 std::vector<double> object_values(const ContourLines& lines, const SurfacePixels& pixels, const Drawing& drawing,
                                   const FrameBuffer& frame) {
-  std::vector<double> v(frame.depth.size(), nan);
+  std::vector<double> v(frame.size(), nan);
   tbb::parallel_for(std::size_t{0}, v.size(), [&](std::size_t i) {
     if (!pixels.surface(i)) return;
-    const std::uint32_t s = frame.source[i];
+    const std::uint32_t s = frame.source(i);
     const NodeField& node = lines.nodes[s];
     v[i] = node.value + glm::dot(vec(node.gradient), pixels.at(i) - vec(drawing.points[s].position));
   });
@@ -110,7 +109,7 @@ class LineMarker {
   bool on_line(int x, int y) const {
     const std::size_t i = frame_.index(x, y);
     if (std::isnan(v_[i])) return false;
-    const double side = drawing_.node_side(frame_.source[i]);
+    const double side = drawing_.node_side(frame_.source(i));
     const double gx = difference(i, x > 0 ? i - 1 : i, x + 1 < frame_.width ? i + 1 : i, side);
     const double gy = difference(i, y > 0 ? i - static_cast<std::size_t>(frame_.width) : i,
                                  y + 1 < frame_.height ? i + static_cast<std::size_t>(frame_.width) : i, side);
@@ -142,7 +141,7 @@ class LineMarker {
   // (each is a node's diagonal wide), so a node's crossing may be hidden
   // under its neighbours' splats, whose linear models carry it on.
   bool crosses_node(std::size_t i, double c) const {
-    const std::uint32_t s = frame_.source[i];
+    const std::uint32_t s = frame_.source(i);
     const NodeField& node = lines_.nodes[s];
     const double off = glm::length(pixels_.at(i) - vec(drawing_.points[s].position));
     const double reach = 0.5 * lines_.width / camera_.pixels_per_unit(pixels_.depth(i)) + off;
@@ -165,7 +164,7 @@ void mark_contours(const Drawing& drawing, const Camera& camera, std::span<const
     frame.contour.clear();
     return;
   }
-  frame.contour.assign(frame.depth.size(), 0);
+  frame.contour.assign(frame.size(), 0);
   for (const ContourLines& lines : contours) {
     if (lines.space == ContourSpace::Object && lines.nodes.size() != drawing.points.size())
       throw std::invalid_argument("object-space contours need a node field for every point");

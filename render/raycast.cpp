@@ -73,6 +73,7 @@ std::optional<PixelHit> cast_one(const RayCasting& casting, const Camera& camera
 
 RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer& frame, runtime::PointList& hits) {
   frame.resize(camera.width(), camera.height());
+  Plane<runtime::CloudPoint> found(frame.size());  // each hit at its pixel, for `hits` in pixel order
   const int tiles_x = (camera.width() + tile_side - 1) / tile_side, tiles_y = (camera.height() + tile_side - 1) / tile_side;
   const int tiles = tiles_x * tiles_y;
   tbb::enumerable_thread_specific<RootWork> work;
@@ -91,7 +92,9 @@ RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer&
         const std::size_t i = frame.index(x, y);
         frame.clear(i);
         const std::optional<PixelHit> hit = cast_one(casting, camera, camera.ray(x + 0.5, y + 0.5), mine);
-        if (hit) frame.set(i, hit->point, static_cast<std::uint32_t>(i), hit->depth);
+        if (!hit) continue;
+        found[i] = hit->point;
+        frame.set(i, static_cast<std::uint32_t>(i), hit->depth);
       }
     }
     if (casting.progress) {
@@ -100,24 +103,16 @@ RayStats cast_rays(const RayCasting& casting, const Camera& camera, FrameBuffer&
     }
   });
   RayStats stats;
-  stats.rays = frame.depth.size();
+  stats.rays = frame.size();
   stats.cancelled = cancelled;
   for (const RootWork& w : work) stats.work += w;
   hits.clear();
   if (stats.cancelled) return stats;  // the tiles not cast hold nothing to collect
   // The hits in pixel order, each pixel's source renumbered to its hit.
-  for (std::size_t i = 0; i < frame.depth.size(); ++i) {
-    if (frame.source[i] == FrameBuffer::no_source) continue;
-    runtime::CloudPoint& point = hits.emplace_back();
-    for (int a = 0; a < 3; ++a) {
-      point.position[a] = frame.position[i][static_cast<std::size_t>(a)];
-      point.normal[a] = frame.normal[i][static_cast<std::size_t>(a)];
-    }
-    point.flags = frame.flags[i];
-    point.depth = static_cast<std::uint8_t>(casting.hit_depth);
-    point.kind = frame.kind[i];
-    point.object = frame.object[i];
-    frame.source[i] = static_cast<std::uint32_t>(hits.size() - 1);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if (frame.empty_at(i)) continue;
+    hits.push_back(found[i]);
+    frame.set(i, static_cast<std::uint32_t>(hits.size() - 1), frame.depth(i));
   }
   stats.hits = hits.size();
   return stats;

@@ -2,12 +2,15 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <sys/mman.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -17,7 +20,8 @@
 namespace isocloud::render {
 
 std::size_t picture_memory_bytes(int width, int height) {
-  const std::size_t frame = sizeof(float) + 2 * sizeof(std::array<float, 3>) + 4 * sizeof(std::uint8_t) + sizeof(std::uint32_t);
+  // The frame, its contour marks, and ray casting's hits by pixel.
+  const std::size_t frame = sizeof(FrameBuffer::Entry) + sizeof(std::uint8_t) + sizeof(runtime::CloudPoint);
   const std::size_t image = 5 * sizeof(float);  // RGBA and depth
   return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * (frame + 2 * image);
 }
@@ -49,6 +53,32 @@ std::vector<std::array<double, 2>> jitter_offsets(int passes) {
     offsets.push_back({(cell % grid + within(rng)) / grid - 0.5, (cell / grid + within(rng)) / grid - 0.5});
   }
   return offsets;
+}
+
+// Room for n elements in `plane`, backed by huge pages where the system
+// allows it. Call it before the plane is first written: a 4 KiB page fault
+// costs some 20 us on a virtual machine, and the 7,000 of a 1200 x 1200
+// image took longer than the whole rendering.
+template <class T>
+void reserve_on_huge_pages(std::vector<T>& plane, std::size_t n) {
+  plane.reserve(n);
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGE_SIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(plane.data()), end = begin + n * sizeof(T);
+  const std::uintptr_t first = (begin + page - 1) / page * page;
+  if (first < end) madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);  // advice: its failure changes nothing
+}
+
+// What Image(width, height) makes, on huge pages.
+Image empty_image(int width, int height) {
+  Image image(0, 0);
+  image.width = width;
+  image.height = height;
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  reserve_on_huge_pages(image.rgba, 4 * n);
+  image.rgba.resize(4 * n, 0.0F);
+  reserve_on_huge_pages(image.depth, n);
+  image.depth.resize(n, std::numeric_limits<float>::infinity());
+  return image;
 }
 
 // The cloud splatted in every pass.
@@ -96,7 +126,7 @@ Image render(FrameSource& source, const RenderOptions& options) {
   tbb::task_arena arena(threads);
   return arena.execute([&] {
     const Camera camera = camera_of(source, options);
-    Image image(camera.width(), camera.height());
+    Image image = empty_image(camera.width(), camera.height());
     image.background = options.shading.background;
     FrameBuffer frame;
     Shading shading = options.shading;
@@ -107,10 +137,14 @@ Image render(FrameSource& source, const RenderOptions& options) {
       const Pass drawn = source.fill(pass, frame);
       mark_contours(drawn.drawing, pass, drawn.contours, frame);
       add_shaded(frame, drawn.drawing, shading, pass, image);
-      if (k == 0) image.depth.assign(frame.depth.begin(), frame.depth.end());
+      if (k == 0) {
+        for (std::size_t i = 0; i < frame.size(); ++i) image.depth[i] = frame.depth(i);
+      }
     }
-    const float scale = 1.0F / static_cast<float>(options.antialias);
-    for (float& v : image.rgba) v *= scale;
+    if (options.antialias > 1) {
+      const float scale = 1.0F / static_cast<float>(options.antialias);
+      for (float& v : image.rgba) v *= scale;
+    }
     if (options.legend) draw_legend(image, *options.legend);
     draw_contour_key(image, options.contours);
     return image;

@@ -15,7 +15,7 @@ struct WorldLight {
   double intensity;
 };
 
-glm::dvec3 vec(const std::array<float, 3>& v) { return {v[0], v[1], v[2]}; }
+glm::dvec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
 
 class Shader {
  public:
@@ -32,13 +32,15 @@ class Shader {
   Rgb shade(std::size_t at) const {
     const Shading& s = shading_;
     if (!frame_.contour.empty() && frame_.contour[at] != 0) return s.contours[frame_.contour[at] - 1U];
-    glm::dvec3 n = vec(frame_.normal[at]);
-    if ((frame_.flags[at] & runtime::Singular) != 0 || glm::dot(n, n) == 0) return s.singular;
-    if (frame_.kind[at] == runtime::ObjectKind::Curve) return s.curve;  // a curve has no normal to light it by
-    const glm::dvec3 v = camera_.towards_eye(vec(frame_.position[at]));
+    const std::uint32_t i = frame_.source(at);
+    const runtime::CloudPoint& point = drawing_.points[i];
+    glm::dvec3 n = vec(point.normal);
+    if ((point.flags & runtime::Singular) != 0 || glm::dot(n, n) == 0) return s.singular;
+    if (point.kind == runtime::ObjectKind::Curve) return s.curve;  // a curve has no normal to light it by
+    const glm::dvec3 v = camera_.towards_eye(vec(point.position));
     const bool facing = glm::dot(n, v) >= 0;
     if (!facing) n = -n;
-    const Rgb base = base_colour(frame_.source[at], frame_.object[at], facing);
+    const Rgb base = base_colour(i, point.object, facing);
     double diffuse = 0, specular = 0;
     for (const WorldLight& light : lights_) {
       const double lambert = glm::dot(n, light.direction);

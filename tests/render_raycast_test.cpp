@@ -126,7 +126,7 @@ TEST_CASE("a sheet far thinner than a pixel is found wherever a ray crosses it")
         ++missed;
         continue;
       }
-      off += std::abs(hits[frame.source[i]].position[2] - 0.1) > 2e-6;
+      off += std::abs(hits[frame.source(i)].position[2] - 0.1) > 2e-6;
     }
   }
   CHECK(crossing > 1000);

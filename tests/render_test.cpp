@@ -133,14 +133,11 @@ TEST_CASE("the frame buffer holds, at each pixel, the nearest covering point, by
         ++checked;
         const std::size_t at = frame.index(x, y);
         if (nearest == render::FrameBuffer::no_source) {
-          wrong += !(frame.empty_at(at) && std::isinf(frame.depth[at]));
+          wrong += !(frame.empty_at(at) && std::isinf(frame.depth(at)));
           continue;
         }
         ++drawn;
-        const runtime::CloudPoint& q = points[nearest];
-        wrong += !(frame.source[at] == nearest && frame.depth[at] == nearest_depth && frame.flags[at] == q.flags &&
-                   frame.kind[at] == q.kind && frame.object[at] == q.object);
-        for (std::size_t k = 0; k < 3; ++k) wrong += !(frame.position[at][k] == q.position[k] && frame.normal[at][k] == q.normal[k]);
+        wrong += !(frame.source(at) == nearest && frame.depth(at) == nearest_depth);
       }
     }
     CAPTURE(orthographic);
@@ -163,7 +160,7 @@ TEST_CASE("a cloud mixing depths sizes each splat by its own node") {
     int lo_x = frame.width, hi_x = -1, lo_y = frame.height, hi_y = -1, count = 0;
     for (int y = 0; y < frame.height; ++y) {
       for (int x = 0; x < frame.width; ++x) {
-        if (frame.source[frame.index(x, y)] != i) continue;
+        if (frame.source(frame.index(x, y)) != i) continue;
         ++count;
         lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
       }
