@@ -26,10 +26,10 @@ namespace {
 enum SlotState : int { Free, Filling, Live };
 struct Slot {
   std::atomic<int> state{Free};
-  char path[PATH_MAX];
+  char path[PATH_MAX]{};
 };
 constexpr int slot_count = 64;
-Slot slots[slot_count];
+constinit Slot slots[slot_count];  // zero: in .bss, no start-up cost
 std::atomic<pid_t> running_child{0};
 
 int take_slot(const std::string& path) {
