@@ -62,7 +62,7 @@ std::string verdict(double seconds, double target) { return seconds < 0 ? "faile
 
 void startup_table() {
   const std::vector<std::vector<std::string>> commands = {
-      {"list"}, {"eval", "steiner", "--at", "0.3,0.2,0.1"}, {"diff", "steiner"}, {"--help"}};
+      {"list"}, {"eval", "steiner", "--at", "0.3,0.2,0.1"}, {"diff", "steiner", "--wrt", "grad"}, {"--help"}};
   std::printf("Start-up: quick commands, wall seconds, median of 21 runs (targets: 0.030 straight, 0.050 launched)\n");
   std::printf("%-32s %9s %6s %9s %6s\n", "command", "straight", "met", "launcher", "met");
   for (const auto& words : commands) {

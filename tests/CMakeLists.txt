@@ -26,9 +26,11 @@ function(isocloud_test name)
   target_link_libraries(${name} PRIVATE isocloud_test_support)
   isocloud_warnings(${name})
   isocloud_needs_modules(${name})
-  # The tests' kernel cache is the build's own, not the user's.
+  # Tests compile afresh: thousands of random expressions would each be
+  # linked into a cache entry. The kernel cache's own tests turn it on, in
+  # folders of their own; this one stays the build's, never the user's.
   doctest_discover_tests(${name} TEST_PREFIX "${name}: "
-    PROPERTIES ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
+    PROPERTIES ENVIRONMENT "ISOCLOUD_NO_CACHE=1;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp ir_sign_form_test.cpp

@@ -12,7 +12,6 @@
 
 using isocloud::testing::read_file;
 using isocloud::testing::run_command;
-using isocloud::testing::run_isocloud;
 using isocloud::testing::shell_quote;
 using isocloud::testing::TempFolder;
 
@@ -23,9 +22,10 @@ namespace {
 // The cache's folder under `home`, given as XDG_CACHE_HOME.
 fs::path cache_of(const TempFolder& home) { return home.path / "cache" / "isocloud"; }
 
+// The suite runs with ISOCLOUD_NO_CACHE=1 (tests/CMakeLists.txt): these turn it back on.
 std::string with_cache(const TempFolder& home, const std::string& arguments) {
-  return "XDG_CACHE_HOME=" + shell_quote((home.path / "cache").string()) + " " + shell_quote(ISOCLOUD_PROGRAM) + " " +
-         arguments;
+  return "ISOCLOUD_NO_CACHE=0 XDG_CACHE_HOME=" + shell_quote((home.path / "cache").string()) + " " +
+         shell_quote(ISOCLOUD_PROGRAM) + " " + arguments;
 }
 
 std::vector<fs::path> entries(const fs::path& folder) {
@@ -74,10 +74,13 @@ TEST_CASE("--no-cache and ISOCLOUD_NO_CACHE neither use nor fill the cache") {
   TempFolder home("cache-off");
   REQUIRE(points(home, "steiner", "a.ply", "a.json", "", "--no-cache"));
   CHECK(read_file(home.path / "a.json").find("\"cache\": \"off: --no-cache\"") != std::string::npos);
-  REQUIRE(points(home, "steiner", "b.ply", "b.json", "ISOCLOUD_NO_CACHE=1 "));
+  REQUIRE(run_command("ISOCLOUD_NO_CACHE=1 XDG_CACHE_HOME=" + shell_quote((home.path / "cache").string()) + " " +
+                      shell_quote(ISOCLOUD_PROGRAM) + " points steiner --depth 5 -o " + home / "b.ply" + " --stats " +
+                      home / "b.json")
+              .status == 0);
   CHECK(read_file(home.path / "b.json").find("\"cache\": \"off: ISOCLOUD_NO_CACHE is set\"") != std::string::npos);
   CHECK(!fs::exists(cache_of(home)));
-  REQUIRE(points(home, "steiner", "c.ply", "c.json", "ISOCLOUD_NO_CACHE=0 "));
+  REQUIRE(points(home, "steiner", "c.ply", "c.json"));
   CHECK(entries(cache_of(home)).size() == 1);
   CHECK(read_file(home.path / "a.ply") == read_file(home.path / "c.ply"));
 }

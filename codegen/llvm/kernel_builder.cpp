@@ -432,17 +432,6 @@ class KernelBuilder {
 
 }  // namespace
 
-namespace {
-
-void build_groups(llvm::Module& module, const KernelSources& sources, std::string_view prefix, const KernelSet& set,
-                  const std::vector<KernelGroup>& groups) {
-  std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
-  KernelBuilder(module, *ops, prefix).build(sources, set, groups);
-  link_used_evaluator_ops(module, std::move(ops));
-}
-
-}  // namespace
-
 std::vector<KernelGroup> kernel_groups(const KernelSet& set) {
   std::vector<KernelGroup> groups = {KernelGroup::Values};
   if (set.contains(Kernel::Gradient)) groups.push_back(KernelGroup::Gradient);
@@ -452,14 +441,11 @@ std::vector<KernelGroup> kernel_groups(const KernelSet& set) {
   return groups;
 }
 
-void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
-                   const KernelSet& set) {
-  build_groups(module, sources, prefix, set, kernel_groups(set));
-}
-
-void build_kernel_group(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
-                        const KernelSet& set, KernelGroup group) {
-  build_groups(module, sources, prefix, set, {group});
+void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix, const KernelSet& set,
+                   const std::vector<KernelGroup>& groups) {
+  std::unique_ptr<llvm::Module> ops = evaluator_ops(module.getContext());
+  KernelBuilder(module, *ops, prefix).build(sources, set, groups);
+  link_used_evaluator_ops(module, std::move(ops));
 }
 
 }  // namespace isocloud::codegen::llvm_backend

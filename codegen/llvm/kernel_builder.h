@@ -11,23 +11,19 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-// Links evaluator_ops.h (as bitcode) into `module` and defines the kernels
-// of `sources` in `set`, with names from `prefix`. The module must be
-// prepared for its target (prepare_module) first.
-void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
-                   const KernelSet& set = {});
-
 // Kernels that call only each other, so that each group can be compiled in
 // a module of its own, on a thread of its own: f's point and batch
-// kernels, and each further pair that `set` asks for.
+// kernels, and each further pair that a KernelSet asks for.
 enum class KernelGroup { Values, Gradient, Interval, MeanValue, Ray };
 
 // The groups of `set`, in the order of the kernel table.
 std::vector<KernelGroup> kernel_groups(const KernelSet& set);
 
-// As build_kernels, the kernels of `group` only. Refuses a formula past
-// max_compiled_instructions over the whole set, as build_kernels does.
-void build_kernel_group(llvm::Module& module, const KernelSources& sources, std::string_view prefix,
-                        const KernelSet& set, KernelGroup group);
+// Links evaluator_ops.h (as bitcode) into `module` and defines the kernels
+// of `groups` (of `set`), with names from `prefix`. The module must be
+// prepared for its target (prepare_module) first. Refuses a formula past
+// max_compiled_instructions over the whole set.
+void build_kernels(llvm::Module& module, const KernelSources& sources, std::string_view prefix, const KernelSet& set,
+                   const std::vector<KernelGroup>& groups);
 
 }  // namespace isocloud::codegen::llvm_backend

@@ -34,29 +34,16 @@ std::string object_bytes(llvm::Module& module, llvm::TargetMachine& machine) {
   return {bytes.data(), bytes.size()};
 }
 
-// One group's object, in a context and with a target machine of its own, so
-// that groups can be compiled on threads at once.
-std::string group_object(const KernelSources& sources, const KernelSet& set, std::string_view name, KernelGroup group,
-                         std::string_view tag) {
+// The kernels of `groups`, optimised, as an object file or IR text; in a
+// context and with a target machine of its own, so that groups can be
+// compiled on threads at once.
+std::string compile_groups(const KernelSources& sources, const KernelSet& set, std::string_view name,
+                           const std::vector<KernelGroup>& groups, std::string_view tag, bool as_text) {
   auto machine = host_target_machine(true);
   llvm::LLVMContext context;
   llvm::Module module(std::string(name), context);
   prepare_module(module, *machine);
-  build_kernel_group(module, sources, name, set, group);
-  if (!tag.empty()) define_tag(module, name, tag);
-  optimize(module, *machine);
-  return object_bytes(module, *machine);
-}
-
-}  // namespace
-
-std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
-                         std::string_view tag) {
-  auto machine = host_target_machine(true);
-  llvm::LLVMContext context;
-  llvm::Module module(std::string(name), context);
-  prepare_module(module, *machine);
-  build_kernels(module, sources, name, set);
+  build_kernels(module, sources, name, set, groups);
   if (!tag.empty()) define_tag(module, name, tag);
   optimize(module, *machine);
   if (!as_text) return object_bytes(module, *machine);
@@ -64,6 +51,13 @@ std::string module_bytes(const KernelSources& sources, const KernelSet& set, std
   llvm::raw_string_ostream out(text);
   module.print(out, nullptr);
   return text;
+}
+
+}  // namespace
+
+std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
+                         std::string_view tag) {
+  return compile_groups(sources, set, name, kernel_groups(set), tag, as_text);
 }
 
 std::vector<std::string> object_files(const KernelSources& sources, const KernelSet& set, std::string_view name,
@@ -77,7 +71,7 @@ std::vector<std::string> object_files(const KernelSources& sources, const Kernel
     for (std::size_t k; (k = taken++) < groups.size();) {
       const std::size_t g = groups.size() - 1 - k;
       try {
-        objects[g] = group_object(sources, set, name, groups[g], g == 0 ? tag : "");
+        objects[g] = compile_groups(sources, set, name, {groups[g]}, g == 0 ? tag : "", false);
       } catch (...) {
         errors[g] = std::current_exception();
       }
