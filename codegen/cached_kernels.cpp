@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "isocloud/codegen/kernel_cache.h"
@@ -101,24 +102,30 @@ std::optional<CachedKernels> load_cached(const std::string& tag, const KernelSet
 
 std::optional<CachedKernels> compile_cached(const std::string& tag, const KernelSources& sources,
                                            const KernelSet& set) {
-  const std::vector<std::string> objects =
-      jit_module().object_files(sources, set, symbol_prefix, held_text(tag, !sources.use_mean_value));
   const KernelCacheSettings settings = kernel_cache_settings();
   std::error_code error;
   fs::create_directories(settings.folder.parent_path(), error);
   mkdir(settings.folder.c_str(), 0700);  // private, as the XDG base directory rules ask
   const fs::path file = entry_file(settings.folder, tag);
   // Linked beside its final name and renamed there: another process sees
-  // the whole library or none.
+  // the whole library or none. Made first: an unwritable folder costs no
+  // compile that the caller would repeat.
+  std::unique_ptr<TemporaryFile> staging;
   try {
-    TemporaryFile staging(settings.folder, ".staging", ".so");
-    staging.close();
-    link_objects(objects, staging.path());
-    if (std::rename(staging.path().c_str(), file.c_str()) != 0) return std::nullopt;
-    staging.release();
+    staging = std::make_unique<TemporaryFile>(settings.folder, ".staging", ".so");
+    staging->close();
   } catch (const std::runtime_error&) {
     return std::nullopt;
   }
+  const std::vector<std::string> objects =
+      jit_module().object_files(sources, set, symbol_prefix, held_text(tag, !sources.use_mean_value));
+  try {
+    link_objects(objects, staging->path());
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  if (std::rename(staging->path().c_str(), file.c_str()) != 0) return std::nullopt;
+  staging->release();
   auto loaded = open_entry(file, tag, set);  // before evicting, which may take this entry too
   evict(settings.folder, settings.max_bytes);
   return loaded;

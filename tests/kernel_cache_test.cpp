@@ -127,3 +127,14 @@ TEST_CASE("the cache stays within ISOCLOUD_CACHE_MAX_MB, the least recently used
   REQUIRE(points(home, "sphere", "p.ply", "p.json", bound));
   CHECK(read_file(home.path / "p.json").find("\"kernel_sets_compiled\": 1") != std::string::npos);
 }
+
+TEST_CASE("a cache folder that cannot be made leaves the kernels compiled in memory, the same") {
+  TempFolder home("cache-unusable");
+  std::ofstream(home.path / "not-a-folder") << "a file where the cache's parent should be";
+  const std::string run = "ISOCLOUD_NO_CACHE=0 XDG_CACHE_HOME=" + shell_quote((home.path / "not-a-folder").string()) +
+                          " " + shell_quote(ISOCLOUD_PROGRAM) + " points steiner --depth 5 -o ";
+  REQUIRE(run_command(run + home / "a.ply" + " --stats " + home / "a.json").status == 0);
+  CHECK(read_file(home.path / "a.json").find("\"kernel_sets_compiled\": 1") != std::string::npos);
+  REQUIRE(points(home, "steiner", "b.ply", "b.json"));
+  CHECK(read_file(home.path / "a.ply") == read_file(home.path / "b.ply"));
+}
