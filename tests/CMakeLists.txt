@@ -11,6 +11,11 @@ target_compile_definitions(isocloud_test_support PUBLIC
   ISOCLOUD_PROGRAM="$<TARGET_FILE:isocloud>")
 isocloud_warnings(isocloud_test_support)
 
+# Tests compile afresh: thousands of random expressions would each be
+# linked into a kernel cache entry. The kernel cache's own tests turn it on,
+# in folders of their own; this one stays the build's, never the user's.
+set(isocloud_test_environment "ISOCLOUD_NO_CACHE=1;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
+
 # isocloud_test(<name> <sources>...): one doctest program, each TEST_CASE a ctest test.
 # A ';' in a test's name would split it into two ctest tests that match no
 # TEST_CASE and so run nothing, silently: such names are refused here.
@@ -26,11 +31,7 @@ function(isocloud_test name)
   target_link_libraries(${name} PRIVATE isocloud_test_support)
   isocloud_warnings(${name})
   isocloud_needs_modules(${name})
-  # Tests compile afresh: thousands of random expressions would each be
-  # linked into a cache entry. The kernel cache's own tests turn it on, in
-  # folders of their own; this one stays the build's, never the user's.
-  doctest_discover_tests(${name} TEST_PREFIX "${name}: "
-    PROPERTIES ENVIRONMENT "ISOCLOUD_NO_CACHE=1;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES ENVIRONMENT "${isocloud_test_environment}")
 endfunction()
 
 isocloud_test(ir_tests ir_graph_test.cpp ir_interpreter_test.cpp ir_derivative_test.cpp ir_curvature_test.cpp ir_sign_form_test.cpp
@@ -77,7 +78,7 @@ add_test(NAME "browser: the viewer page in headless Chromium"
   COMMAND ${ISOCLOUD_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("browser: the viewer page in headless Chromium" PROPERTIES TIMEOUT 600
-  ENVIRONMENT "ISOCLOUD=$<TARGET_FILE:isocloud>;CHROMIUM=/usr/bin/chromium;NODE_PATH=${PROJECT_SOURCE_DIR}/web/node_modules")
+  ENVIRONMENT "ISOCLOUD=$<TARGET_FILE:isocloud>;CHROMIUM=/usr/bin/chromium;NODE_PATH=${PROJECT_SOURCE_DIR}/web/node_modules;${isocloud_test_environment}")
 add_subdirectory(layering)
 # Sanitizer builds are not meant to be installed: a consumer would need the sanitizer runtime.
 if(NOT ISOCLOUD_SANITIZE)
