@@ -1,5 +1,7 @@
 #include "system.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -18,10 +20,24 @@ void run_program(const std::vector<std::string>& argv, const std::string& purpos
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // The fatal signals wait while the child starts and is recorded: a handler
+  // that ran in between could not kill it (temporaries.h), and the child
+  // would write its output after the handler removed the temporaries. The
+  // child gets this thread's mask as it was.
+  sigset_t fatal, previous;
+  sigemptyset(&fatal);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&fatal, s);
+  pthread_sigmask(SIG_BLOCK, &fatal, &previous);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setsigmask(&attributes, &previous);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
-    throw std::runtime_error("cannot run '" + argv[0] + "' (a C compiler is needed to " + purpose + ")");
-  set_running_child(pid);
+  const bool started = posix_spawnp(&pid, args[0], nullptr, &attributes, args.data(), environ) == 0;
+  posix_spawnattr_destroy(&attributes);
+  if (started) set_running_child(pid);
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  if (!started) throw std::runtime_error("cannot run '" + argv[0] + "' (a C compiler is needed to " + purpose + ")");
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

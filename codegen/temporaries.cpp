@@ -105,15 +105,16 @@ TemporaryFile::TemporaryFile(const fs::path& folder, std::string_view stem, std:
   const fs::path absolute_folder = fs::absolute(folder);
   for (int attempt = 0; fd_ < 0; ++attempt) {
     path_ = absolute_folder / ("." + std::string(stem) + "." + unique_word() + ".tmp" + std::string(extension));
-    fd_ = open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd_ < 0 && (errno != EEXIST || attempt == 100)) throw std::runtime_error(std::strerror(errno));
-  }
-  try {
+    // Registered before the file exists: a signal that came between the two
+    // would otherwise leave the file behind (any thread may take it).
     slot_ = take_slot(path_.string());
-  } catch (...) {
-    ::close(fd_);
-    unlink(path_.c_str());
-    throw;
+    fd_ = open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ < 0) {
+      const int error = errno;
+      slots[slot_].state.store(Free);
+      slot_ = -1;
+      if (error != EEXIST || attempt == 100) throw std::runtime_error(std::strerror(error));
+    }
   }
 }
 
