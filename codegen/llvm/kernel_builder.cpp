@@ -79,14 +79,8 @@ class KernelBuilder {
 
   void build_group(const KernelSources& s, const KernelSet& set, KernelGroup group) {
     switch (group) {
-      case KernelGroup::Values:
-        point(s.value_program);
-        batch(s.value_program);
-        return;
-      case KernelGroup::Gradient:
-        gradient(s.gradient_program);
-        gradient_batch(s.gradient_program);
-        return;
+      case KernelGroup::Values: return point(s.value_program), batch(s.value_program);
+      case KernelGroup::Gradient: return gradient(s.gradient_program), gradient_batch(s.gradient_program);
       case KernelGroup::Interval: return interval_kernels(Kernel::Interval, Kernel::IntervalBatch, s, set, false);
       case KernelGroup::MeanValue: return interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, s, set, true);
       case KernelGroup::Ray: {
