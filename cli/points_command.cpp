@@ -43,6 +43,9 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
                             {"seconds", cloud.stats.seconds},
                             {"plotting_nodes", cloud.stats.plotting_nodes},
                             {"pruned", cloud.stats.pruned},
+                            {"proven", cloud.stats.proven},
+                            {"refuted", cloud.stats.refuted},
+                            {"shared", cloud.stats.shared},
                             {"stopped", stop_reason_text(cloud.stats.stopped)},
                             {"compile", compile_json()},
                             {"depths", depths}};

@@ -210,7 +210,8 @@ void ReplSession::print_stats() {
   if (!kept) throw std::runtime_error("stats: no point cloud yet (try 'render FILE')");
   const runtime::EngineStats& s = kept->cloud.stats;
   out_ << kept->cloud.points.size() << " points in " << format_seconds(s.seconds) << "; " << s.plotting_nodes
-       << " plotting nodes, " << s.pruned << " pruned"
+       << " plotting nodes, " << s.pruned << " pruned, " << s.proven << " quandaries proven, " << s.refuted << " refuted, "
+       << s.shared << " shared"
        << (s.stopped == runtime::StopReason::Finished ? "" : "; stopped: " + stop_reason_text(s.stopped)) << "\n";
   for (std::size_t d = 0; d < s.depths.size(); ++d)
     out_ << "  depth " << d << ": " << s.depths[d].nodes << " nodes, " << s.depths[d].interval_evaluations

@@ -1,7 +1,8 @@
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(runtime
   SOURCES engine.cpp octree_worker.cpp plot_block.cpp implicit_set.cpp set_exclusion.cpp
-    curve_projection.cpp large_allocator.cpp point_arena.cpp surface_compiler.cpp ply_writer.cpp
+    curve_projection.cpp quandary_search.cpp singular_points.cpp large_allocator.cpp point_arena.cpp surface_compiler.cpp ply_writer.cpp
   DEPENDS isocloud::codegen isocloud::ir
   PRIVATE_DEPENDS TBB::tbb
-  INTERNAL_HEADERS octree_worker.h plot_block.h point_arena.h set_exclusion.h)
+  INTERNAL_HEADERS octree_worker.h plot_block.h point_arena.h quandary_search.h set_exclusion.h
+    singular_points.h)

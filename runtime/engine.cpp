@@ -31,6 +31,9 @@ void merge(EngineStats& into, const EngineStats& part) {
   }
   into.plotting_nodes += part.plotting_nodes;
   into.pruned += part.pruned;
+  into.proven += part.proven;
+  into.refuted += part.refuted;
+  into.shared += part.shared;
   into.off_curve += part.off_curve;
 }
 

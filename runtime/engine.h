@@ -83,6 +83,14 @@ struct EngineStats {
   std::vector<DepthStats> depths;  // index: depth
   std::uint64_t plotting_nodes = 0;  // nodes at the plot depth that survived the exclusion test
   std::uint64_t pruned = 0;
+  // Surfaces' quandaries in which the search found the other sign (kept,
+  // with a point on the surface), and those dropped as distant from it to
+  // first order or excluded over their sub-nodes.
+  std::uint64_t proven = 0;
+  std::uint64_t refuted = 0;
+  // Surfaces' sign-change nodes whose zeros all lie on an upper face, held
+  // by the node across it.
+  std::uint64_t shared = 0;
   std::uint64_t off_curve = 0;  // curve plotting nodes dropped: their projection did not converge inside them
   double seconds = 0;
   StopReason stopped = StopReason::Finished;

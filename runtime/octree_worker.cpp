@@ -30,7 +30,7 @@ OctreeWorker::OctreeWorker(SharedRun& run)
       sides_{std::ldexp(options_.box.hi[0] - options_.box.lo[0], -options_.depth),
              std::ldexp(options_.box.hi[1] - options_.box.lo[1], -options_.depth),
              std::ldexp(options_.box.hi[2] - options_.box.lo[2], -options_.depth)},
-      cell_size_(std::max({sides_[0], sides_[1], sides_[2]})) {}
+      cell_size_(std::max({sides_[0], sides_[1], sides_[2]})), singular_points_(sides_) {}
 
 void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) {
   pending_.clear();
@@ -93,6 +93,9 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     auto& v = values_[0];
     set_.functions[0].get().gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), v[0].data(),
                                            v[1].data(), v[2].data(), v[3].data());
+    out.stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
+        singular_points_.test(set_.functions[0], n, {points_[0].data(), points_[1].data(), points_[2].data()},
+                              {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, singular_.data());
   }
   if (n == 0) {
     pending_.clear();
@@ -147,7 +150,7 @@ void OctreeWorker::surface_point(std::size_t i, CloudPoint& point) const {
   point.depth = static_cast<std::uint8_t>(options_.depth);
   point.kind = set_.kind;
   point.object = set_.object;
-  if (rules::singular(length, cell_size_, pending_[i].corner_spread[0])) point.flags |= Singular;
+  if (singular_[i]) point.flags |= Singular;
   for (std::size_t a = 0; a < 3; ++a) {
     point.position[a] = static_cast<float>(pending_[i].position[a]);
     point.normal[a] = length > 0 && std::isfinite(length) ? static_cast<float>(g[a] / length) : 0.0F;

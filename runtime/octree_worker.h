@@ -15,6 +15,7 @@
 #include "plot_block.h"
 #include "point_arena.h"
 #include "set_exclusion.h"
+#include "singular_points.h"
 
 namespace isocloud::runtime {
 
@@ -94,6 +95,8 @@ class OctreeWorker {
   // Each function's value and gradient at points_ (one for a surface).
   std::array<std::array<Column, 4>, 2> values_{};
   std::array<bool, CurveProjector::capacity> on_curve_{};
+  SingularPoints singular_points_;
+  std::array<bool, normal_batch> singular_{};
 };
 
 }  // namespace isocloud::runtime

@@ -16,11 +16,15 @@ std::array<int, 3> plotting_node(int p, int c) {
 
 BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options)
     : set_(set), exclusion_(exclusion), options_(options), depth_(options.depth),
+      half_diagonal_(0.5 * std::ldexp(std::hypot(options.box.hi[0] - options.box.lo[0], options.box.hi[1] - options.box.lo[1],
+                                                  options.box.hi[2] - options.box.lo[2]),
+                                       -options.depth)),
       may_have_poles_(std::any_of(set.functions.begin(), set.functions.end(),
                                   [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
 void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, EngineStats& stats) {
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
+  block_ = block;
   for (std::size_t a = 0; a < 3; ++a) {
     for (int i = -1; i <= side - 1; ++i)
       axis_[a][static_cast<std::size_t>(i + 1)] =
@@ -30,6 +34,7 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
   evaluate_lattice(stats);
   sample_corners();
   settle_plotting_nodes(stats);
+  search_quandaries(stats);
   for (int p = 0; p < 8; ++p) {
     if (!parent_holds_[static_cast<std::size_t>(p)]) continue;
     for (int c = 0; c < 8; ++c) {
@@ -137,12 +142,65 @@ void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
   test_cells(cells_, stats);
 }
 
+// Whether a plotting node of the block that may hold the set is a
+// quandary: no sign change of every function, though some corner is finite.
+bool BlockPlotter::quandary(int u, int v, int w) const {
+  const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  return !rules::changes_sign(sampled) && (sampled & rules::Finite) != 0;
+}
+
+// A surface's quandaries, searched for a point of the other sign, all of the
+// block's in one call; not where f may have poles (there a change of sign
+// may be a jump through infinity), nor without pruning, which keeps every
+// quandary anyway, at its centre, as the paper's plain subdivision does.
+void BlockPlotter::search_quandaries(EngineStats& stats) {
+  search_slot_.fill(not_searched);
+  if (set_.functions.size() != 1 || may_have_poles_ || !options_.prune) return;
+  std::size_t n = 0;
+  for (int node = 0; node < 64; ++node) {
+    const int u = node & 3, v = (node >> 2) & 3, w = node >> 4;
+    if (presence_[at(u, v, w)] != Presence::Present || !quandary(u, v, w)) continue;
+    if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
+    const rules::Corners corner = corners(0, u, v, w);
+    QuandarySearch::Node& q = quandaries_[n];
+    q.lo = lo(u, v, w);
+    q.hi = hi(u, v, w);
+    q.half_diagonal = half_diagonal_;
+    q.sign = (sampled_[static_cast<std::size_t>(node)] & rules::AtLeastZero) != 0 ? 1.0 : -1.0;
+    q.nearest_value = INFINITY;
+    for (std::size_t k = 0; k < 8; ++k) {
+      if (!(std::fabs(corner[k]) < std::fabs(q.nearest_value))) continue;
+      q.nearest_value = corner[k];
+      for (std::size_t a = 0; a < 3; ++a) q.nearest[a] = ((k >> a) & 1) != 0 ? q.hi[a] : q.lo[a];
+    }
+    search_slot_[static_cast<std::size_t>(node)] = static_cast<std::uint8_t>(n++);
+  }
+  if (n > 0) stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += search_.search(set_.functions[0], n, quandaries_.data(), searched_.data());
+}
+
+// Whether a surface's node with a sign change only touches one of its upper
+// faces, which the node across holds (rules::zeros_on_upper_faces); at the
+// box's upper faces there is no node across.
+bool BlockPlotter::held_across_upper_face(int u, int v, int w) const {
+  const unsigned axes = rules::zeros_on_upper_faces(corners(0, u, v, w));
+  const int local[3] = {u, v, w};
+  const std::int64_t last = (std::int64_t{1} << depth_) - 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (((axes >> a) & 1) != 0 && 4 * block_[a] + local[a] < last) return true;
+  }
+  return false;
+}
+
 void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats) {
   ++stats.plotting_nodes;
   const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   PendingPoint point{};
   const bool surface = set_.functions.size() == 1;
   if (rules::changes_sign(sampled)) {
+    if (surface && (sampled & rules::Zero) != 0 && held_across_upper_face(u, v, w)) {
+      ++stats.shared;
+      return;
+    }
     const rules::Corners first = corners(0, u, v, w);
     point.corner_spread[0] = rules::corner_spread(first);
     if (!surface) point.corner_spread[1] = rules::corner_spread(corners(1, u, v, w));
@@ -156,17 +214,43 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
     // nothing says where in the node a zero would be, so it holds no point.
     ++stats.pruned;
     return;
-  } else if (!options_.prune || !pruned(u, v, w, stats)) {
-    // The paper's quandary: no sign change, yet the test cannot exclude it.
-    // On a surface, f does not cross zero there, so no normal is meaningful.
-    for (std::size_t k = 0; k < set_.functions.size(); ++k) point.corner_spread[k] = rules::corner_spread(corners(k, u, v, w));
-    point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
-    point.flags = static_cast<std::uint8_t>(surface ? Quandary | Singular : Quandary);
-  } else {
-    ++stats.pruned;
+  } else if (!keep_quandary(u, v, w, point, stats)) {
     return;
   }
   out.push_back(point);
+}
+
+// The paper's quandary: no sign change, yet the test cannot exclude it. A
+// surface's holds the surface where the search found the other sign; else,
+// with pruning, it is dropped when its centre is distant from the surface to
+// first order, when pruning says so, or when the test excludes all of its
+// sub-nodes. A kept one's point is its centre.
+bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats) {
+  point.flags = Quandary;
+  const std::uint8_t slot = search_slot_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  const QuandarySearch::Result* searched = slot != not_searched ? &searched_[slot] : nullptr;
+  if (searched != nullptr && searched->found) {
+    ++stats.proven;
+    point.position = searched->point;
+    return true;
+  }
+  if (options_.prune) {
+    if (searched != nullptr && distant(searched->centre_value, searched->centre_slope, half_diagonal_)) {
+      ++stats.refuted;
+      return false;
+    }
+    if (pruned(u, v, w, stats)) {
+      ++stats.pruned;
+      return false;
+    }
+    if (searched != nullptr && excluded_below(u, v, w, stats)) {
+      ++stats.refuted;
+      return false;
+    }
+  }
+  for (std::size_t k = 0; k < set_.functions.size(); ++k) point.corner_spread[k] = rules::corner_spread(corners(k, u, v, w));
+  point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
+  return true;
 }
 
 // Section II-A: a node is a false positive when three or more of its 26
@@ -187,6 +271,37 @@ bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
     for (std::size_t other : cells_) present += presence_[other] == Presence::Present;
   }
   return rules::false_positive(present);
+}
+
+// Whether the exclusion test excludes every sub-node two levels below the
+// node (its eight children, then the children of those that survive):
+// enclosures shrink with their boxes, so a quandary that holds no surface
+// but that the test could not exclude, a near miss of f in a valley, often
+// is there. Sound as the test is.
+bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
+  const int local[3] = {u, v, w};
+  std::array<std::int64_t, 3> node{};
+  for (std::size_t a = 0; a < 3; ++a) node[a] = 4 * block_[a] + local[a];
+  const auto side_at = [&](std::size_t a, std::int64_t i, int depth) {
+    return isocloud_iv_make(rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], i, depth),
+                            rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], i + 1, depth));
+  };
+  for (int c = 0; c < 8; ++c) {
+    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = side_at(a, 2 * node[a] + ((c >> a) & 1), depth_ + 1);
+  }
+  std::array<bool, 8> child_holds{};
+  exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), child_holds.data());
+  std::size_t n = 0;
+  for (int c = 0; c < 8; ++c) {
+    if (!child_holds[static_cast<std::size_t>(c)]) continue;
+    for (int g = 0; g < 8; ++g, ++n) {
+      for (std::size_t a = 0; a < 3; ++a)
+        boxes_[a][n] = side_at(a, 4 * node[a] + 2 * ((c >> a) & 1) + ((g >> a) & 1), depth_ + 2);
+    }
+  }
+  exclusion_.test(n, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());
+  stats.depths[static_cast<std::size_t>(depth_)].interval_evaluations += 8 + n;
+  return std::none_of(holds_.begin(), holds_.begin() + static_cast<std::ptrdiff_t>(n), [](bool h) { return h; });
 }
 
 // How close the centre of each node of the block and its shell is to the

@@ -10,6 +10,7 @@
 
 #include "isocloud/runtime/engine.h"
 #include "isocloud/runtime/plotting_rules.h"
+#include "quandary_search.h"
 #include "set_exclusion.h"
 
 namespace isocloud::runtime {
@@ -43,8 +44,13 @@ class BlockPlotter {
   void sample_corners();
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
   void settle_plotting_nodes(EngineStats& stats);
+  void search_quandaries(EngineStats& stats);
+  bool quandary(int u, int v, int w) const;
+  bool held_across_upper_face(int u, int v, int w) const;
   void emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats);
+  bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
+  bool excluded_below(int u, int v, int w, EngineStats& stats);
   void measure_closeness(EngineStats& stats);
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
   void set_box(std::size_t slot, int u, int v, int w, int width);
@@ -60,6 +66,8 @@ class BlockPlotter {
   SetExclusion& exclusion_;
   const EngineOptions& options_;
   int depth_;  // the plot depth
+  Cell block_{};
+  double half_diagonal_;  // of a plotting node
   // axis_[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
   std::array<std::array<double, side + 1>, 3> axis_{};
   std::array<bool, 8> parent_holds_{};
@@ -77,6 +85,13 @@ class BlockPlotter {
   // Whether some function may have a pole: then every plotting node is
   // tested, and one that may hold a pole holds no point (docs/algorithm.md).
   bool may_have_poles_;
+  // The quandary search's nodes and results, and each plotting node's slot
+  // in them (or none).
+  QuandarySearch search_;
+  std::array<QuandarySearch::Node, 64> quandaries_{};
+  std::array<QuandarySearch::Result, 64> searched_{};
+  std::array<std::uint8_t, 64> search_slot_{};
+  static constexpr std::uint8_t not_searched = 0xff;
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
 };

@@ -30,14 +30,23 @@ using Corners = std::array<double, 8>;
 // finite value <= 0 and >= 0 (NaN, f undefined there, and an infinity, a pole
 // or an overflow, count as neither sign: they say nothing of where f is zero;
 // docs/algorithm.md, "Undefined and infinite values"), Finite for a finite
-// value. A node's corners say what their bits or'ed together say.
-enum SampleBit : std::uint8_t { AtMostZero = 1, AtLeastZero = 2, Finite = 4 };
+// value, Zero for an exact zero. A node's corners say what their bits or'ed
+// together say.
+enum SampleBit : std::uint8_t { AtMostZero = 1, AtLeastZero = 2, Finite = 4, Zero = 8 };
 inline std::uint8_t sample_bits(double v);
 inline std::uint8_t sample_bits(const Corners& corner);
 inline bool changes_sign(std::uint8_t bits) { return (bits & (AtMostZero | AtLeastZero)) == (AtMostZero | AtLeastZero); }
 
 // Point sampling: some finite corner value <= 0 and some >= 0.
 inline bool changes_sign(const Corners& corner);
+
+// The axes (bit a for axis a) on whose upper face lie all of a node's zero
+// corners, while its other corners are of one strict sign and the face's of
+// that sign or zero: the surface only touches that face from this node. The
+// node across the face has those zeros on its lower face and holds them, so
+// that a surface on a lattice plane (or a line or point on the lattice)
+// gives one point per cell, not one per node that shares it.
+inline unsigned zeros_on_upper_faces(const Corners& corner);
 
 // Whether some corner value is finite: a node without one, and without a
 // sign change, holds no point.
@@ -88,7 +97,7 @@ inline bool meets(const Box& region, const std::array<double, 3>& lo, const std:
 inline std::uint8_t sample_bits(double v) {
   const bool finite = std::isfinite(v);
   return static_cast<std::uint8_t>((finite && v <= 0 ? AtMostZero : 0) | (finite && v >= 0 ? AtLeastZero : 0) |
-                                   (finite ? Finite : 0));
+                                   (finite ? Finite : 0) | (v == 0 ? Zero : 0));
 }
 
 inline std::uint8_t sample_bits(const Corners& corner) {
@@ -98,6 +107,25 @@ inline std::uint8_t sample_bits(const Corners& corner) {
 }
 
 inline bool changes_sign(const Corners& corner) { return changes_sign(sample_bits(corner)); }
+
+inline unsigned zeros_on_upper_faces(const Corners& corner) {
+  unsigned axes = 0;
+  for (int a = 0; a < 3; ++a) {
+    bool below_positive = true, below_negative = true, face_not_negative = true, face_not_positive = true;
+    for (std::size_t k = 0; k < 8; ++k) {
+      const double v = corner[k];
+      if (((k >> a) & 1) == 0) {
+        below_positive = below_positive && v > 0;
+        below_negative = below_negative && v < 0;
+      } else {
+        face_not_negative = face_not_negative && v >= 0;
+        face_not_positive = face_not_positive && v <= 0;
+      }
+    }
+    if ((below_positive && face_not_negative) || (below_negative && face_not_positive)) axes |= 1U << a;
+  }
+  return axes;
+}
 
 inline bool some_finite(const Corners& corner) { return (sample_bits(corner) & Finite) != 0; }
 

@@ -47,6 +47,8 @@ target_link_libraries(polynomial_tests PRIVATE isocloud::codegen)
 isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp
   runtime_undefined_values_test.cpp)
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)
+isocloud_test(fidelity_tests runtime_fidelity_test.cpp)
+target_link_libraries(fidelity_tests PRIVATE isocloud::runtime)
 isocloud_test(backend_agreement_tests backend_agreement_test.cpp)
 target_link_libraries(backend_agreement_tests PRIVATE isocloud::runtime)
 isocloud_test(render_tests render_test.cpp render_camera_test.cpp render_contours_test.cpp render_raycast_test.cpp)

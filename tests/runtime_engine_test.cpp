@@ -173,7 +173,8 @@ TEST_CASE("no false exclusion: every root on random lines has a point within a n
 }
 
 // The oracle: f at every corner of the plot grid, by the interpreter; a cell
-// holds the surface by point sampling when its corners change sign.
+// holds the surface by point sampling when its corners change sign, unless
+// its zeros only touch an upper face, which the cell across holds.
 std::set<std::array<long, 3>> sign_change_cells(Surface& s, int depth, double half_width) {
   ir::Interpreter f(ir::Tape(s.graph, std::vector<ir::NodeId>{s.root}));
   const long n = 1L << depth;
@@ -186,6 +187,27 @@ std::set<std::array<long, 3>> sign_change_cells(Surface& s, int depth, double ha
         const auto x = [&](long c) { return -half_width + h * static_cast<double>(c); };
         value[at(i, j, k)] = f(x(i), x(j), x(k));
       }
+  // Whether the cell's zeros only touch one of its upper faces from one side
+  // (inside the box): the cell across holds them.
+  const auto touches_upper_face_only = [&](long i, long j, long k) {
+    const long cell[3] = {i, j, k};
+    for (int axis = 0; axis < 3; ++axis) {
+      if (cell[axis] == n - 1) continue;
+      bool lower_positive = true, lower_negative = true, upper_positive = true, upper_negative = true;
+      for (int c = 0; c < 8; ++c) {
+        const double v = value[at(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))];
+        if (((c >> axis) & 1) != 0) {
+          upper_positive = upper_positive && v >= 0;
+          upper_negative = upper_negative && v <= 0;
+        } else {
+          lower_positive = lower_positive && v > 0;
+          lower_negative = lower_negative && v < 0;
+        }
+      }
+      if ((lower_positive && upper_positive) || (lower_negative && upper_negative)) return true;
+    }
+    return false;
+  };
   std::set<std::array<long, 3>> cells;
   for (long k = 0; k < n; ++k)
     for (long j = 0; j < n; ++j)
@@ -196,7 +218,7 @@ std::set<std::array<long, 3>> sign_change_cells(Surface& s, int depth, double ha
           negative = negative || v <= 0;
           positive = positive || v >= 0;
         }
-        if (negative && positive) cells.insert({i, j, k});
+        if (negative && positive && !touches_upper_face_only(i, j, k)) cells.insert({i, j, k});
       }
   return cells;
 }

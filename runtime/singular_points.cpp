@@ -1,0 +1,180 @@
+#include "singular_points.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isocloud::runtime {
+
+namespace {
+
+using Vec = std::array<double, 3>;
+using Mat = std::array<Vec, 3>;
+
+// The probe along the normal that screens the points, in nodes: a point is
+// a candidate when |grad f| <= screen h |H n|, with H n from the gradient's
+// change over the probe (the first-order change across a few nodes no larger
+// than the second-order one), which every point within a node diagonal of
+// a singular point is.
+constexpr double probe_step = 0.5;
+constexpr double screen = 2.5;
+// The Newton iteration on grad f = 0: its Hessian by forward differences of
+// the gradient, a sixteenth of a node long, and its steps.
+constexpr double difference_step = 1.0 / 16;
+constexpr int iterations = 8;
+constexpr double damping = 1e-4;
+// Where the walk ends, grad f must have all but vanished and f be zero
+// against its change across a node (first and second order). Between two
+// sheets that come close without meeting, or that touch along a curve, the
+// walk stalls between them, where |f| is of the order of the gap squared: it
+// passes only where the gap is below about 3% of a node, so that the flag
+// stays on the touching curve rather than spreading over a band of the
+// sheets (a hundred times this value flagged bands ten nodes wide).
+constexpr double critical_slope = 0.1;
+constexpr double critical_value = 1e-4;
+
+// |v|: the plain square root, std::hypot (slow) only where the squares overflow.
+double norm(const Vec& v) {
+  const double squares = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  return std::isfinite(squares) ? std::sqrt(squares) : std::hypot(v[0], v[1], v[2]);
+}
+
+double determinant(const Mat& a) {
+  return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+// The damped least-squares Newton step on grad f = 0, d = -(H^2 + lambda I)^-1 H g
+// with lambda = damping |H|^2: Newton's step along H's large eigenvalues, next
+// to none along the small ones, as along a line of critical points where
+// two sheets cross (H is singular there, and nearly so beside it, where a
+// full step would be wild). By Cramer's rule; zero where H vanishes.
+Vec critical_step(const Mat& h, const Vec& g) {
+  double frobenius = 0;
+  for (const Vec& row : h) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+  Mat a{};
+  Vec b{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    b[i] = -(h[i][0] * g[0] + h[i][1] * g[1] + h[i][2] * g[2]);
+    for (std::size_t j = 0; j < 3; ++j) a[i][j] = h[i][0] * h[0][j] + h[i][1] * h[1][j] + h[i][2] * h[2][j] + (i == j ? damping * frobenius : 0);
+  }
+  const double det = determinant(a);
+  if (!(det > 0) || !std::isfinite(det)) return {0, 0, 0};
+  Vec d{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    Mat replaced = a;
+    for (std::size_t r = 0; r < 3; ++r) replaced[r][c] = b[r];
+    d[c] = determinant(replaced) / det;
+  }
+  return d;
+}
+
+}  // namespace
+
+
+SingularPoints::SingularPoints(const std::array<double, 3>& node)
+    : h_(std::max({node[0], node[1], node[2]})), reach_(std::hypot(node[0], node[1], node[2])) {}
+
+void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
+  f.gradient_batch(n, at_[0].data(), at_[1].data(), at_[2].data(), out_[0].data(), out_[1].data(), out_[2].data(), out_[3].data());
+  evaluations_ += n;
+}
+
+std::uint64_t SingularPoints::test(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
+                                   const std::array<const double*, 4>& value, bool* singular) {
+  evaluations_ = 0;
+  for (auto& column : at_) column.resize(std::max(column.size(), 3 * n));
+  for (auto& column : out_) column.resize(std::max(column.size(), 3 * n));
+  probe(f, n, at, value, singular);
+  walks_.clear();
+  for (std::size_t i : candidates_) {
+    const Vec p{at[0][i], at[1][i], at[2][i]}, g{value[1][i], value[2][i], value[3][i]};
+    walks_.push_back({i, p, norm(g), p, value[0][i], g, 0, true});
+  }
+  newton(f, walks_);
+  for (const Candidate& w : walks_) {
+    const Vec moved{w.at[0] - w.start[0], w.at[1] - w.start[1], w.at[2] - w.start[2]};
+    singular[w.index] = norm(moved) <= reach_ && norm(w.gradient) <= critical_slope * h_ * w.hessian &&
+                        std::fabs(w.value) <= critical_value * h_ * (w.start_slope + h_ * w.hessian);
+  }
+  return evaluations_;
+}
+
+// Every point whose gradient is not finite is singular; the candidates are
+// the others that pass the screen.
+void SingularPoints::probe(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
+                           const std::array<const double*, 4>& value, bool* singular) {
+  candidates_.clear();
+  probed_.clear();
+  const double step = probe_step * h_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec g{value[1][i], value[2][i], value[3][i]};
+    const double slope = norm(g);
+    singular[i] = !std::isfinite(slope);
+    if (singular[i]) continue;
+    if (slope == 0) {
+      candidates_.push_back(i);
+      continue;
+    }
+    for (std::size_t a = 0; a < 3; ++a) at_[a][probed_.size()] = at[a][i] + step * g[a] / slope;
+    probed_.push_back(i);
+  }
+  evaluate(f, probed_.size());
+  for (std::size_t k = 0; k < probed_.size(); ++k) {
+    const std::size_t i = probed_[k];
+    const Vec change{out_[1][k] - value[1][i], out_[2][k] - value[2][i], out_[3][k] - value[3][i]};
+    const double slope = norm({value[1][i], value[2][i], value[3][i]});
+    if (slope <= screen * h_ * norm(change) / step) candidates_.push_back(i);
+  }
+  std::sort(candidates_.begin(), candidates_.end());
+}
+
+// Newton's iteration on grad f = 0 from each candidate, all candidates in
+// each batch; a walk that strays beyond twice the reach stops.
+void SingularPoints::newton(const SurfaceFunctions& f, std::vector<Candidate>& walks) {
+  const double eps = difference_step * h_;
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    std::size_t m = 0;
+    for (const Candidate& w : walks) {
+      if (!w.alive) continue;
+      for (std::size_t a = 0; a < 3; ++a, ++m) {
+        for (std::size_t b = 0; b < 3; ++b) at_[b][m] = w.at[b] + (a == b ? eps : 0);
+      }
+    }
+    if (m == 0) return;
+    evaluate(f, m);
+    m = 0;
+    for (Candidate& w : walks) {
+      if (!w.alive) continue;
+      Mat h{};
+      for (std::size_t a = 0; a < 3; ++a, ++m) {
+        for (std::size_t b = 0; b < 3; ++b) h[b][a] = (out_[1 + b][m] - w.gradient[b]) / eps;
+      }
+      for (std::size_t a = 0; a < 3; ++a) {
+        for (std::size_t b = 0; b < a; ++b) h[a][b] = h[b][a] = 0.5 * (h[a][b] + h[b][a]);
+      }
+      w.hessian = std::sqrt(h[0][0] * h[0][0] + h[1][1] * h[1][1] + h[2][2] * h[2][2] +
+                            2 * (h[0][1] * h[0][1] + h[0][2] * h[0][2] + h[1][2] * h[1][2]));
+      const Vec d = critical_step(h, w.gradient);
+      for (std::size_t a = 0; a < 3; ++a) w.at[a] += d[a];
+      const Vec moved{w.at[0] - w.start[0], w.at[1] - w.start[1], w.at[2] - w.start[2]};
+      w.alive = std::isfinite(w.hessian) && norm(moved) <= 2 * reach_;
+    }
+    std::size_t k = 0;
+    for (const Candidate& w : walks) {
+      if (!w.alive) continue;
+      for (std::size_t a = 0; a < 3; ++a) at_[a][k] = w.at[a];
+      ++k;
+    }
+    evaluate(f, k);
+    k = 0;
+    for (Candidate& w : walks) {
+      if (!w.alive) continue;
+      w.value = out_[0][k];
+      w.gradient = {out_[1][k], out_[2][k], out_[3][k]};
+      w.alive = std::isfinite(w.value) && std::isfinite(norm(w.gradient));
+      ++k;
+    }
+  }
+}
+
+}  // namespace isocloud::runtime

@@ -1,0 +1,54 @@
+// The singular flag of a surface's points (docs/algorithm.md, "Singular
+// points"): a point is singular when the surface has a singular point,
+// f = 0 and grad f = 0, within one node diagonal of it (where sheets cross,
+// on rays, at a cone's apex, at an isolated point). It is a property of the
+// point and the surface near it, not of where the lattice falls, and two
+// sheets that come close without meeting have no such point between them.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "isocloud/runtime/surface_functions.h"
+
+namespace isocloud::runtime {
+
+class SingularPoints {
+ public:
+  // node: the sides of a plotting node.
+  explicit SingularPoints(const std::array<double, 3>& node);
+
+  // singular[i] for the n points at (x, y, z)[i], where f and its gradient
+  // are value[0..3][i]. Returns the gradient evaluations made.
+  std::uint64_t test(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
+                     const std::array<const double*, 4>& value, bool* singular);
+
+ private:
+  // A candidate's Newton walk towards a critical point of f.
+  struct Candidate {
+    std::size_t index;
+    std::array<double, 3> start;
+    double start_slope;  // |grad f| at the start
+    std::array<double, 3> at;
+    double value;
+    std::array<double, 3> gradient;
+    double hessian;  // its Frobenius norm at the last step
+    bool alive;
+  };
+  void probe(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
+             const std::array<const double*, 4>& value, bool* singular);
+  void newton(const SurfaceFunctions& f, std::vector<Candidate>& candidates);
+  void evaluate(const SurfaceFunctions& f, std::size_t n);
+
+  double h_;      // the node's largest side
+  double reach_;  // its diagonal
+  std::vector<std::size_t> candidates_, probed_;
+  std::vector<Candidate> walks_;
+  std::array<std::vector<double>, 3> at_;
+  std::array<std::vector<double>, 4> out_;
+  std::uint64_t evaluations_ = 0;
+};
+
+}  // namespace isocloud::runtime
