@@ -365,6 +365,37 @@ TEST_CASE("property: high-degree products and sums have no point farther than tw
   }
 }
 
+TEST_CASE("every one of the 192 nodes of T9(x) + T9(y) + T9(z) + 1 is flagged singular, and no other point is") {
+  Surface s("T(9, x) + T(9, y) + T(9, z) + 1");
+  runtime::EngineOptions options;
+  options.box = {{-1.1, -1.1, -1.1}, {1.1, 1.1, 1.1}};
+  options.depth = 7;
+  const runtime::PointCloud cloud = runtime::generate(runtime::compile_surface(s.graph, s.root, runtime::ExclusionTest::MeanValue), options);
+  const double h = 2.2 / 128;
+  // The nodes: every coordinate a critical point cos(k pi / 9) of T9, one with T9 = 1, two with T9 = -1.
+  std::vector<Vec3> nodes;
+  for (int a = 2; a <= 8; a += 2) {
+    for (int b = 1; b <= 7; b += 2) {
+      for (int c = 1; c <= 7; c += 2) {
+        const double p = std::cos(a * pi / 9), q = std::cos(b * pi / 9), r = std::cos(c * pi / 9);
+        for (const Vec3& node : {Vec3{p, q, r}, Vec3{q, p, r}, Vec3{q, r, p}}) nodes.push_back(node);
+      }
+    }
+  }
+  const testing::PointIndex singular(cloud, h, [](const runtime::CloudPoint& p) { return (p.flags & runtime::Singular) != 0; });
+  std::size_t flagged = 0, stray = 0;
+  for (const Vec3& node : nodes) flagged += singular.any_within(node, std::sqrt(3.0) * h);
+  for (const runtime::CloudPoint& p : cloud.points) {
+    if ((p.flags & runtime::Singular) == 0) continue;
+    double nearest = INFINITY;
+    for (const Vec3& node : nodes) nearest = std::min(nearest, testing::distance(node, testing::position(p)));
+    stray += nearest > 2 * h;
+  }
+  CHECK(nodes.size() == 192);
+  CHECK(flagged == 192);
+  CHECK(stray == 0);
+}
+
 TEST_CASE("a surface on the lattice's planes gives one point per surface cell, and no two points coincide") {
   struct Case {
     const char* formula;
