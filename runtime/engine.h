@@ -53,8 +53,9 @@ struct EngineOptions {
 enum PointFlag : std::uint8_t {
   SignChange = 1,  // every function changes sign at the plotting node's corners
   Quandary = 2,    // kept although some function does not change sign there (rays, cusps, isolated points)
-  // No meaningful normal (tangent): a gradient (nearly) vanishes, a surface's
-  // node is a quandary, or a curve's two gradients are (nearly) parallel.
+  // No meaningful normal (tangent): a surface's point within a node diagonal
+  // of a singular point of the surface (f = 0, grad f = 0), a curve's whose
+  // gradients (nearly) vanish or are (nearly) parallel (docs/algorithm.md).
   Singular = 4,
 };
 

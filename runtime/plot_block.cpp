@@ -165,7 +165,6 @@ void BlockPlotter::search_quandaries(EngineStats& stats) {
     QuandarySearch::Node& q = quandaries_[n];
     q.lo = lo(u, v, w);
     q.hi = hi(u, v, w);
-    q.half_diagonal = half_diagonal_;
     q.sign = (sampled_[static_cast<std::size_t>(node)] & rules::AtLeastZero) != 0 ? 1.0 : -1.0;
     q.nearest_value = INFINITY;
     for (std::size_t k = 0; k < 8; ++k) {

@@ -68,9 +68,7 @@ std::uint64_t QuandarySearch::search(const SurfaceFunctions& f, std::size_t n, c
     const Vec centre{at_[0][i], at_[1][i], at_[2][i]}, g{value_[1][i], value_[2][i], value_[3][i]};
     const double s = nodes[i].sign, value = s * value_[0][i], slope = length(g);
     results[i] = {false, centre, value_[0][i], slope};
-    // A centre distant from the surface to first order rules the node out
-    // (distant), so only the others are searched.
-    walk[i] = {centre, value, g, std::isfinite(value) && std::isfinite(slope) && slope > 0 && !distant(value, slope, nodes[i].half_diagonal)};
+    walk[i] = {centre, value, g, std::isfinite(value) && std::isfinite(slope) && slope > 0};
     if (value <= 0) found(i, nodes[i].nearest, s * nodes[i].nearest_value, centre, value);
   }
   // Each round: down the gradient to the Newton point, then to the minimum of
@@ -128,7 +126,8 @@ std::uint64_t QuandarySearch::search(const SurfaceFunctions& f, std::size_t n, c
       const double v = nodes[i].sign * value_[0][k];
       const Vec z{at_[0][k], at_[1][k], at_[2][k]};
       if (v <= 0) {
-        found(i, next[i].x, next[i].value, z, v);
+        const Walk& from = std::isfinite(next[i].value) ? next[i] : walk[i];
+        found(i, from.x, from.value, z, v);
       } else if (v < next[i].value) {
         const Vec g{value_[1][k], value_[2][k], value_[3][k]};
         next[i] = {z, v, g, std::isfinite(length(g)) && length(g) > 0};

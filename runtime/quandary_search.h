@@ -22,7 +22,6 @@ class QuandarySearch {
 
   struct Node {
     std::array<double, 3> lo, hi;
-    double half_diagonal;
     double sign;                    // +1 or -1: the sign of the node's finite corner values
     std::array<double, 3> nearest;  // the corner of smallest |f|
     double nearest_value;
@@ -37,8 +36,7 @@ class QuandarySearch {
 
   // Searches each node from its centre down the gradient, in rounds of
   // line searches (a Newton step and the parabola's minimum along the line),
-  // batched across nodes; not a node whose centre is distant (below) from
-  // the surface. Returns the gradient evaluations made.
+  // batched across nodes. Returns the gradient evaluations made.
   std::uint64_t search(const SurfaceFunctions& f, std::size_t n, const Node* nodes, Result* results);
 
  private:

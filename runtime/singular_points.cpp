@@ -47,15 +47,25 @@ double determinant(const Mat& a) {
 // with lambda = damping |H|^2: Newton's step along H's large eigenvalues, next
 // to none along the small ones, as along a line of critical points where
 // two sheets cross (H is singular there, and nearly so beside it, where a
-// full step would be wild). By Cramer's rule; zero where H vanishes.
-Vec critical_step(const Mat& h, const Vec& g) {
+// full step would be wild). By Cramer's rule on H and g scaled by 1 / |H|
+// (the step is the same, and the determinant, of degree six in H, neither
+// underflows nor overflows); zero where H vanishes.
+Vec critical_step(const Mat& unscaled, const Vec& gradient) {
   double frobenius = 0;
-  for (const Vec& row : h) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+  for (const Vec& row : unscaled) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+  const double scale = std::sqrt(frobenius);
+  if (!(scale > 0) || !std::isfinite(scale)) return {0, 0, 0};
+  Mat h{};
+  Vec g{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    g[i] = gradient[i] / scale;
+    for (std::size_t j = 0; j < 3; ++j) h[i][j] = unscaled[i][j] / scale;
+  }
   Mat a{};
   Vec b{};
   for (std::size_t i = 0; i < 3; ++i) {
     b[i] = -(h[i][0] * g[0] + h[i][1] * g[1] + h[i][2] * g[2]);
-    for (std::size_t j = 0; j < 3; ++j) a[i][j] = h[i][0] * h[0][j] + h[i][1] * h[1][j] + h[i][2] * h[2][j] + (i == j ? damping * frobenius : 0);
+    for (std::size_t j = 0; j < 3; ++j) a[i][j] = h[i][0] * h[0][j] + h[i][1] * h[1][j] + h[i][2] * h[2][j] + (i == j ? damping : 0);
   }
   const double det = determinant(a);
   if (!(det > 0) || !std::isfinite(det)) return {0, 0, 0};
@@ -93,7 +103,8 @@ std::uint64_t SingularPoints::test(const SurfaceFunctions& f, std::size_t n, con
   newton(f, walks_);
   for (const Candidate& w : walks_) {
     const Vec moved{w.at[0] - w.start[0], w.at[1] - w.start[1], w.at[2] - w.start[2]};
-    singular[w.index] = norm(moved) <= reach_ && norm(w.gradient) <= critical_slope * h_ * w.hessian &&
+    // A walk that met a Hessian not finite (an overflow beside the point) proves nothing.
+    singular[w.index] = std::isfinite(w.hessian) && norm(moved) <= reach_ && norm(w.gradient) <= critical_slope * h_ * w.hessian &&
                         std::fabs(w.value) <= critical_value * h_ * (w.start_slope + h_ * w.hessian);
   }
   return evaluations_;

@@ -121,6 +121,27 @@ TEST_CASE("the mean-value form encloses every sampled value: over a million chec
   CHECK(checks >= 1000000);
 }
 
+TEST_CASE("property: the mean-value form excludes a zero wherever the natural enclosure does, and lies within it") {
+  std::mt19937 rng(85);
+  std::size_t excluded = 0;
+  for (int expression = 0; expression < 200; ++expression) {
+    ir::Graph g;
+    const ir::NodeId f = testing::random_expression(g, rng);
+    // The interpreter: the conformance suite holds every back end to its results, bit for bit.
+    const auto e = codegen::make_evaluator(g, f, {.interval = true, .mean_value = true}, codegen::Backend::Interpreter);
+    for (int k = 0; k < 50; ++k) {
+      const Box b = random_box(rng);
+      const isocloud_interval natural = e->interval(b.side[0], b.side[1], b.side[2]);
+      const isocloud_interval form = e->mean_value(b.side[0], b.side[1], b.side[2]);
+      const bool natural_excludes = !(natural.lo <= 0 && natural.hi >= 0);
+      excluded += natural_excludes;
+      if (natural_excludes) CHECK_FALSE((form.lo <= 0 && form.hi >= 0));
+      if (!std::isnan(form.lo)) CHECK((form.lo >= natural.lo && form.hi <= natural.hi));
+    }
+  }
+  CHECK(excluded > 1000);
+}
+
 TEST_CASE("affine arithmetic encloses every sampled value: over a million checks") {
   const long long checks = check_soundness(84, 300, "affine", [](ir::Graph& g, ir::NodeId f) {
     auto affine = std::make_shared<codegen::AffineEvaluator>(ir::Tape(g, std::vector<ir::NodeId>{f}));

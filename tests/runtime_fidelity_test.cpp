@@ -197,6 +197,33 @@ TEST_CASE("property: a cone's apex has a point, flagged singular, whatever its h
   }
 }
 
+TEST_CASE("property: a cone pinched into two sheets closer than a node keeps both up to their tips") {
+  std::mt19937 rng(1405);
+  std::uniform_real_distribution<double> angle(5, 60), shift(-0.3, 0.3), gap(0.05, 0.4);
+  const int depth = 6;
+  const double h = node_width(depth), diagonal = std::sqrt(3.0) * h;
+  for (int e = 0; e < 12; ++e) {
+    const double t = std::tan(angle(rng) * pi / 180), tip = gap(rng) * h;  // the sheets' tips at w = +-tip
+    const Vec3 centre{shift(rng), shift(rng), shift(rng)};
+    const auto frame = random_frame(rng);
+    const std::string u = local(frame, centre, 0), v = local(frame, centre, 1), w = local(frame, centre, 2);
+    Surface s(u + "^2+" + v + "^2-" + number(t * t) + "*" + w + "^2+" + number(t * t * tip * tip));
+    const runtime::PointCloud cloud = run(s, depth);
+    const testing::PointIndex all(cloud, h);
+    std::size_t missed = 0;
+    for (int a = 0; a < 60; ++a) {
+      for (double along = tip; along <= 10 * h; along += 0.25 * h) {
+        const double phi = 2 * pi * a / 60, radius = t * std::sqrt(along * along - tip * tip);
+        for (double side : {-1.0, 1.0})
+          missed += !all.any_within(from_local(frame, centre, {radius * std::cos(phi), radius * std::sin(phi), side * along}), diagonal);
+      }
+    }
+    CAPTURE(std::atan(t) * 180 / pi);
+    CAPTURE(tip / h);
+    CHECK(missed == 0);
+  }
+}
+
 namespace {
 
 // Two surfaces crossing along lines, each line a point and a unit direction.
