@@ -93,9 +93,13 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     auto& v = values_[0];
     set_.functions[0].get().gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), v[0].data(),
                                            v[1].data(), v[2].data(), v[3].data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const PendingPoint& p = pending_[i];
+      screen_[i] = !p.corners_known || singular_points_.corners_allow(p.position, v[0][i], {v[1][i], v[2][i], v[3][i]}, p.node);
+    }
     out.stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
         singular_points_.test(set_.functions[0], n, {points_[0].data(), points_[1].data(), points_[2].data()},
-                              {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, singular_.data());
+                              {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, screen_.data(), singular_.data());
   }
   if (n == 0) {
     pending_.clear();

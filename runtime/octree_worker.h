@@ -96,7 +96,7 @@ class OctreeWorker {
   std::array<std::array<Column, 4>, 2> values_{};
   std::array<bool, CurveProjector::capacity> on_curve_{};
   SingularPoints singular_points_;
-  std::array<bool, normal_batch> singular_{};
+  std::array<bool, normal_batch> screen_{}, singular_{};
 };
 
 }  // namespace isocloud::runtime

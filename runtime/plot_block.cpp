@@ -208,6 +208,10 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
                          ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
                          : rules::node_centre(lo(u, v, w), hi(u, v, w));
     point.flags = SignChange;
+    if (surface) {
+      point.corners_known = true;
+      point.node = {lo(u, v, w), hi(u, v, w), first};
+    }
   } else if ((sampled & rules::Finite) == 0) {
     // No finite value at any corner (f overflows there, or has a pole):
     // nothing says where in the node a zero would be, so it holds no point.

@@ -12,6 +12,7 @@
 #include "isocloud/runtime/plotting_rules.h"
 #include "quandary_search.h"
 #include "set_exclusion.h"
+#include "singular_points.h"
 
 namespace isocloud::runtime {
 
@@ -21,6 +22,9 @@ struct PendingPoint {
   std::array<double, 3> position;
   std::uint8_t flags;
   std::array<double, max_set_functions> corner_spread;  // max |f_i| over the plotting node's corners
+  // A surface's sign-change node, for the singular test's first screen.
+  bool corners_known;
+  NodeCorners node;
 };
 
 class BlockPlotter {

@@ -10,13 +10,18 @@ namespace {
 using Vec = std::array<double, 3>;
 using Mat = std::array<Vec, 3>;
 
+// The corners' screen: a point passes when |grad f| <= corner_screen reach k,
+// k the largest second-order change 2 |r| / |d|^2 the corners show (r a
+// corner's departure from the tangent plane at p, d its offset from p).
+// Generous, since eight directions can miss part of the Hessian.
+constexpr double corner_screen = 4;
 // The probe along the normal that screens the points, in nodes: a point is
-// a candidate when |grad f| <= screen h |H n|, with H n from the gradient's
+// a candidate when |grad f| <= probe_screen h |H n|, with H n from the gradient's
 // change over the probe (the first-order change across a few nodes no larger
 // than the second-order one), which every point within a node diagonal of
 // a singular point is.
 constexpr double probe_step = 0.5;
-constexpr double screen = 2.5;
+constexpr double probe_screen = 2.5;
 // The Newton iteration on grad f = 0: its Hessian by forward differences of
 // the gradient, a sixteenth of a node long, and its steps.
 constexpr double difference_step = 1.0 / 16;
@@ -89,12 +94,25 @@ void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
   evaluations_ += n;
 }
 
+bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
+                                   const NodeCorners& node) const {
+  double curvature = 0;
+  for (std::size_t k = 0; k < 8; ++k) {
+    Vec d{};
+    for (std::size_t a = 0; a < 3; ++a) d[a] = (((k >> a) & 1) != 0 ? node.hi[a] : node.lo[a]) - p[a];
+    const double squared = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double departure = node.value[k] - value - (gradient[0] * d[0] + gradient[1] * d[1] + gradient[2] * d[2]);
+    if (squared > 0 && std::isfinite(departure)) curvature = std::max(curvature, 2 * std::fabs(departure) / squared);
+  }
+  return !(norm(gradient) > corner_screen * reach_ * curvature);
+}
+
 std::uint64_t SingularPoints::test(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
-                                   const std::array<const double*, 4>& value, bool* singular) {
+                                   const std::array<const double*, 4>& value, const bool* screen, bool* singular) {
   evaluations_ = 0;
   for (auto& column : at_) column.resize(std::max(column.size(), 3 * n));
   for (auto& column : out_) column.resize(std::max(column.size(), 3 * n));
-  probe(f, n, at, value, singular);
+  probe(f, n, at, value, screen, singular);
   walks_.clear();
   for (std::size_t i : candidates_) {
     const Vec p{at[0][i], at[1][i], at[2][i]}, g{value[1][i], value[2][i], value[3][i]};
@@ -111,9 +129,9 @@ std::uint64_t SingularPoints::test(const SurfaceFunctions& f, std::size_t n, con
 }
 
 // Every point whose gradient is not finite is singular; the candidates are
-// the others that pass the screen.
+// the others that pass both screens.
 void SingularPoints::probe(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
-                           const std::array<const double*, 4>& value, bool* singular) {
+                           const std::array<const double*, 4>& value, const bool* screen, bool* singular) {
   candidates_.clear();
   probed_.clear();
   const double step = probe_step * h_;
@@ -121,7 +139,7 @@ void SingularPoints::probe(const SurfaceFunctions& f, std::size_t n, const std::
     const Vec g{value[1][i], value[2][i], value[3][i]};
     const double slope = norm(g);
     singular[i] = !std::isfinite(slope);
-    if (singular[i]) continue;
+    if (singular[i] || !screen[i]) continue;
     if (slope == 0) {
       candidates_.push_back(i);
       continue;
@@ -134,7 +152,7 @@ void SingularPoints::probe(const SurfaceFunctions& f, std::size_t n, const std::
     const std::size_t i = probed_[k];
     const Vec change{out_[1][k] - value[1][i], out_[2][k] - value[2][i], out_[3][k] - value[3][i]};
     const double slope = norm({value[1][i], value[2][i], value[3][i]});
-    if (slope <= screen * h_ * norm(change) / step) candidates_.push_back(i);
+    if (slope <= probe_screen * h_ * norm(change) / step) candidates_.push_back(i);
   }
   std::sort(candidates_.begin(), candidates_.end());
 }

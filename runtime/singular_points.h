@@ -15,15 +15,33 @@
 
 namespace isocloud::runtime {
 
+// A plotting node's box and f at its corners (corner k at offset
+// (k & 1, (k >> 1) & 1, k >> 2)).
+struct NodeCorners {
+  std::array<double, 3> lo, hi;
+  std::array<double, 8> value;
+};
+
 class SingularPoints {
  public:
   // node: the sides of a plotting node.
   explicit SingularPoints(const std::array<double, 3>& node);
 
+  // The first screen, free of evaluations: whether the corners of the
+  // point's node leave room for a singular point within a node diagonal of
+  // the point p, where f and its gradient are `value` and `gradient`. The
+  // corners' departures from the tangent plane at p give the second-order
+  // change of f along eight directions; |grad f| beyond what that change can
+  // cancel within the reach rules a critical point out.
+  bool corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
+                     const NodeCorners& node) const;
+
   // singular[i] for the n points at (x, y, z)[i], where f and its gradient
-  // are value[0..3][i]. Returns the gradient evaluations made.
+  // are value[0..3][i]; only those with screen[i] are tested further (the
+  // others are singular only where the gradient is not finite). Returns the
+  // gradient evaluations made.
   std::uint64_t test(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
-                     const std::array<const double*, 4>& value, bool* singular);
+                     const std::array<const double*, 4>& value, const bool* screen, bool* singular);
 
  private:
   // A candidate's Newton walk towards a critical point of f.
@@ -38,7 +56,7 @@ class SingularPoints {
     bool alive;
   };
   void probe(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
-             const std::array<const double*, 4>& value, bool* singular);
+             const std::array<const double*, 4>& value, const bool* screen, bool* singular);
   void newton(const SurfaceFunctions& f, std::vector<Candidate>& candidates);
   void evaluate(const SurfaceFunctions& f, std::size_t n);
 
