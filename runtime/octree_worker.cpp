@@ -55,7 +55,7 @@ std::vector<Cell> OctreeWorker::surviving_children(const Cell& cell, int depth, 
   stats.depths[static_cast<std::size_t>(depth) + 1].interval_evaluations += 8;
   for (int c = 0; c < 8; ++c) {
     const Cell child = child_of(cell, c);
-    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = side(child[a], depth + 1, static_cast<int>(a));
+    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = rules::lattice_side(options_.box, a, child[a], depth + 1);
   }
   exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());
   std::vector<Cell> kept;
@@ -70,7 +70,7 @@ bool OctreeWorker::in_region(const Cell& cell, int depth) const {
   if (!options_.region && options_.half_spaces.empty()) return true;
   std::array<double, 3> lo{}, hi{};
   for (std::size_t a = 0; a < 3; ++a) {
-    const isocloud_interval s = side(cell[a], depth, static_cast<int>(a));
+    const isocloud_interval s = rules::lattice_side(options_.box, a, cell[a], depth);
     lo[a] = s.lo;
     hi[a] = s.hi;
   }
@@ -180,14 +180,6 @@ void OctreeWorker::curve_point(std::size_t i, CloudPoint& point) const {
     point.position[a] = static_cast<float>(pending_[i].position[a]);
     point.normal[a] = singular ? 0.0F : static_cast<float>(t[a] / length);
   }
-}
-
-// A side of a cell at `depth`, on the one lattice (rules::lattice_coordinate),
-// so that the boxes of neighbouring cells share their faces exactly.
-isocloud_interval OctreeWorker::side(std::int64_t i, int depth, int axis) const {
-  const double lo = options_.box.lo[static_cast<std::size_t>(axis)];
-  const double hi = options_.box.hi[static_cast<std::size_t>(axis)];
-  return isocloud_iv_make(rules::lattice_coordinate(lo, hi, i, depth), rules::lattice_coordinate(lo, hi, i + 1, depth));
 }
 
 }  // namespace isocloud::runtime

@@ -69,7 +69,6 @@ class OctreeWorker {
   std::size_t reserve_points(std::size_t n);
   void surface_point(std::size_t i, CloudPoint& point) const;
   void curve_point(std::size_t i, CloudPoint& point) const;
-  isocloud_interval side(std::int64_t i, int depth, int axis) const;
 
   SharedRun& run_;
   // Copies, not references: the hot loops read them at every node, and the

@@ -201,8 +201,8 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
       return;
     }
     const rules::Corners first = corners(0, u, v, w);
-    point.corner_spread[0] = rules::corner_spread(first);
-    if (!surface) point.corner_spread[1] = rules::corner_spread(corners(1, u, v, w));
+    // A curve's singular rule reads its functions' corner spreads.
+    if (!surface) point.corner_spread = {rules::corner_spread(first), rules::corner_spread(corners(1, u, v, w))};
     // A curve's render point starts at the centre, to be projected onto it.
     point.position = surface && options_.render_point == RenderPoint::Centroid
                          ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
@@ -251,7 +251,7 @@ bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, Engin
       return false;
     }
   }
-  for (std::size_t k = 0; k < set_.functions.size(); ++k) point.corner_spread[k] = rules::corner_spread(corners(k, u, v, w));
+  if (set_.functions.size() == 2) point.corner_spread = {rules::corner_spread(corners(0, u, v, w)), rules::corner_spread(corners(1, u, v, w))};
   point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
   return true;
 }
@@ -285,12 +285,8 @@ bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
   const int local[3] = {u, v, w};
   std::array<std::int64_t, 3> node{};
   for (std::size_t a = 0; a < 3; ++a) node[a] = 4 * block_[a] + local[a];
-  const auto side_at = [&](std::size_t a, std::int64_t i, int depth) {
-    return isocloud_iv_make(rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], i, depth),
-                            rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], i + 1, depth));
-  };
   for (int c = 0; c < 8; ++c) {
-    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = side_at(a, 2 * node[a] + ((c >> a) & 1), depth_ + 1);
+    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = rules::lattice_side(options_.box, a, 2 * node[a] + ((c >> a) & 1), depth_ + 1);
   }
   std::array<bool, 8> child_holds{};
   exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), child_holds.data());
@@ -299,7 +295,7 @@ bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
     if (!child_holds[static_cast<std::size_t>(c)]) continue;
     for (int g = 0; g < 8; ++g, ++n) {
       for (std::size_t a = 0; a < 3; ++a)
-        boxes_[a][n] = side_at(a, 4 * node[a] + 2 * ((c >> a) & 1) + ((g >> a) & 1), depth_ + 2);
+        boxes_[a][n] = rules::lattice_side(options_.box, a, 4 * node[a] + 2 * ((c >> a) & 1) + ((g >> a) & 1), depth_ + 2);
     }
   }
   exclusion_.test(n, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());

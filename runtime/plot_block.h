@@ -21,7 +21,7 @@ namespace isocloud::runtime {
 struct PendingPoint {
   std::array<double, 3> position;
   std::uint8_t flags;
-  std::array<double, max_set_functions> corner_spread;  // max |f_i| over the plotting node's corners
+  std::array<double, max_set_functions> corner_spread;  // a curve's: max |f_i| over the plotting node's corners
   // A surface's sign-change node, for the singular test's first screen.
   bool corners_known;
   NodeCorners node;

@@ -59,6 +59,11 @@ inline double corner_spread(const Corners& corner);
 // formula for every node and corner: the same double for the same integer at
 // a depth, whichever node asks, so neighbours share faces and corners exactly.
 inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth);
+// The side on `axis` of the box's cell i at `depth`: from coordinate i to i + 1.
+inline isocloud_interval lattice_side(const Box& box, std::size_t axis, std::int64_t i, int depth) {
+  return isocloud_iv_make(lattice_coordinate(box.lo[axis], box.hi[axis], i, depth),
+                          lattice_coordinate(box.lo[axis], box.hi[axis], i + 1, depth));
+}
 
 // The render point of a node from lo to hi: its centre, or (Table I's "PC")
 // the centroid of the edge roots, each placed by linear interpolation of the

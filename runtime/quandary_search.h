@@ -40,12 +40,32 @@ class QuandarySearch {
   std::uint64_t search(const SurfaceFunctions& f, std::size_t n, const Node* nodes, Result* results);
 
  private:
+  using Vec = std::array<double, 3>;
+  // Where a node's search stands: at x, with s f(x) > 0 and grad f there.
+  struct Walk {
+    Vec x;
+    double value;  // s f(x)
+    Vec gradient;
+    bool active;   // both finite and the gradient not zero
+  };
+  static Walk walk_from(const Vec& x, double value, const Vec& gradient);
+
+  std::uint64_t start(const SurfaceFunctions& f, std::size_t n);
+  std::size_t newton_points(std::size_t n);
+  std::size_t parabola_points(std::size_t m);
+  void take_minima(std::size_t second);
+  void found(std::size_t i, const Vec& a, double fa, const Vec& b, double fb);
   void evaluate(const SurfaceFunctions& f, std::size_t n);
 
+  const Node* nodes_ = nullptr;
+  Result* results_ = nullptr;
   using Column = std::array<double, capacity>;
   std::array<Column, 3> at_{};      // the points evaluated
   std::array<Column, 4> value_{};   // f and its gradient there
   std::array<std::size_t, capacity> node_of_{};
+  std::array<Walk, capacity> walk_{}, next_{};
+  std::array<Vec, capacity> direction_{};
+  std::array<double, capacity> newton_{}, exit_{};
 };
 
 // Whether a quandary node is too far from the surface to hold it: its
