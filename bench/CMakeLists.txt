@@ -1,10 +1,10 @@
-add_executable(isocloud-bench main.cpp ir_bench.cpp eval_bench.cpp mvf_bench.cpp tables_bench.cpp render_bench.cpp curvature_bench.cpp raycast_bench.cpp viewer_bench.cpp compile_bench.cpp startup_bench.cpp)
+add_executable(isocloud-bench main.cpp ir_bench.cpp eval_bench.cpp mvf_bench.cpp tables_bench.cpp render_bench.cpp curvature_bench.cpp raycast_bench.cpp viewer_bench.cpp compile_bench.cpp startup_bench.cpp mesh_bench.cpp)
 find_package(TBB CONFIG REQUIRED)
 target_link_libraries(isocloud-bench PRIVATE isocloud::scene isocloud::render isocloud::runtime TBB::tbb isocloud::codegen isocloud::parser isocloud::ir CLI11::CLI11)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 target_link_libraries(isocloud-bench PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(isocloud-bench PRIVATE ISOCLOUD_SOURCE_SURFACES="${PROJECT_SOURCE_DIR}/examples/surfaces"
-  ISOCLOUD_PROGRAM="$<TARGET_FILE:isocloud>" ISOCLOUD_LAUNCHER="${PROJECT_SOURCE_DIR}/isocloud")
+  ISOCLOUD_PROGRAM="$<TARGET_FILE:isocloud>" ISOCLOUD_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}" ISOCLOUD_LAUNCHER="${PROJECT_SOURCE_DIR}/isocloud")
 add_dependencies(isocloud-bench isocloud)
 isocloud_warnings(isocloud-bench)
 isocloud_needs_modules(isocloud-bench)

@@ -30,4 +30,7 @@ int run_compile_bench();
 // The viewer's server: a page's first cloud and its PLY, and a 16x zoom resumed against run afresh.
 int run_viewer_bench(const parser::SurfaceLibrary& library);
 
+// isocloud mesh on the Table III surfaces at depth 8 against scikit-image's marching cubes.
+int run_mesh_bench(const parser::SurfaceLibrary& library);
+
 }  // namespace isocloud::bench

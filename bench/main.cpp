@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_subcommand("viewer", "isocloud view's server: a page's first cloud, and a 16x zoom resumed against afresh")->callback([&] {
     status = isocloud::bench::run_viewer_bench(library);
   });
+  app.add_subcommand("mesh", "isocloud mesh on the Table III surfaces at depth 8 against marching cubes")->callback([&] {
+    status = isocloud::bench::run_mesh_bench(library);
+  });
   CLI11_PARSE(app, argc, argv);
   return status;
 }

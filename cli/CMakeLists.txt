@@ -1,5 +1,5 @@
 add_executable(isocloud main.cpp arguments.cpp command_support.cpp scene_options.cpp eval_command.cpp diff_command.cpp
-  print_command.cpp list_command.cpp compile_command.cpp points_request.cpp points_command.cpp render_command.cpp
+  print_command.cpp list_command.cpp compile_command.cpp points_request.cpp points_command.cpp mesh_command.cpp render_command.cpp
   repl_command.cpp repl_session.cpp line_reader.cpp derivatives.cpp interruption.cpp intersection_check.cpp
   view_command.cpp view_server.cpp query_words.cpp session_pool.cpp client_requests.cpp web_assets.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_asset_bytes.cpp)

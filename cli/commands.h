@@ -14,6 +14,7 @@ void add_print_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_points_command(CLI::App& app);
+void add_mesh_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_repl_command(CLI::App& app);
 void add_view_command(CLI::App& app);

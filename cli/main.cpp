@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   isocloud::cli::add_list_command(app);
   isocloud::cli::add_compile_command(app);
   isocloud::cli::add_points_command(app);
+  isocloud::cli::add_mesh_command(app);
   isocloud::cli::add_render_command(app);
   isocloud::cli::add_repl_command(app);
   isocloud::cli::add_view_command(app);

@@ -4,7 +4,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 isocloud_layer(render
   SOURCES color.cpp camera.cpp image.cpp drawing.cpp frame_buffer.cpp splatting.cpp shading.cpp renderer.cpp
-    legend.cpp contours.cpp ray_roots.cpp raycast.cpp
+    legend.cpp contours.cpp ray_roots.cpp raycast.cpp mesh_image.cpp
   DEPENDS isocloud::runtime isocloud::ir glm::glm
   PRIVATE_DEPENDS PkgConfig::PNG TBB::tbb
   INTERNAL_HEADERS image_module.h)

@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <png.h>
 
@@ -20,6 +25,33 @@ namespace fs = std::filesystem;
 Image::Image(int w, int h)
     : width(w), height(h), rgba(4 * static_cast<std::size_t>(w) * h, 0.0F),
       depth(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity()) {}
+
+namespace {
+
+// Room for n elements in `plane`, backed by huge pages where the system
+// allows it. Call it before the plane is first written (image.h says why).
+template <class T>
+void reserve_on_huge_pages(std::vector<T>& plane, std::size_t n) {
+  plane.reserve(n);
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGE_SIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(plane.data()), end = begin + n * sizeof(T);
+  const std::uintptr_t first = (begin + page - 1) / page * page;
+  if (first < end) madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);  // advice: its failure changes nothing
+}
+
+}  // namespace
+
+Image empty_image(int width, int height) {
+  Image image(0, 0);
+  image.width = width;
+  image.height = height;
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  reserve_on_huge_pages(image.rgba, 4 * n);
+  image.rgba.resize(4 * n, 0.0F);
+  reserve_on_huge_pages(image.depth, n);
+  image.depth.resize(n, std::numeric_limits<float>::infinity());
+  return image;
+}
 
 namespace {
 

@@ -21,6 +21,11 @@ struct Image {
   const float* pixel(int x, int y) const { return &rgba[4 * (static_cast<std::size_t>(y) * width + x)]; }
 };
 
+// What Image(width, height) makes, its planes on huge pages where the system
+// allows it: a 4 KiB page fault costs some 20 us on a virtual machine, and
+// the 7,000 of a 1200 x 1200 image took longer than the whole rendering.
+Image empty_image(int width, int height);
+
 // Writes the image in the format its extension names (EXR: float RGBA,
 // premultiplied, and a Z channel; PNG and the others: 8-bit RGB over the
 // background; a path without an extension, such as "-" for standard output,

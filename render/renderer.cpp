@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <sys/mman.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -53,32 +52,6 @@ std::vector<std::array<double, 2>> jitter_offsets(int passes) {
     offsets.push_back({(cell % grid + within(rng)) / grid - 0.5, (cell / grid + within(rng)) / grid - 0.5});
   }
   return offsets;
-}
-
-// Room for n elements in `plane`, backed by huge pages where the system
-// allows it. Call it before the plane is first written: a 4 KiB page fault
-// costs some 20 us on a virtual machine, and the 7,000 of a 1200 x 1200
-// image took longer than the whole rendering.
-template <class T>
-void reserve_on_huge_pages(std::vector<T>& plane, std::size_t n) {
-  plane.reserve(n);
-  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGE_SIZE));
-  const auto begin = reinterpret_cast<std::uintptr_t>(plane.data()), end = begin + n * sizeof(T);
-  const std::uintptr_t first = (begin + page - 1) / page * page;
-  if (first < end) madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);  // advice: its failure changes nothing
-}
-
-// What Image(width, height) makes, on huge pages.
-Image empty_image(int width, int height) {
-  Image image(0, 0);
-  image.width = width;
-  image.height = height;
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  reserve_on_huge_pages(image.rgba, 4 * n);
-  image.rgba.resize(4 * n, 0.0F);
-  reserve_on_huge_pages(image.depth, n);
-  image.depth.resize(n, std::numeric_limits<float>::infinity());
-  return image;
 }
 
 // The cloud splatted in every pass.

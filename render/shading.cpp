@@ -10,22 +10,12 @@ namespace isocloud::render {
 
 namespace {
 
-struct WorldLight {
-  glm::dvec3 direction;
-  double intensity;
-};
-
 glm::dvec3 vec(const float* v) { return {v[0], v[1], v[2]}; }
 
 class Shader {
  public:
   Shader(const FrameBuffer& frame, const Drawing& drawing, const Shading& shading, const Camera& camera)
-      : frame_(frame), drawing_(drawing), shading_(shading), camera_(camera) {
-    for (const Light& light : shading.lights) {
-      const glm::dvec3 d = light.direction[0] * camera.right() + light.direction[1] * camera.up() - light.direction[2] * camera.forward();
-      lights_.push_back({glm::normalize(d), light.intensity});
-    }
-  }
+      : frame_(frame), drawing_(drawing), shading_(shading), camera_(camera), lighting_(shading, camera) {}
 
   // Phong shading, two-sided: a normal facing away is turned round and the
   // back colour used. Singular points have no normal and are drawn unlit.
@@ -40,19 +30,7 @@ class Shader {
     const glm::dvec3 v = camera_.towards_eye(vec(point.position));
     const bool facing = glm::dot(n, v) >= 0;
     if (!facing) n = -n;
-    const Rgb base = base_colour(i, point.object, facing);
-    double diffuse = 0, specular = 0;
-    for (const WorldLight& light : lights_) {
-      const double lambert = glm::dot(n, light.direction);
-      if (lambert <= 0) continue;
-      diffuse += light.intensity * lambert;
-      const glm::dvec3 reflected = 2 * lambert * n - light.direction;
-      specular += light.intensity * std::pow(std::max(0.0, glm::dot(reflected, v)), s.shininess);
-    }
-    const auto channel = [&](float c) {
-      return static_cast<float>(std::min(1.0, c * (s.ambient + s.diffuse * diffuse) + s.specular * specular));
-    };
-    return {channel(base.r), channel(base.g), channel(base.b)};
+    return lighting_.lit(base_colour(i, point.object, facing), n, v);
   }
 
  private:
@@ -67,10 +45,31 @@ class Shader {
   const Drawing& drawing_;
   const Shading& shading_;
   const Camera& camera_;
-  std::vector<WorldLight> lights_;
+  Lighting lighting_;
 };
 
 }  // namespace
+
+Lighting::Lighting(const Shading& shading, const Camera& camera)
+    : ambient_(shading.ambient), diffuse_(shading.diffuse), specular_(shading.specular), shininess_(shading.shininess) {
+  for (const Light& light : shading.lights) {
+    const glm::dvec3 d = light.direction[0] * camera.right() + light.direction[1] * camera.up() - light.direction[2] * camera.forward();
+    lights_.push_back({glm::normalize(d), light.intensity});
+  }
+}
+
+Rgb Lighting::lit(const Rgb& base, const glm::dvec3& n, const glm::dvec3& v) const {
+  double diffuse = 0, specular = 0;
+  for (const WorldLight& light : lights_) {
+    const double lambert = glm::dot(n, light.direction);
+    if (lambert <= 0) continue;
+    diffuse += light.intensity * lambert;
+    const glm::dvec3 reflected = 2 * lambert * n - light.direction;
+    specular += light.intensity * std::pow(std::max(0.0, glm::dot(reflected, v)), shininess_);
+  }
+  const auto channel = [&](float c) { return static_cast<float>(std::min(1.0, c * (ambient_ + diffuse_ * diffuse) + specular_ * specular)); };
+  return {channel(base.r), channel(base.g), channel(base.b)};
+}
 
 void add_shaded(const FrameBuffer& frame, const Drawing& drawing, const Shading& shading, const Camera& camera,
                 Image& image) {

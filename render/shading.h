@@ -35,6 +35,24 @@ struct Shading {
   std::vector<Light> lights = {{{-0.4, 0.6, 0.7}, 0.85}, {{0.6, -0.2, 0.5}, 0.35}};
 };
 
+// The light model that add_shaded lights points by, for other pictures to be
+// lit alike (render/mesh_image.h): Phong, the lights turned with the camera.
+class Lighting {
+ public:
+  Lighting(const Shading& shading, const Camera& camera);
+  // `base` lit at a point of unit normal n, seen along v (the unit vector
+  // towards the eye); a two-sided caller turns n towards the eye first.
+  Rgb lit(const Rgb& base, const glm::dvec3& n, const glm::dvec3& v) const;
+
+ private:
+  struct WorldLight {
+    glm::dvec3 direction;
+    double intensity;
+  };
+  double ambient_, diffuse_, specular_, shininess_;
+  std::vector<WorldLight> lights_;
+};
+
 // Adds the colour of each drawn pixel of `frame`, as `camera` sees it, to
 // `image`'s colour, and 1 to its coverage (alpha); empty pixels are left as
 // they are. A pixel's mark and field value are those of its source point

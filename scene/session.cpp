@@ -205,6 +205,8 @@ ir::NodeId contour_expression(ir::Graph& graph, const parser::SurfaceLibrary& li
 
 bool is_curvature(const Expression& field) { return field.text == "gauss" || field.text == "mean"; }
 
+}  // namespace
+
 render::ViewOptions camera_of(const View& v, const parser::View& surface_view) {
   render::ViewOptions c;
   c.width = v.width;
@@ -231,8 +233,6 @@ render::Shading shading_of(const View& v) {
   s.other_back = v.show_back;
   return s;
 }
-
-}  // namespace
 
 // What is drawn of the cloud, kept while the scene and run stay the same:
 // the clipping marks and the colour field at every point.

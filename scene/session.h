@@ -13,9 +13,11 @@
 #include "isocloud/ir/graph.h"
 #include "isocloud/parser/library.h"
 #include "isocloud/render/image.h"
+#include "isocloud/render/mesh_image.h"
 #include "isocloud/render/raycast.h"
 #include "isocloud/render/renderer.h"
 #include "isocloud/runtime/engine.h"
+#include "isocloud/runtime/mesh.h"
 #include "isocloud/scene/hash.h"
 
 namespace isocloud::scene {
@@ -114,6 +116,15 @@ class Session {
   std::vector<std::vector<double>> drawn_levels(const Scene& scene, const Run& run);
   // The scene's colour field (Scene::color_by) at each point of cloud(scene, run).
   FieldResult color_field(const Scene& scene, const Run& run);
+  // The triangle mesh of the scene's first surface (runtime/mesh.h) in
+  // box_of(scene, run) at run.depth, streamed to `sink` slab by slab;
+  // nothing is kept. `thicken` > 0 makes rays tubes and isolated points
+  // spheres of that radius. Throws Cancelled when stopped, and
+  // std::runtime_error where the run ran out of its point budget.
+  runtime::MeshStats mesh(const Scene& scene, const Run& run, double thicken, runtime::MeshSink& sink);
+  // A mesh drawn with its edges (render/mesh_image.h), framed and lit as
+  // image() frames and lights the scene's cloud.
+  render::Image mesh_image(const Scene& scene, const Run& run, const View& view, const runtime::MeshBuffer& mesh);
   // The last whole-box cloud cloud() computed, if any (not a region's, nor a ray-cast image's coarse one).
   std::optional<CloudResult> kept_cloud() const;
 

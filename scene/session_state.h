@@ -55,6 +55,9 @@ struct Session::State {
 };
 
 double largest_side(const runtime::Box& box);
+// The camera and the shading of a view, the surface's view filling what it leaves open.
+render::ViewOptions camera_of(const View& v, const parser::View& surface_view);
+render::Shading shading_of(const View& v);
 double seconds_since(std::chrono::steady_clock::time_point start);
 
 // gauss, mean (of the surface f), or a formula in x, y and z, which may name

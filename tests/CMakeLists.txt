@@ -47,6 +47,15 @@ target_link_libraries(polynomial_tests PRIVATE isocloud::codegen)
 isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp
   runtime_undefined_values_test.cpp)
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)
+isocloud_test(mesh_tests runtime_mesh_test.cpp runtime_mesh_files_test.cpp render_mesh_image_test.cpp)
+target_link_libraries(mesh_tests PRIVATE isocloud::render)
+# isocloud mesh's files, checked by a checker of their own (tests/mesh/mesh_check.py),
+# Open3D and scikit-image's marching cubes, in Debian's python3.
+foreach(suite IN ITEMS test_mesh_check test_meshes)
+  add_test(NAME "mesh: ${suite}" COMMAND /usr/bin/python3 -m unittest -v ${suite} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/mesh)
+  set_tests_properties("mesh: ${suite}" PROPERTIES TIMEOUT 600
+    ENVIRONMENT "ISOCLOUD=$<TARGET_FILE:isocloud>;PYTHONDONTWRITEBYTECODE=1;${isocloud_test_environment}")
+endforeach()
 isocloud_test(fidelity_tests runtime_fidelity_test.cpp)
 target_link_libraries(fidelity_tests PRIVATE isocloud::runtime)
 isocloud_test(backend_agreement_tests backend_agreement_test.cpp)

@@ -1,0 +1,369 @@
+// The mesher's slabs (docs/mesh.md): the engine runs on one slab of nodes
+// at a time; the slab's nodes with a sign change get their vertices, each
+// sign-change edge of the lattice a quad of the four nodes around it, and
+// the nodes the engine keeps without one wait for the lines and points.
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "isocloud/runtime/mesh.h"
+#include "mesh_cells.h"
+#include "mesh_lines.h"
+#include "mesh_tubes.h"
+
+namespace isocloud::runtime {
+
+namespace {
+
+using mesh::NodeSheets;
+using Vec = std::array<double, 3>;
+
+// How far the mesher's lattice is moved down from the box's, in node sides
+// on each axis: (sqrt 5 - 1) / 4, a fraction no formula's symmetry picks.
+constexpr double lattice_shift = 0.30901699437494742;
+constexpr std::size_t chunk_nodes = 2048;
+
+mesh::Lattice shifted_lattice(const EngineOptions& options) {
+  mesh::Lattice lattice{options.box, options.depth};
+  const Vec h = lattice.side();
+  for (std::size_t a = 0; a < 3; ++a) lattice.box.lo[a] -= lattice_shift * h[a], lattice.box.hi[a] -= lattice_shift * h[a];
+  return lattice;
+}
+
+std::array<float, 3> to_float(const Vec& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
+
+bool cell_before(const Cell& a, const Cell& b) { return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]); }
+
+class SlabMesher {
+ public:
+  SlabMesher(const SurfaceFunctions& f, const MeshOptions& options, MeshSink& sink)
+      : f_(f), options_(options), sink_(sink), lattice_(shifted_lattice(options.engine)),
+        arena_(options.engine.threads > 0 ? options.engine.threads : tbb::task_arena::automatic) {}
+
+  MeshStats run();
+
+ private:
+  struct Candidate {
+    Cell cell;
+    bool from_engine;
+    Vec position;
+  };
+  using NodeMap = std::unordered_map<std::uint64_t, NodeSheets>;
+
+  bool mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs);
+  std::vector<Candidate> candidates(const PointCloud& cloud, std::int64_t z0, std::int64_t z1,
+                                    std::vector<std::array<double, 8>>& corners);
+  std::vector<std::array<double, 8>> corners_of(const std::vector<Candidate>& cells);
+  std::vector<NodeSheets> analyse(const std::vector<Cell>& cells, const std::vector<std::array<double, 8>>& corners);
+  void write_vertices(std::vector<NodeSheets>& nodes);
+  void write_quads(const NodeMap& slab);
+  void write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular);
+  void write_crossings(const NodeMap& slab);
+  void attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0);
+  void write_loose_parts();
+  std::uint32_t write_vertex(const Vec& p, const std::array<float, 3>& n, std::uint8_t flags);
+  void write_closed(const mesh::ClosedSurface& s);
+  const NodeSheets* node_at(const NodeMap& slab, const Cell& c) const;
+
+  const SurfaceFunctions& f_;
+  const MeshOptions& options_;
+  MeshSink& sink_;
+  mesh::Lattice lattice_;
+  tbb::task_arena arena_;
+  NodeMap kept_;  // the last slab's top mesh::loose_reach layers of nodes
+  mesh::LooseNodes loose_;
+  std::uint32_t next_id_ = 0;
+  MeshStats stats_;
+};
+
+MeshStats SlabMesher::run() {
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t layers = lattice_.cells(), per_slab = std::max<std::int64_t>(mesh::loose_reach, options_.slab_layers);
+  const int slabs = static_cast<int>((layers + per_slab - 1) / per_slab);
+  for (int s = 0; s < slabs; ++s)
+    if (!mesh_slab(s * per_slab, std::min(layers, (s + 1) * per_slab), s, slabs)) return stats_;
+  write_loose_parts();
+  stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats_;
+}
+
+// The engine on the slab's layers of nodes and one more on each side (the
+// lattice zeros of a node outside may belong to a node inside).
+bool SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs) {
+  EngineOptions engine = options_.engine;
+  engine.box = lattice_.box;
+  const Vec h = lattice_.side();
+  Box region = lattice_.box;
+  region.lo[2] = lattice_.coordinate(2, z0 - 1) + 0.5 * h[2];
+  region.hi[2] = lattice_.coordinate(2, z1 + 1) - 0.5 * h[2];
+  engine.region = region;
+  if (options_.engine.progress)
+    engine.progress = [&, slab, slabs](double fraction) { options_.engine.progress((slab + fraction) / slabs); };
+  const PointCloud cloud = generate(f_, engine);
+  stats_.engine_seconds += cloud.stats.seconds;
+  if (cloud.stats.stopped != StopReason::Finished) {
+    stats_.stopped = cloud.stats.stopped;
+    return false;
+  }
+  std::vector<std::array<double, 8>> corners;
+  const std::vector<Candidate> found = candidates(cloud, z0, z1, corners);
+  std::vector<Cell> meshed, loose;
+  std::vector<std::array<double, 8>> meshed_corners;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (found[i].cell[2] < z0 || found[i].cell[2] >= z1) continue;
+    if (mesh::has_sign_change(corners[i])) {
+      meshed.push_back(found[i].cell), meshed_corners.push_back(corners[i]);
+    } else if (found[i].from_engine) {
+      loose_.add(found[i].cell, found[i].position);
+      loose.push_back(found[i].cell);
+    }
+  }
+  std::vector<NodeSheets> nodes = analyse(meshed, meshed_corners);
+  write_vertices(nodes);
+  NodeMap map;
+  for (NodeSheets& n : nodes) map.emplace(mesh::cell_key(n.cell), std::move(n));
+  write_quads(map);
+  write_crossings(map);
+  attach_loose(map, loose, z0);
+  stats_.mesh_nodes += map.size();
+  stats_.line_nodes += loose.size();
+  kept_.clear();
+  for (auto& [key, node] : map)
+    if (node.cell[2] >= z1 - mesh::loose_reach) kept_.emplace(key, std::move(node));
+  return true;
+}
+
+// The nodes of the engine's points in and beside the slab, and where a
+// node has a zero at a corner, its neighbours in the slab: the engine
+// holds a zero shared by several nodes in one of them only.
+std::vector<SlabMesher::Candidate> SlabMesher::candidates(const PointCloud& cloud, std::int64_t z0, std::int64_t z1,
+                                                         std::vector<std::array<double, 8>>& corners) {
+  std::unordered_map<std::uint64_t, std::size_t> seen;
+  std::vector<Candidate> found;
+  const auto add = [&](const Cell& c, bool from_engine, const Vec& p) {
+    if (c[2] < z0 - 1 || c[2] > z1 || !seen.emplace(mesh::cell_key(c), found.size()).second) return;
+    found.push_back({c, from_engine, p});
+  };
+  for (const CloudPoint& p : cloud.points) {
+    const Vec at = {p.position[0], p.position[1], p.position[2]};
+    add(lattice_.cell_of(at), true, at);
+  }
+  corners = corners_of(found);
+  const std::size_t engine_found = found.size();
+  for (std::size_t i = 0; i < engine_found; ++i) {
+    if (std::none_of(corners[i].begin(), corners[i].end(), [](double v) { return v == 0; })) continue;
+    for (const Cell& o : mesh::neighbour_offsets()) {
+      const Cell c = {found[i].cell[0] + o[0], found[i].cell[1] + o[1], found[i].cell[2] + o[2]};
+      if (c[0] >= 0 && c[1] >= 0 && c[0] < lattice_.cells() && c[1] < lattice_.cells() && c[2] >= z0 && c[2] < z1)
+        add(c, false, {});
+    }
+  }
+  const std::vector<Candidate> expanded(found.begin() + static_cast<std::ptrdiff_t>(engine_found), found.end());
+  const std::vector<std::array<double, 8>> more = corners_of(expanded);
+  corners.insert(corners.end(), more.begin(), more.end());
+  return found;
+}
+
+std::vector<std::array<double, 8>> SlabMesher::corners_of(const std::vector<Candidate>& found) {
+  std::vector<Cell> cells(found.size());
+  std::transform(found.begin(), found.end(), cells.begin(), [](const Candidate& c) { return c.cell; });
+  std::vector<std::array<double, 8>> corners(cells.size());
+  arena_.execute([&] {
+    tbb::parallel_for(std::size_t{0}, (cells.size() + chunk_nodes - 1) / chunk_nodes, [&](std::size_t k) {
+      const std::size_t first = k * chunk_nodes, n = std::min(chunk_nodes, cells.size() - first);
+      const auto part = mesh::corner_values(f_, lattice_, std::span(cells).subspan(first, n));
+      std::copy(part.begin(), part.end(), corners.begin() + static_cast<std::ptrdiff_t>(first));
+    });
+  });
+  return corners;
+}
+
+std::vector<NodeSheets> SlabMesher::analyse(const std::vector<Cell>& cells, const std::vector<std::array<double, 8>>& corners) {
+  std::vector<std::size_t> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell_before(cells[a], cells[b]); });
+  std::vector<Cell> sorted(cells.size());
+  std::vector<std::array<double, 8>> sorted_corners(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = cells[order[i]], sorted_corners[i] = corners[order[i]];
+  std::vector<NodeSheets> nodes(cells.size());
+  arena_.execute([&] {
+    tbb::parallel_for(std::size_t{0}, (cells.size() + chunk_nodes - 1) / chunk_nodes, [&](std::size_t k) {
+      const std::size_t first = k * chunk_nodes, n = std::min(chunk_nodes, cells.size() - first);
+      auto part = mesh::analyse_nodes(f_, lattice_, std::span(sorted).subspan(first, n), std::span(sorted_corners).subspan(first, n));
+      std::move(part.begin(), part.end(), nodes.begin() + static_cast<std::ptrdiff_t>(first));
+    });
+  });
+  return nodes;
+}
+
+std::uint32_t SlabMesher::write_vertex(const Vec& p, const std::array<float, 3>& n, std::uint8_t flags) {
+  sink_.vertex({to_float(p), n, flags});
+  ++stats_.vertices;
+  return next_id_++;
+}
+
+void SlabMesher::write_vertices(std::vector<NodeSheets>& nodes) {
+  for (NodeSheets& node : nodes)
+    for (int s = 0; s < node.sheets; ++s) {
+      const auto i = static_cast<std::size_t>(s);
+      node.id[i] = write_vertex(node.vertex[i], node.normal[i], node.flags[i]);
+    }
+}
+
+const NodeSheets* SlabMesher::node_at(const NodeMap& slab, const Cell& c) const {
+  if (c[0] < 0 || c[1] < 0 || c[2] < 0) return nullptr;
+  const std::uint64_t key = mesh::cell_key(c);
+  if (const auto it = slab.find(key); it != slab.end()) return &it->second;
+  if (const auto it = kept_.find(key); it != kept_.end()) return &it->second;
+  return nullptr;
+}
+
+// Dual contouring's quads: each sign-change edge of the lattice joins the
+// vertices of the sheets it belongs to in the four nodes around it, in the
+// order that faces f > 0. Each node makes the quads of the three edges from
+// its lowest corner, whose other nodes are in this slab or the last one's
+// top layer; an edge on the box's boundary, with fewer nodes, makes none.
+void SlabMesher::write_quads(const NodeMap& slab) {
+  std::vector<const NodeSheets*> nodes;
+  for (const auto& [key, node] : slab) nodes.push_back(&node);
+  std::sort(nodes.begin(), nodes.end(), [](const NodeSheets* a, const NodeSheets* b) { return cell_before(a->cell, b->cell); });
+  for (const NodeSheets* node : nodes)
+    for (int a = 0; a < 3; ++a) {
+      if (node->sheet_of_edge[static_cast<std::size_t>(4 * a)] < 0) continue;
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      // Counter-clockwise about +a: the nodes on the (+b, +c), (-b, +c), (-b, -c) and (+b, -c) sides of the edge.
+      constexpr std::array<std::array<int, 2>, 4> around = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+      std::array<std::uint32_t, 4> v{};
+      std::array<bool, 4> singular{};
+      bool whole = true;
+      for (std::size_t k = 0; k < 4 && whole; ++k) {
+        Cell cell = node->cell;
+        cell[static_cast<std::size_t>(b)] -= around[k][0];
+        cell[static_cast<std::size_t>(c)] -= around[k][1];
+        const NodeSheets* other = node_at(slab, cell);
+        const int edge = 4 * a + around[k][0] + 2 * around[k][1];
+        whole = other != nullptr && other->sheet_of_edge[static_cast<std::size_t>(edge)] >= 0;
+        if (!whole) break;
+        const auto sheet = static_cast<std::size_t>(other->sheet_of_edge[static_cast<std::size_t>(edge)]);
+        v[k] = other->id[sheet];
+        singular[k] = (other->flags[sheet] & OnSingularity) != 0;
+      }
+      if (!whole) continue;
+      // f rises along +a when the edge's lower end is negative: the order faces +a.
+      if (!mesh::negative(node->corner[0])) std::swap(v[1], v[3]), std::swap(singular[1], singular[3]);
+      write_quad(v, singular);
+    }
+}
+
+void SlabMesher::write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular) {
+  // Split along the diagonal whose ends are not both singular where one is
+  // not, so that a crossing's quads keep their sides on the crossing.
+  const bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
+  if (split02) {
+    sink_.triangle({v[0], v[1], v[2]}), sink_.triangle({v[0], v[2], v[3]});
+  } else {
+    sink_.triangle({v[1], v[2], v[3]}), sink_.triangle({v[1], v[3], v[0]});
+  }
+  stats_.triangles += 2;
+}
+
+// Loose nodes near a meshed node (within mesh::loose_reach) take its
+// nearest vertex, so that a ray starts where it leaves the surface: new
+// loose nodes against the slab and the kept layers below, and the slab's
+// bottom layers against the loose nodes below them.
+void SlabMesher::attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0) {
+  const auto attach = [&](mesh::LooseNode& l, const NodeSheets& n) {
+    for (int s = 0; s < n.sheets; ++s) mesh::LooseNodes::attach(l, n.id[static_cast<std::size_t>(s)], n.vertex[static_cast<std::size_t>(s)]);
+  };
+  for (const Cell& c : loose)
+    for (const Cell& o : mesh::reach_offsets())
+      if (const NodeSheets* n = node_at(slab, {c[0] + o[0], c[1] + o[1], c[2] + o[2]})) attach(*loose_.find(c), *n);
+  for (const auto& [key, n] : slab) {
+    if (n.cell[2] >= z0 + mesh::loose_reach) continue;
+    for (const Cell& o : mesh::reach_offsets())
+      if (n.cell[2] + o[2] < z0)
+        if (mesh::LooseNode* l = loose_.find({n.cell[0] + o[0], n.cell[1] + o[1], n.cell[2] + o[2]})) attach(*l, n);
+  }
+}
+
+// A mesh edge that four quads share is where two sheets cross. The edge
+// joins the vertices of two nodes across a face, and its quads are those of
+// the face's sign-change edges whose sheets are those two vertices': each
+// node counts them on its three lower faces, whose other nodes are known.
+void SlabMesher::write_crossings(const NodeMap& slab) {
+  for (const auto& [key, node] : slab)
+    for (int a = 0; a < 3; ++a) {
+      Cell below = node.cell;
+      --below[static_cast<std::size_t>(a)];
+      const NodeSheets* other = node_at(slab, below);
+      if (other == nullptr) continue;
+      std::map<std::pair<int, int>, int> quads;
+      for (int e = 0; e < 12; ++e) {
+        const int lower = mesh::edge_lower_corner(e);
+        if (e / 4 == a || ((lower >> a) & 1) != 0 || node.sheet_of_edge[static_cast<std::size_t>(e)] < 0) continue;
+        const int across = mesh::edge_index(e / 4, lower | (1 << a));
+        ++quads[{node.sheet_of_edge[static_cast<std::size_t>(e)], other->sheet_of_edge[static_cast<std::size_t>(across)]}];
+      }
+      for (const auto& [sheets, n] : quads) {
+        if (n < 4 || sheets.second < 0) continue;
+        const std::array<std::uint32_t, 2> v = {other->id[static_cast<std::size_t>(sheets.second)], node.id[static_cast<std::size_t>(sheets.first)]};
+        sink_.line(v, MeshEdgeKind::Crossing);
+        ++stats_.crossing_edges;
+      }
+    }
+}
+
+void SlabMesher::write_closed(const mesh::ClosedSurface& s) {
+  const std::uint32_t first = next_id_;
+  for (std::size_t i = 0; i < s.vertices.size(); ++i) write_vertex(s.vertices[i], to_float(s.normals[i]), OnThickening);
+  for (const auto& t : s.triangles) sink_.triangle({first + t[0], first + t[1], first + t[2]});
+  stats_.triangles += s.triangles.size();
+}
+
+void SlabMesher::write_loose_parts() {
+  const mesh::LooseParts parts = mesh::loose_parts(loose_, lattice_.side());
+  const double r = options_.thicken;
+  const auto position = [&](std::int64_t v) { return v >= 0 ? parts.vertices[static_cast<std::size_t>(v)] : parts.mesh_vertex_at.at(-1 - v); };
+  if (r > 0) {
+    for (const auto& line : parts.polylines) {
+      std::vector<Vec> points(line.size());
+      std::transform(line.begin(), line.end(), points.begin(), position);
+      write_closed(mesh::tube(points, r));
+    }
+    for (const Vec& p : parts.isolated) write_closed(mesh::sphere(p, r));
+    stats_.tubes = parts.polylines.size(), stats_.spheres = parts.isolated.size();
+  } else {
+    const std::uint32_t first = next_id_;
+    for (const Vec& p : parts.vertices) write_vertex(p, {0, 0, 0}, OnLine);
+    for (const auto& line : parts.polylines) {
+      std::vector<std::uint32_t> ids(line.size());
+      std::transform(line.begin(), line.end(), ids.begin(), [&](std::int64_t v) {
+        return v >= 0 ? first + static_cast<std::uint32_t>(v) : static_cast<std::uint32_t>(-1 - v);
+      });
+      sink_.line(ids, MeshEdgeKind::Line);
+      stats_.line_segments += ids.size() - 1;
+    }
+    for (const Vec& p : parts.isolated) sink_.point(write_vertex(p, {0, 0, 0}, IsolatedPoint));
+    stats_.lines = parts.polylines.size(), stats_.isolated_points = parts.isolated.size();
+  }
+  for (const Vec& p : parts.sheet_points) sink_.point(write_vertex(p, {0, 0, 0}, 0));
+  stats_.sheet_points = parts.sheet_points.size();
+}
+
+}  // namespace
+
+MeshStats mesh_surface(const SurfaceFunctions& f, const MeshOptions& options, MeshSink& sink) {
+  if (options.engine.depth < min_plot_depth || options.engine.depth > max_plot_depth)
+    throw std::invalid_argument("the mesh depth must be from " + std::to_string(min_plot_depth) + " to " + std::to_string(max_plot_depth));
+  if (!(options.thicken >= 0) || !std::isfinite(options.thicken)) throw std::invalid_argument("the thickening radius must be a finite number >= 0");
+  SlabMesher mesher(f, options, sink);
+  return mesher.run();
+}
+
+}  // namespace isocloud::runtime
