@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,30 +54,60 @@ Child run_child(const std::vector<std::string>& args) {
   return child;
 }
 
-// The distance of each point from f = 0: Newton's steps along the gradient
-// until |f| stops falling, or the first-order |f| / |grad f| where they fail.
+// An upper bound on each point's distance from f = 0, the same for both
+// meshes and sound where f is continuous: along 14 directions (the axes, the
+// cube's diagonals, both ways), steps doubling from 1e-9 find the nearest
+// change of sign, which 12 bisections then narrow; the least over the
+// directions bounds the distance. A point where f is 0 is on the surface.
 double largest_distance(const runtime::SurfaceFunctions& f, const std::vector<float>& xyz) {
   const std::size_t n = xyz.size() / 3;
-  std::vector<double> x(n), y(n), z(n), v(n), gx(n), gy(n), gz(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = xyz[3 * i], y[i] = xyz[3 * i + 1], z[i] = xyz[3 * i + 2];
-  const std::vector<double> x0 = x, y0 = y, z0 = z;
-  std::vector<double> first(n);
-  for (int step = 0; step < 8; ++step) {
-    f.gradient_batch(n, x.data(), y.data(), z.data(), v.data(), gx.data(), gy.data(), gz.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double g2 = gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i];
-      if (step == 0) first[i] = std::fabs(v[i]) / std::sqrt(g2);
-      if (!(g2 > 0) || !std::isfinite(v[i])) continue;
-      x[i] -= v[i] * gx[i] / g2, y[i] -= v[i] * gy[i] / g2, z[i] -= v[i] * gz[i] / g2;
+  std::vector<double> px(n), py(n), pz(n), value(n);
+  for (std::size_t i = 0; i < n; ++i) px[i] = xyz[3 * i], py[i] = xyz[3 * i + 1], pz[i] = xyz[3 * i + 2];
+  f.batch(n, px.data(), py.data(), pz.data(), value.data());
+  std::vector<double> best(n, INFINITY);
+  for (std::size_t i = 0; i < n; ++i)
+    if (value[i] == 0) best[i] = 0;
+  std::vector<std::array<double, 3>> directions;
+  for (int a = 0; a < 3; ++a)
+    for (double s : {-1.0, 1.0}) {
+      std::array<double, 3> d{0, 0, 0};
+      d[static_cast<std::size_t>(a)] = s;
+      directions.push_back(d);
     }
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0})
+      for (double sz : {-1.0, 1.0}) directions.push_back({sx / std::sqrt(3.0), sy / std::sqrt(3.0), sz / std::sqrt(3.0)});
+  std::vector<std::size_t> active;
+  std::vector<double> x, y, z, out;
+  const auto evaluate = [&](const std::vector<std::size_t>& at, const std::vector<double>& t, const std::array<double, 3>& d) {
+    x.resize(at.size()), y.resize(at.size()), z.resize(at.size()), out.resize(at.size());
+    for (std::size_t k = 0; k < at.size(); ++k) x[k] = px[at[k]] + t[k] * d[0], y[k] = py[at[k]] + t[k] * d[1], z[k] = pz[at[k]] + t[k] * d[2];
+    if (!at.empty()) f.batch(at.size(), x.data(), y.data(), z.data(), out.data());
+  };
+  const auto changed = [&](std::size_t i, double v) { return std::isfinite(v) && (v == 0 || (v < 0) != (value[i] < 0)); };
+  for (const auto& d : directions) {
+    std::vector<double> lo(n, 0), hi(n, 0);
+    std::vector<std::size_t> found;
+    for (double t = 1e-9; t < 0.5; t *= 2) {
+      active.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::isfinite(value[i]) && best[i] > t && hi[i] == 0) active.push_back(i);
+      if (active.empty()) break;
+      evaluate(active, std::vector<double>(active.size(), t), d);
+      for (std::size_t k = 0; k < active.size(); ++k)
+        if (changed(active[k], out[k])) lo[active[k]] = t / 2, hi[active[k]] = t, found.push_back(active[k]);
+    }
+    for (int step = 0; step < 12; ++step) {
+      std::vector<double> mid(found.size());
+      for (std::size_t k = 0; k < found.size(); ++k) mid[k] = 0.5 * (lo[found[k]] + hi[found[k]]);
+      evaluate(found, mid, d);
+      for (std::size_t k = 0; k < found.size(); ++k) (changed(found[k], out[k]) ? hi : lo)[found[k]] = mid[k];
+    }
+    for (std::size_t i : found) best[i] = std::min(best[i], hi[i]);
   }
-  f.batch(n, x.data(), y.data(), z.data(), v.data());
   double largest = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double moved = std::hypot(x[i] - x0[i], y[i] - y0[i], z[i] - z0[i]);
-    const double d = std::fabs(v[i]) < 1e-9 * (1 + std::fabs(first[i])) && std::isfinite(moved) ? moved : first[i];
-    if (std::isfinite(d)) largest = std::max(largest, d);
-  }
+  for (double b : best)
+    if (std::isfinite(b)) largest = std::max(largest, b);
   return largest;
 }
 
@@ -171,7 +202,7 @@ int run_mesh_bench(const parser::SurfaceLibrary& library) {
   }
   std::filesystem::remove_all(folder);
   std::printf("\nours s: `isocloud mesh` wall, kernels cached, writing the PLY; MC s: skimage.measure.marching_cubes alone, f's grid given.\n");
-  std::printf("max dist: largest distance of a mesh vertex from f = 0 (Newton's steps, or |f|/|grad f| where they fail); polyline vertices left out.\n");
+  std::printf("max dist: the largest, over a mesh's vertices, of a bound on the distance from f = 0 (the nearest sign change along 14 lines); polyline vertices left out.\n");
   return 0;
 }
 

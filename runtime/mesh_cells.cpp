@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "isocloud/runtime/plotting_rules.h"
+#include "quadratic_error.h"
 
 namespace isocloud::runtime::mesh {
 
@@ -25,6 +26,11 @@ constexpr double merge_slope = 0.25, merge_value = 0.05;
 // A vertex is singular (no normal) where |grad f| is below this share of the roots' slope.
 constexpr double singular_slope = 0.1;
 constexpr int projection_steps = 2;
+constexpr double root_floor = 1e-3, root_nudge = 0.01;
+constexpr double crease_cosine = 0.7;
+// The walk to a crossing: its steps, and the difference step of its Hessian in node sides.
+constexpr int crossing_steps = 3;
+constexpr double difference_step = 1.0 / 64;
 
 // Union-find over the twelve edges.
 struct EdgeSets {
@@ -99,128 +105,6 @@ int group_sheets(NodeSheets& node) {
   return std::min(sheets, 4);
 }
 
-// Eigen-decomposition of a symmetric 3x3 matrix by Jacobi rotations.
-void symmetric_eigen(std::array<std::array<double, 3>, 3> a, Vec& values, std::array<Vec, 3>& vectors) {
-  std::array<std::array<double, 3>, 3> v = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-  for (int sweep = 0; sweep < 12; ++sweep) {
-    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    if (!(off > 1e-30 * (a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2]))) break;
-    for (std::size_t p = 0; p < 2; ++p)
-      for (std::size_t q = p + 1; q < 3; ++q) {
-        if (a[p][q] == 0) continue;
-        const double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
-        const double t = (theta >= 0 ? 1 : -1) / (std::fabs(theta) + std::sqrt(theta * theta + 1));
-        const double cs = 1 / std::sqrt(t * t + 1), sn = t * cs;
-        for (std::size_t k = 0; k < 3; ++k) {
-          const double akp = a[k][p], akq = a[k][q];
-          a[k][p] = cs * akp - sn * akq, a[k][q] = sn * akp + cs * akq;
-        }
-        for (std::size_t k = 0; k < 3; ++k) {
-          const double apk = a[p][k], aqk = a[q][k];
-          a[p][k] = cs * apk - sn * aqk, a[q][k] = sn * apk + cs * aqk;
-        }
-        for (std::size_t k = 0; k < 3; ++k) {
-          const double vkp = v[k][p], vkq = v[k][q];
-          v[k][p] = cs * vkp - sn * vkq, v[k][q] = sn * vkp + cs * vkq;
-        }
-      }
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    values[i] = a[i][i];
-    vectors[i] = {v[0][i], v[1][i], v[2][i]};
-  }
-}
-
-// Moves x along d to the point of the line x + t d in [lo, hi] nearest x,
-// if the line meets the box.
-void slide_into(Vec& x, const Vec& d, const Vec& lo, const Vec& hi) {
-  double from = -INFINITY, to = INFINITY;
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (d[i] == 0) {
-      if (!(x[i] >= lo[i] && x[i] <= hi[i])) return;
-      continue;
-    }
-    const double a = (lo[i] - x[i]) / d[i], b = (hi[i] - x[i]) / d[i];
-    from = std::max(from, std::min(a, b)), to = std::min(to, std::max(a, b));
-  }
-  if (!(from <= to)) return;
-  const double t = std::clamp(0.0, from, to);
-  for (std::size_t i = 0; i < 3; ++i) x[i] += t * d[i];
-}
-
-// Dual contouring's quadratic error function: the sum of squared distances
-// to the tangent planes at the roots. Its minimum nearest the roots' mean
-// (directions whose eigenvalue is under a tenth of the largest left at the
-// mean) lies on a crease or corner where planes of different directions
-// meet, and on the tangent plane where they agree.
-struct QuadraticError {
-  std::array<std::array<double, 3>, 3> a{};
-  Vec b{}, sum{};
-  int points = 0;
-
-  void add(const Vec& p, const Vec& n) {
-    const double d = dot(n, p);
-    for (std::size_t i = 0; i < 3; ++i) {
-      for (std::size_t j = 0; j < 3; ++j) a[i][j] += n[i] * n[j];
-      b[i] += n[i] * d;
-      sum[i] += p[i];
-    }
-    ++points;
-  }
-  // The sheets' errors with equal weight, each over its roots: a sheet cut
-  // at one edge counts as much as one cut at five.
-  static QuadraticError of_sheets(std::span<const QuadraticError> sheets) {
-    QuadraticError all;
-    for (const QuadraticError& s : sheets) {
-      const double w = 1.0 / s.points;
-      for (std::size_t i = 0; i < 3; ++i) {
-        for (std::size_t j = 0; j < 3; ++j) all.a[i][j] += w * s.a[i][j];
-        all.b[i] += w * s.b[i];
-        all.sum[i] += w * s.sum[i];
-      }
-    }
-    all.points = static_cast<int>(sheets.size());
-    return all;
-  }
-  void add_mass(const Vec& p) {
-    for (std::size_t i = 0; i < 3; ++i) sum[i] += p[i];
-    ++points;
-  }
-  // Outside the node [lo, hi], the minimum is another node's feature: a
-  // sheet's vertex is then the roots' mean, inside, which the projection
-  // moves onto the surface; where sheets may cross, it is clamped into the
-  // node, nearest the crossing the node holds if any.
-  Vec minimum(const Vec& lo, const Vec& hi, bool clamp) const {
-    Vec mass{sum[0] / points, sum[1] / points, sum[2] / points};
-    Vec values;
-    std::array<Vec, 3> vectors;
-    symmetric_eigen(a, values, vectors);
-    const double largest = std::max({values[0], values[1], values[2]});
-    Vec residual{b[0], b[1], b[2]};  // b - A mass
-    for (std::size_t i = 0; i < 3; ++i) residual[i] -= dot(a[i], mass);
-    Vec x = mass;
-    int free_directions = 0;
-    std::size_t free = 0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (!(values[k] > 0.1 * largest)) {
-        ++free_directions, free = k;
-        continue;
-      }
-      const double along = dot(vectors[k], residual) / values[k];
-      for (std::size_t i = 0; i < 3; ++i) x[i] += along * vectors[k][i];
-    }
-    // On a crease (one free direction), slide along it into the node where
-    // the crease passes through it, rather than clamping off it.
-    if (clamp && free_directions == 1) slide_into(x, vectors[free], lo, hi);
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!std::isfinite(x[i])) return mass;
-      if (!(x[i] >= lo[i] && x[i] <= hi[i]) && !clamp) return mass;
-      x[i] = std::clamp(x[i], lo[i], hi[i]);
-    }
-    return x;
-  }
-};
-
 // Gradient evaluations at many points, in one batch.
 struct Probe {
   std::array<std::vector<double>, 3> at;
@@ -243,6 +127,14 @@ struct NodeFrame {
   Vec lo, hi;
   double slope = 0;  // mean |grad f| at the roots
   double h = 0;
+  // Per sheet, its root nearest the surface to first order (|f| / |grad f|):
+  // the vertex where the projection does not come nearer.
+  std::array<Vec, 4> root, root_gradient;
+  std::array<double, 4> root_distance{INFINITY, INFINITY, INFINITY, INFINITY};
+  // Whether the roots' normals turn by more than 45 degrees: sheets may
+  // cross (or a cone's apex lie) in the node even where the face rule
+  // joined them into one sheet.
+  bool creased = false;
 };
 
 NodeFrame frame_of(const Lattice& lattice, const Cell& cell) {
@@ -321,13 +213,19 @@ std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nod
     NodeSheets& node = nodes[i];
     std::array<QuadraticError, 4> sheet{};
     double slope = 0;
+    Vec first_normal{0, 0, 0};
     for (std::size_t r = roots.first[i]; r < roots.first[i + 1]; ++r) {
       const Vec p = {roots.probe.at[0][r], roots.probe.at[1][r], roots.probe.at[2][r]};
       const Vec g = roots.probe.gradient(r);
       const double len = length(g);
-      QuadraticError& q = sheet[static_cast<std::size_t>(node.sheet_of_edge[roots.edge[r]])];
+      const auto si = static_cast<std::size_t>(node.sheet_of_edge[roots.edge[r]]);
+      QuadraticError& q = sheet[si];
+      if (const double d = std::fabs(roots.probe.out[0][r]) / len; d < frames[i].root_distance[si])
+        frames[i].root_distance[si] = d, frames[i].root[si] = p, frames[i].root_gradient[si] = g;
       if (std::isfinite(len) && len > 0) {
         const Vec n = {g[0] / len, g[1] / len, g[2] / len};
+        if (length(first_normal) == 0) first_normal = n;
+        frames[i].creased = frames[i].creased || dot(n, first_normal) < crease_cosine;
         q.add(p, n);
         slope += len;
       } else {
@@ -342,30 +240,68 @@ std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nod
   return combined;
 }
 
-// Sheets that cross inside their node become one vertex where they cross:
-// there f and grad f nearly vanish at the minimum of all the roots' error.
+// Sheets that cross inside their node (a node of several sheets, or of one
+// whose normals turn) become one vertex where they cross,
+// found by Gauss-Newton steps on grad f = 0 from the minimum of all the
+// sheets' planes, the Hessian by differences of the gradient: the steps of
+// least length keep to the node's part of a crossing line, where the planes
+// alone miss it once the sheets curve. They merge where the walk ends in
+// the node with f and grad f nearly zero.
 void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& combined, std::vector<NodeSheets>& nodes,
                            const std::vector<NodeFrame>& frames) {
-  Probe probe;
   std::vector<std::size_t> asked;
+  std::vector<Vec> at;
   for (std::size_t i = 0; i < nodes.size(); ++i)
-    if (nodes[i].sheets > 1) probe.push(combined[i]), asked.push_back(i);
-  probe.run(f);
-  for (std::size_t k = 0; k < asked.size(); ++k) {
-    NodeSheets& node = nodes[asked[k]];
-    const NodeFrame& frame = frames[asked[k]];
-    const double value = std::fabs(probe.out[0][k]), slope = length(probe.gradient(k));
-    if (!(slope <= merge_slope * frame.slope && value <= merge_value * frame.h * frame.slope)) continue;
-    node.sheets = 1;
-    for (std::int8_t& s : node.sheet_of_edge) s = s < 0 ? s : 0;
-    node.vertex[0] = combined[asked[k]];
-    node.flags[0] = OnSingularity;
+    if (nodes[i].sheets > 1 || frames[i].creased) asked.push_back(i), at.push_back(combined[i]);
+  Probe probe;
+  for (int step = 0; step <= crossing_steps; ++step) {
+    probe.clear();
+    for (std::size_t k = 0; k < asked.size(); ++k) {
+      probe.push(at[k]);
+      if (step == crossing_steps) continue;
+      for (std::size_t a = 0; a < 3; ++a) {
+        Vec p = at[k];
+        p[a] += difference_step * frames[asked[k]].h;
+        probe.push(p);
+      }
+    }
+    probe.run(f);
+    const std::size_t stride = step == crossing_steps ? 1 : 4;
+    for (std::size_t k = 0; k < asked.size(); ++k) {
+      const NodeFrame& frame = frames[asked[k]];
+      const Vec g = probe.gradient(stride * k);
+      if (step == crossing_steps) {
+        const double value = std::fabs(probe.out[0][k]);
+        if (!(length(g) <= merge_slope * frame.slope && value <= merge_value * frame.h * frame.slope)) continue;
+        NodeSheets& node = nodes[asked[k]];
+        node.sheets = 1;
+        for (std::int8_t& s : node.sheet_of_edge) s = s < 0 ? s : 0;
+        node.vertex[0] = at[k];
+        node.flags[0] = OnSingularity;
+        continue;
+      }
+      Matrix3 hessian;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const Vec ga = probe.gradient(stride * k + 1 + a);
+        for (std::size_t r = 0; r < 3; ++r) hessian[r][a] = (ga[r] - g[r]) / (difference_step * frame.h);
+      }
+      const Vec d = least_squares_step(hessian, g);
+      const Vec next = {at[k][0] + d[0], at[k][1] + d[1], at[k][2] + d[2]};
+      bool inside = std::isfinite(next[0]) && std::isfinite(next[1]) && std::isfinite(next[2]);
+      for (std::size_t a = 0; a < 3 && inside; ++a) inside = next[a] >= frame.lo[a] && next[a] <= frame.hi[a];
+      if (inside) at[k] = next;
+    }
   }
 }
 
 // Newton steps from each vertex onto f = 0 along the gradient, kept only
 // while they stay within half a node of it (the nearest point of the sheet
-// may lie just across a face); then the normals. A vertex where |grad f|
+// may lie just across a face); then the normals. Where the steps end no
+// nearer f = 0 (to first order) than twice the sheet's best root, nor than
+// a thousandth of a node, as in a gap between sheets closer than a node,
+// the vertex is that root, nudged a hundredth of the way to the node's
+// centre: the root's edge is shared by up to four nodes, and their
+// vertices must not coincide. A vertex where |grad f|
 // all but vanishes stays where its error function put it (a crease, an
 // apex), and is singular.
 void project_vertices(const SurfaceFunctions& f, std::vector<NodeSheets>& nodes, const std::vector<NodeFrame>& frames) {
@@ -385,7 +321,16 @@ void project_vertices(const SurfaceFunctions& f, std::vector<NodeSheets>& nodes,
         const bool singular = (node.flags[si] & OnSingularity) != 0 || !(len >= singular_slope * frames[i].slope) || !std::isfinite(value);
         if (step == projection_steps || singular) {
           node.flags[si] = singular ? OnSingularity : 0;
-          for (std::size_t a = 0; a < 3; ++a) node.normal[si][a] = singular ? 0.0F : static_cast<float>(g[a] / len);
+          const double off = std::fabs(value) / len;
+          const bool root = !singular && !(off <= root_floor * frames[i].h || off <= 2 * frames[i].root_distance[si]);
+          if (root)
+            for (std::size_t a = 0; a < 3; ++a) {
+              const double centre = 0.5 * (frames[i].lo[a] + frames[i].hi[a]);
+              node.vertex[si][a] = frames[i].root[si][a] + root_nudge * (centre - frames[i].root[si][a]);
+            }
+          const Vec n = root ? frames[i].root_gradient[si] : g;
+          const double n_len = length(n);
+          for (std::size_t a = 0; a < 3; ++a) node.normal[si][a] = singular ? 0.0F : static_cast<float>(n[a] / n_len);
           continue;
         }
         Vec next = node.vertex[si];

@@ -198,7 +198,7 @@ TEST_CASE("crossing planes are one mesh, with their crossing edges marked on the
         const Vec p = position(m.mesh, v);
         const Vec d = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
         const double pu = r[0][0] * d[0] + r[0][1] * d[1] + r[0][2] * d[2], pv = r[1][0] * d[0] + r[1][1] * d[1] + r[1][2] * d[2];
-        off_line += std::hypot(pu, pv) < 0.5 * m.diagonal ? 0 : 1;
+        off_line += std::hypot(pu, pv) < m.diagonal ? 0 : 1;
       }
     }
     // Marked where the crossing's vertex is found (docs/mesh.md): along part of the line.

@@ -97,6 +97,7 @@ class SteinersSurface(MeshCase):
         top = mesh_check.topology(mesh["faces"])
         self.assertEqual(top["components"], 1)
         self.assertEqual(top["boundary_edges"], 0)
+        self.assertEqual(mesh_check.duplicate_positions(mesh["vertices"])["duplicate_vertices"], 0)
         self.assertGreater(stats["crossing_edges"], 0)
         lines = mesh_check.line_components(mesh["edges"], mesh["edge_kind"])
         self.assertEqual(len(lines), 6)
