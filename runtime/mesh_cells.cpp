@@ -245,8 +245,10 @@ std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nod
 // found by Gauss-Newton steps on grad f = 0 from the minimum of all the
 // sheets' planes, the Hessian by differences of the gradient: the steps of
 // least length keep to the node's part of a crossing line, where the planes
-// alone miss it once the sheets curve. They merge where the walk ends in
-// the node with f and grad f nearly zero.
+// alone miss it once the sheets curve. They merge where the walk ends
+// within half a node of the node with f and grad f nearly zero: a node
+// beside a crossing line finds the line too, and the mesher welds the
+// vertices that nodes on either side of it find (mesher.cpp).
 void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& combined, std::vector<NodeSheets>& nodes,
                            const std::vector<NodeFrame>& frames) {
   std::vector<std::size_t> asked;
@@ -287,9 +289,7 @@ void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& co
       }
       const Vec d = least_squares_step(hessian, g);
       const Vec next = {at[k][0] + d[0], at[k][1] + d[1], at[k][2] + d[2]};
-      bool inside = std::isfinite(next[0]) && std::isfinite(next[1]) && std::isfinite(next[2]);
-      for (std::size_t a = 0; a < 3 && inside; ++a) inside = next[a] >= frame.lo[a] && next[a] <= frame.hi[a];
-      if (inside) at[k] = next;
+      if (std::isfinite(next[0]) && std::isfinite(next[1]) && std::isfinite(next[2]) && within_reach(frame, next)) at[k] = next;
     }
   }
 }

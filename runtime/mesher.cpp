@@ -4,7 +4,6 @@
 // the nodes the engine keeps without one wait for the lines and points.
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
@@ -28,6 +27,9 @@ using Vec = std::array<double, 3>;
 // on each axis: (sqrt 5 - 1) / 4, a fraction no formula's symmetry picks.
 constexpr double lattice_shift = 0.30901699437494742;
 constexpr std::size_t chunk_nodes = 2048;
+constexpr std::uint32_t unwritten = 0xffffffffU;
+// Singular vertices of neighbouring nodes nearer than this (in node sides) are one.
+constexpr double weld_distance = 0.2;
 
 mesh::Lattice shifted_lattice(const EngineOptions& options) {
   mesh::Lattice lattice{options.box, options.depth};
@@ -38,7 +40,6 @@ mesh::Lattice shifted_lattice(const EngineOptions& options) {
 
 std::array<float, 3> to_float(const Vec& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
 
-bool cell_before(const Cell& a, const Cell& b) { return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]); }
 
 class SlabMesher {
  public:
@@ -54,18 +55,33 @@ class SlabMesher {
     bool from_engine;
     Vec position;
   };
-  using NodeMap = std::unordered_map<std::uint64_t, NodeSheets>;
+  // A slab's nodes in (z, y, x) order, found by cell.
+  struct NodeMap {
+    std::vector<NodeSheets> nodes;
+    std::unordered_map<std::uint64_t, std::uint32_t> index;
+    void build() {
+      index.clear();
+      index.reserve(2 * nodes.size());
+      for (std::uint32_t i = 0; i < nodes.size(); ++i) index.emplace(mesh::cell_key(nodes[i].cell), i);
+    }
+    const NodeSheets* find(std::uint64_t key) const {
+      const auto it = index.find(key);
+      return it == index.end() ? nullptr : &nodes[it->second];
+    }
+  };
 
   bool mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs);
   std::vector<Candidate> candidates(const PointCloud& cloud, std::int64_t z0, std::int64_t z1,
                                     std::vector<std::array<double, 8>>& corners);
   std::vector<std::array<double, 8>> corners_of(const std::vector<Candidate>& cells);
   std::vector<NodeSheets> analyse(const std::vector<Cell>& cells, const std::vector<std::array<double, 8>>& corners);
-  void write_vertices(std::vector<NodeSheets>& nodes);
+  void write_vertices(NodeMap& slab);
+  const NodeSheets* weld_to(const NodeMap& slab, const NodeSheets& node, const Vec& at, std::size_t& sheet) const;
   void write_quads(const NodeMap& slab);
   void write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular);
   void write_crossings(const NodeMap& slab);
   void attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0);
+  void write_singular_crossings();
   void write_loose_parts();
   std::uint32_t write_vertex(const Vec& p, const std::array<float, 3>& n, std::uint8_t flags);
   void write_closed(const mesh::ClosedSurface& s);
@@ -78,6 +94,9 @@ class SlabMesher {
   tbb::task_arena arena_;
   NodeMap kept_;  // the last slab's top mesh::loose_reach layers of nodes
   mesh::LooseNodes loose_;
+  // Triangles' edges between singular vertices, by how many triangles have
+  // them: where welds join sheets the face rule cannot see it.
+  std::unordered_map<std::uint64_t, int> singular_edges_;
   std::uint32_t next_id_ = 0;
   MeshStats stats_;
 };
@@ -88,6 +107,7 @@ MeshStats SlabMesher::run() {
   const int slabs = static_cast<int>((layers + per_slab - 1) / per_slab);
   for (int s = 0; s < slabs; ++s)
     if (!mesh_slab(s * per_slab, std::min(layers, (s + 1) * per_slab), s, slabs)) return stats_;
+  write_singular_crossings();
   write_loose_parts();
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats_;
@@ -125,17 +145,19 @@ bool SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs
     }
   }
   std::vector<NodeSheets> nodes = analyse(meshed, meshed_corners);
-  write_vertices(nodes);
   NodeMap map;
-  for (NodeSheets& n : nodes) map.emplace(mesh::cell_key(n.cell), std::move(n));
+  map.nodes = std::move(nodes);
+  map.build();
+  write_vertices(map);
   write_quads(map);
   write_crossings(map);
   attach_loose(map, loose, z0);
-  stats_.mesh_nodes += map.size();
+  stats_.mesh_nodes += map.nodes.size();
   stats_.line_nodes += loose.size();
-  kept_.clear();
-  for (auto& [key, node] : map)
-    if (node.cell[2] >= z1 - mesh::loose_reach) kept_.emplace(key, std::move(node));
+  kept_.nodes.clear();
+  for (NodeSheets& node : map.nodes)
+    if (node.cell[2] >= z1 - mesh::loose_reach) kept_.nodes.push_back(std::move(node));
+  kept_.build();
   return true;
 }
 
@@ -187,7 +209,8 @@ std::vector<std::array<double, 8>> SlabMesher::corners_of(const std::vector<Cand
 std::vector<NodeSheets> SlabMesher::analyse(const std::vector<Cell>& cells, const std::vector<std::array<double, 8>>& corners) {
   std::vector<std::size_t> order(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell_before(cells[a], cells[b]); });
+  // The key orders cells by z, then y, then x.
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return mesh::cell_key(cells[a]) < mesh::cell_key(cells[b]); });
   std::vector<Cell> sorted(cells.size());
   std::vector<std::array<double, 8>> sorted_corners(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = cells[order[i]], sorted_corners[i] = corners[order[i]];
@@ -208,20 +231,51 @@ std::uint32_t SlabMesher::write_vertex(const Vec& p, const std::array<float, 3>&
   return next_id_++;
 }
 
-void SlabMesher::write_vertices(std::vector<NodeSheets>& nodes) {
-  for (NodeSheets& node : nodes)
+// Each sheet's vertex, written in the slab's order; a singular vertex within
+// a fifth of a node of one written for a neighbouring node (the two sides of
+// a crossing, which no node's sign changes join) takes that one's id, so
+// that the sheets meet there.
+void SlabMesher::write_vertices(NodeMap& slab) {
+  for (NodeSheets& node : slab.nodes) node.id.fill(unwritten);
+  for (NodeSheets& node : slab.nodes) {
     for (int s = 0; s < node.sheets; ++s) {
       const auto i = static_cast<std::size_t>(s);
-      node.id[i] = write_vertex(node.vertex[i], node.normal[i], node.flags[i]);
+      std::size_t t = 0;
+      const NodeSheets* other = (node.flags[i] & OnSingularity) != 0 ? weld_to(slab, node, node.vertex[i], t) : nullptr;
+      if (other == nullptr) {
+        node.id[i] = write_vertex(node.vertex[i], node.normal[i], node.flags[i]);
+        continue;
+      }
+      // The welded vertex's position, so that welds do not chain along a crossing.
+      node.id[i] = other->id[t];
+      node.vertex[i] = other->vertex[t];
     }
+  }
+}
+
+const NodeSheets* SlabMesher::weld_to(const NodeMap& slab, const NodeSheets& node, const Vec& at, std::size_t& sheet) const {
+  const double reach = weld_distance * lattice_.side()[0];
+  for (const Cell& o : mesh::neighbour_offsets()) {
+    const NodeSheets* other = node_at(slab, {node.cell[0] + o[0], node.cell[1] + o[1], node.cell[2] + o[2]});
+    if (other == nullptr) continue;
+    for (int t = 0; t < other->sheets; ++t) {
+      const auto ti = static_cast<std::size_t>(t);
+      if ((other->flags[ti] & OnSingularity) == 0 || other->id[ti] == unwritten) continue;
+      const Vec& p = other->vertex[ti];
+      if (std::hypot(p[0] - at[0], p[1] - at[1], p[2] - at[2]) < reach) {
+        sheet = ti;
+        return other;
+      }
+    }
+  }
+  return nullptr;
 }
 
 const NodeSheets* SlabMesher::node_at(const NodeMap& slab, const Cell& c) const {
   if (c[0] < 0 || c[1] < 0 || c[2] < 0) return nullptr;
   const std::uint64_t key = mesh::cell_key(c);
-  if (const auto it = slab.find(key); it != slab.end()) return &it->second;
-  if (const auto it = kept_.find(key); it != kept_.end()) return &it->second;
-  return nullptr;
+  if (const NodeSheets* n = slab.find(key)) return n;
+  return kept_.find(key);
 }
 
 // Dual contouring's quads: each sign-change edge of the lattice joins the
@@ -230,10 +284,8 @@ const NodeSheets* SlabMesher::node_at(const NodeMap& slab, const Cell& c) const 
 // its lowest corner, whose other nodes are in this slab or the last one's
 // top layer; an edge on the box's boundary, with fewer nodes, makes none.
 void SlabMesher::write_quads(const NodeMap& slab) {
-  std::vector<const NodeSheets*> nodes;
-  for (const auto& [key, node] : slab) nodes.push_back(&node);
-  std::sort(nodes.begin(), nodes.end(), [](const NodeSheets* a, const NodeSheets* b) { return cell_before(a->cell, b->cell); });
-  for (const NodeSheets* node : nodes)
+  for (const NodeSheets& n : slab.nodes) {
+    const NodeSheets* node = &n;
     for (int a = 0; a < 3; ++a) {
       if (node->sheet_of_edge[static_cast<std::size_t>(4 * a)] < 0) continue;
       const int b = (a + 1) % 3, c = (a + 2) % 3;
@@ -259,18 +311,29 @@ void SlabMesher::write_quads(const NodeMap& slab) {
       if (!mesh::negative(node->corner[0])) std::swap(v[1], v[3]), std::swap(singular[1], singular[3]);
       write_quad(v, singular);
     }
+  }
 }
 
 void SlabMesher::write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular) {
   // Split along the diagonal whose ends are not both singular where one is
-  // not, so that a crossing's quads keep their sides on the crossing.
-  const bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
-  if (split02) {
-    sink_.triangle({v[0], v[1], v[2]}), sink_.triangle({v[0], v[2], v[3]});
-  } else {
-    sink_.triangle({v[1], v[2], v[3]}), sink_.triangle({v[1], v[3], v[0]});
+  // not, so that a crossing's quads keep their sides on the crossing; and
+  // not along a diagonal whose ends were welded into one vertex.
+  bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
+  if (v[0] == v[2]) split02 = false;
+  if (v[1] == v[3]) split02 = true;
+  const std::array<std::array<std::size_t, 3>, 2> halves =
+      split02 ? std::array<std::array<std::size_t, 3>, 2>{{{0, 1, 2}, {0, 2, 3}}} : std::array<std::array<std::size_t, 3>, 2>{{{1, 2, 3}, {1, 3, 0}}};
+  for (const auto& h : halves) {
+    const std::array<std::uint32_t, 3> t = {v[h[0]], v[h[1]], v[h[2]]};
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;  // a side welded shut
+    sink_.triangle(t);
+    ++stats_.triangles;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (singular[h[k]] && singular[h[(k + 1) % 3]]) {
+        const auto [lo, hi] = std::minmax(t[k], t[(k + 1) % 3]);
+        ++singular_edges_[static_cast<std::uint64_t>(lo) << 32 | hi];
+      }
   }
-  stats_.triangles += 2;
 }
 
 // Loose nodes near a meshed node (within mesh::loose_reach) take its
@@ -284,7 +347,7 @@ void SlabMesher::attach_loose(const NodeMap& slab, const std::vector<Cell>& loos
   for (const Cell& c : loose)
     for (const Cell& o : mesh::reach_offsets())
       if (const NodeSheets* n = node_at(slab, {c[0] + o[0], c[1] + o[1], c[2] + o[2]})) attach(*loose_.find(c), *n);
-  for (const auto& [key, n] : slab) {
+  for (const NodeSheets& n : slab.nodes) {
     if (n.cell[2] >= z0 + mesh::loose_reach) continue;
     for (const Cell& o : mesh::reach_offsets())
       if (n.cell[2] + o[2] < z0)
@@ -296,27 +359,45 @@ void SlabMesher::attach_loose(const NodeMap& slab, const std::vector<Cell>& loos
 // joins the vertices of two nodes across a face, and its quads are those of
 // the face's sign-change edges whose sheets are those two vertices': each
 // node counts them on its three lower faces, whose other nodes are known.
+// Edges between two singular vertices are counted over the triangles
+// instead (write_singular_crossings), since welds change their quads.
 void SlabMesher::write_crossings(const NodeMap& slab) {
-  for (const auto& [key, node] : slab)
+  for (const NodeSheets& node : slab.nodes)
     for (int a = 0; a < 3; ++a) {
       Cell below = node.cell;
       --below[static_cast<std::size_t>(a)];
       const NodeSheets* other = node_at(slab, below);
       if (other == nullptr) continue;
-      std::map<std::pair<int, int>, int> quads;
+      std::array<std::array<int, 4>, 4> quads{};  // by the sheets of this node and the other
       for (int e = 0; e < 12; ++e) {
         const int lower = mesh::edge_lower_corner(e);
         if (e / 4 == a || ((lower >> a) & 1) != 0 || node.sheet_of_edge[static_cast<std::size_t>(e)] < 0) continue;
         const int across = mesh::edge_index(e / 4, lower | (1 << a));
-        ++quads[{node.sheet_of_edge[static_cast<std::size_t>(e)], other->sheet_of_edge[static_cast<std::size_t>(across)]}];
+        const int theirs = other->sheet_of_edge[static_cast<std::size_t>(across)];
+        if (theirs >= 0) ++quads[static_cast<std::size_t>(node.sheet_of_edge[static_cast<std::size_t>(e)])][static_cast<std::size_t>(theirs)];
       }
-      for (const auto& [sheets, n] : quads) {
-        if (n < 4 || sheets.second < 0) continue;
-        const std::array<std::uint32_t, 2> v = {other->id[static_cast<std::size_t>(sheets.second)], node.id[static_cast<std::size_t>(sheets.first)]};
-        sink_.line(v, MeshEdgeKind::Crossing);
-        ++stats_.crossing_edges;
-      }
+      for (std::size_t mine = 0; mine < 4; ++mine)
+        for (std::size_t theirs = 0; theirs < 4; ++theirs) {
+          const bool singular = (other->flags[theirs] & OnSingularity) != 0 && (node.flags[mine] & OnSingularity) != 0;
+          if (quads[mine][theirs] < 4 || singular) continue;
+          const std::array<std::uint32_t, 2> v = {other->id[theirs], node.id[mine]};
+          sink_.line(v, MeshEdgeKind::Crossing);
+          ++stats_.crossing_edges;
+        }
     }
+}
+
+// The crossing edges between singular vertices, counted over the triangles.
+void SlabMesher::write_singular_crossings() {
+  std::vector<std::uint64_t> crossing;
+  for (const auto& [edge, triangles] : singular_edges_)
+    if (triangles >= 3) crossing.push_back(edge);
+  std::sort(crossing.begin(), crossing.end());
+  for (std::uint64_t e : crossing) {
+    const std::array<std::uint32_t, 2> v = {static_cast<std::uint32_t>(e >> 32), static_cast<std::uint32_t>(e & 0xffffffffU)};
+    sink_.line(v, MeshEdgeKind::Crossing);
+  }
+  stats_.crossing_edges += crossing.size();
 }
 
 void SlabMesher::write_closed(const mesh::ClosedSurface& s) {
