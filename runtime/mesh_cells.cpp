@@ -29,7 +29,8 @@ constexpr int projection_steps = 2;
 constexpr double root_floor = 1e-3, root_nudge = 0.01;
 constexpr double crease_cosine = 0.7;
 // The walk to a crossing: its steps, and the difference step of its Hessian in node sides.
-constexpr int crossing_steps = 3;
+constexpr int crossing_steps = 6;
+constexpr double crossing_damping = 0.01;
 constexpr double difference_step = 1.0 / 64;
 
 // Union-find over the twelve edges.
@@ -165,7 +166,7 @@ struct Roots {
 // the first gradient batch: a root of a curved f (or of a product, where
 // sheets cross) moves onto the surface, and the tangent planes the vertices
 // come from with it.
-Roots edge_roots(const SurfaceFunctions& f, const Lattice& lattice, std::vector<NodeSheets>& nodes) {
+Roots edge_roots(const SurfaceFunctions& f, const Lattice& lattice, std::span<NodeSheets> nodes) {
   Roots roots;
   struct Edge {
     Vec a, b;
@@ -207,7 +208,7 @@ Roots edge_roots(const SurfaceFunctions& f, const Lattice& lattice, std::vector<
 
 // Each sheet's vertex at its error function's minimum; for a node of
 // several sheets, also the minimum of all its roots together, returned.
-std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nodes, std::vector<NodeFrame>& frames) {
+std::vector<Vec> place_vertices(const Roots& roots, std::span<NodeSheets> nodes, std::vector<NodeFrame>& frames) {
   std::vector<Vec> combined(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     NodeSheets& node = nodes[i];
@@ -233,7 +234,12 @@ std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nod
       }
     }
     frames[i].slope = slope / static_cast<double>(roots.first[i + 1] - roots.first[i]);
-    for (int s = 0; s < node.sheets; ++s) node.vertex[static_cast<std::size_t>(s)] = sheet[static_cast<std::size_t>(s)].minimum(frames[i].lo, frames[i].hi, false);
+    // Where the normals agree, the planes' minimum is the mean moved along
+    // the normal, which the projection does anyway: the mean will do.
+    for (int s = 0; s < node.sheets; ++s) {
+      const QuadraticError& q = sheet[static_cast<std::size_t>(s)];
+      node.vertex[static_cast<std::size_t>(s)] = frames[i].creased ? q.minimum(frames[i].lo, frames[i].hi, false) : q.mass();
+    }
     combined[i] = node.sheets > 1 ? QuadraticError::of_sheets(std::span(sheet).first(static_cast<std::size_t>(node.sheets))).minimum(frames[i].lo, frames[i].hi, true)
                                   : node.vertex[0];
   }
@@ -249,7 +255,7 @@ std::vector<Vec> place_vertices(const Roots& roots, std::vector<NodeSheets>& nod
 // within half a node of the node with f and grad f nearly zero: a node
 // beside a crossing line finds the line too, and the mesher welds the
 // vertices that nodes on either side of it find (mesher.cpp).
-void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& combined, std::vector<NodeSheets>& nodes,
+void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& combined, std::span<NodeSheets> nodes,
                            const std::vector<NodeFrame>& frames) {
   std::vector<std::size_t> asked;
   std::vector<Vec> at;
@@ -287,7 +293,7 @@ void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& co
         const Vec ga = probe.gradient(stride * k + 1 + a);
         for (std::size_t r = 0; r < 3; ++r) hessian[r][a] = (ga[r] - g[r]) / (difference_step * frame.h);
       }
-      const Vec d = least_squares_step(hessian, g);
+      const Vec d = least_squares_step(hessian, g, crossing_damping);
       const Vec next = {at[k][0] + d[0], at[k][1] + d[1], at[k][2] + d[2]};
       if (std::isfinite(next[0]) && std::isfinite(next[1]) && std::isfinite(next[2]) && within_reach(frame, next)) at[k] = next;
     }
@@ -304,7 +310,7 @@ void merge_crossing_sheets(const SurfaceFunctions& f, const std::vector<Vec>& co
 // vertices must not coincide. A vertex where |grad f|
 // all but vanishes stays where its error function put it (a crease, an
 // apex), and is singular.
-void project_vertices(const SurfaceFunctions& f, std::vector<NodeSheets>& nodes, const std::vector<NodeFrame>& frames) {
+void project_vertices(const SurfaceFunctions& f, std::span<NodeSheets> nodes, const std::vector<NodeFrame>& frames) {
   Probe probe;
   for (int step = 0; step <= projection_steps; ++step) {
     probe.clear();
@@ -407,15 +413,15 @@ bool has_sign_change(const std::array<double, 8>& corner) {
   return false;
 }
 
-std::vector<NodeSheets> analyse_nodes(const SurfaceFunctions& f, const Lattice& lattice, std::span<const Cell> cells,
-                                      std::span<const std::array<double, 8>> corners) {
-  std::vector<NodeSheets> nodes(cells.size());
+void analyse_nodes(const SurfaceFunctions& f, const Lattice& lattice, std::span<const Cell> cells,
+                   std::span<const std::array<double, 8>> corners, std::span<NodeSheets> nodes) {
   std::vector<NodeFrame> frames(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) {
     nodes[i].cell = cells[i];
     nodes[i].corner = corners[i];
     nodes[i].sheets = group_sheets(nodes[i]);
     nodes[i].flags.fill(0);
+    nodes[i].id.fill(0);
     frames[i] = frame_of(lattice, cells[i]);
   }
   const Roots roots = edge_roots(f, lattice, nodes);
@@ -423,7 +429,6 @@ std::vector<NodeSheets> analyse_nodes(const SurfaceFunctions& f, const Lattice& 
   merge_crossing_sheets(f, combined, nodes, frames);
   project_vertices(f, nodes, frames);
   for (std::size_t i = 0; i < nodes.size(); ++i) merge_coincident_sheets(nodes[i], frames[i].h);
-  return nodes;
 }
 
 }  // namespace isocloud::runtime::mesh

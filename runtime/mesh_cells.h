@@ -35,11 +35,14 @@ inline bool sign_change(double a, double b) {
   return std::isfinite(a) && std::isfinite(b) && negative(a) != negative(b);
 }
 
+// What analyse_nodes finds of a node; it sets every field (the empty
+// constructor spares zeroing millions of them first).
 struct NodeSheets {
+  NodeSheets() {}  // NOLINT: deliberately not = default
   Cell cell;
   std::array<double, 8> corner;
   std::array<std::int8_t, 12> sheet_of_edge;  // -1: no root on the edge
-  int sheets = 0;
+  int sheets;
   std::array<std::array<double, 3>, 4> vertex;
   std::array<std::array<float, 3>, 4> normal;
   std::array<std::uint8_t, 4> flags;
@@ -64,9 +67,10 @@ std::vector<std::array<double, 8>> corner_values(const SurfaceFunctions& f, cons
 // Whether some edge has a root (sign_change).
 bool has_sign_change(const std::array<double, 8>& corner);
 
-// The sheets and vertices of nodes that have a sign change, in one batch of
-// evaluations per step; called from several threads at once on disjoint spans.
-std::vector<NodeSheets> analyse_nodes(const SurfaceFunctions& f, const Lattice& lattice, std::span<const Cell> cells,
-                                      std::span<const std::array<double, 8>> corners);
+// The sheets and vertices of nodes that have a sign change, into `out` (as
+// many as cells), in one batch of evaluations per step; called from several
+// threads at once on disjoint spans.
+void analyse_nodes(const SurfaceFunctions& f, const Lattice& lattice, std::span<const Cell> cells,
+                   std::span<const std::array<double, 8>> corners, std::span<NodeSheets> out);
 
 }  // namespace isocloud::runtime::mesh

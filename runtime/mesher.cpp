@@ -218,8 +218,8 @@ std::vector<NodeSheets> SlabMesher::analyse(const std::vector<Cell>& cells, cons
   arena_.execute([&] {
     tbb::parallel_for(std::size_t{0}, (cells.size() + chunk_nodes - 1) / chunk_nodes, [&](std::size_t k) {
       const std::size_t first = k * chunk_nodes, n = std::min(chunk_nodes, cells.size() - first);
-      auto part = mesh::analyse_nodes(f_, lattice_, std::span(sorted).subspan(first, n), std::span(sorted_corners).subspan(first, n));
-      std::move(part.begin(), part.end(), nodes.begin() + static_cast<std::ptrdiff_t>(first));
+      mesh::analyse_nodes(f_, lattice_, std::span(sorted).subspan(first, n), std::span(sorted_corners).subspan(first, n),
+                          std::span(nodes).subspan(first, n));
     });
   });
   return nodes;

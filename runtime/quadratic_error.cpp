@@ -90,7 +90,7 @@ QuadraticError QuadraticError::of_sheets(std::span<const QuadraticError> sheets)
 }
 
 Vec3 QuadraticError::minimum(const Vec3& lo, const Vec3& hi, bool clamp) const {
-  const Vec3 mass{sum[0] / points, sum[1] / points, sum[2] / points};
+  const Vec3 mass = this->mass();
   Vec3 values;
   std::array<Vec3, 3> vectors;
   symmetric_eigen(a, values, vectors);
@@ -117,7 +117,7 @@ Vec3 QuadraticError::minimum(const Vec3& lo, const Vec3& hi, bool clamp) const {
   return x;
 }
 
-Vec3 least_squares_step(const Matrix3& j, const Vec3& r) {
+Vec3 least_squares_step(const Matrix3& j, const Vec3& r, double damping) {
   Matrix3 normal{};
   Vec3 rhs{};
   for (std::size_t p = 0; p < 3; ++p) {
@@ -125,14 +125,14 @@ Vec3 least_squares_step(const Matrix3& j, const Vec3& r) {
       for (std::size_t k = 0; k < 3; ++k) normal[p][q] += j[k][p] * j[k][q];
     for (std::size_t k = 0; k < 3; ++k) rhs[p] -= j[k][p] * r[k];
   }
+  const double lambda = damping * (normal[0][0] + normal[1][1] + normal[2][2]) / 3;
   Vec3 values;
   std::array<Vec3, 3> vectors;
   symmetric_eigen(normal, values, vectors);
-  const double largest = std::max({values[0], values[1], values[2]});
   Vec3 step{0, 0, 0};
   for (std::size_t k = 0; k < 3; ++k) {
-    if (!(values[k] > 1e-8 * largest)) continue;
-    const double along = dot(vectors[k], rhs) / values[k];
+    if (!(values[k] + lambda > 0)) continue;
+    const double along = dot(vectors[k], rhs) / (values[k] + lambda);
     for (std::size_t i = 0; i < 3; ++i) step[i] += along * vectors[k][i];
   }
   return step;

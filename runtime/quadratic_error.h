@@ -31,11 +31,15 @@ struct QuadraticError {
   // moves onto the surface; where sheets may cross (`clamp`), it is slid
   // along a crease into the node, or else clamped into it.
   Vec3 minimum(const Vec3& lo, const Vec3& hi, bool clamp) const;
+  // The roots' mean.
+  Vec3 mass() const { return {sum[0] / points, sum[1] / points, sum[2] / points}; }
 };
 
-// The least-squares step d minimising |J d + r| of least length, with the
-// directions of J^T J under 1e-8 of its largest eigenvalue left out (a
-// crossing line's direction, along which grad f stays zero).
-Vec3 least_squares_step(const Matrix3& j, const Vec3& r);
+// The damped least-squares (Levenberg-Marquardt) step d minimising
+// |J d + r|^2 + damping * trace(J^T J) / 3 * |d|^2: where J is nearly
+// singular (along a crossing line grad f stays zero, and near a pinch point
+// Newton's full step slides along the line towards it), the damping keeps
+// the step to the directions in which r falls fastest.
+Vec3 least_squares_step(const Matrix3& j, const Vec3& r, double damping);
 
 }  // namespace isocloud::runtime::mesh

@@ -141,9 +141,13 @@ class Formats(MeshCase):
                 self.assertEqual(written, stats["ply"] | {k: written[k] for k in ("seconds", "engine_seconds")})
                 vertices, triangles, lines = mesh_check.open3d_counts(self.path("s." + ext))
                 self.assertEqual(triangles, written["triangles"])
-                # Open3D reads OBJ's vertices that faces name, and STL's three a triangle.
-                expected = {"ply": written["vertices"], "obj": in_faces, "stl": 3 * written["triangles"]}[ext]
-                self.assertEqual(vertices, expected)
+                # Open3D reads OBJ's vertices that faces name; STL has three a
+                # triangle, which Open3D joins where position and facet normal agree.
+                if ext == "stl":
+                    self.assertLessEqual(vertices, 3 * written["triangles"])
+                    self.assertGreaterEqual(vertices, in_faces)
+                else:
+                    self.assertEqual(vertices, {"ply": written["vertices"], "obj": in_faces}[ext])
                 if ext == "ply":
                     self.assertEqual(lines, written["line_segments"] + written["crossing_edges"])
 
