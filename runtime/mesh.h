@@ -50,10 +50,15 @@ class MeshSink {
   virtual void point(std::uint32_t v) = 0;
 };
 
+// The deepest mesh: 4096 nodes a side.
+inline constexpr int max_mesh_depth = 12;
+
 struct MeshOptions {
   EngineOptions engine;  // box, depth, pruning, threads, cancel, progress
   double thicken = 0;    // > 0: polylines become tubes and points spheres of this radius
-  int slab_layers = 32;  // nodes per slab along z: what memory holds at once
+  // Nodes per slab along z: what memory holds at once. A slab whose engine
+  // run passes 4 million points is halved, so memory stays bounded.
+  int slab_layers = 32;
 };
 
 struct MeshStats {

@@ -30,6 +30,8 @@ constexpr std::size_t chunk_nodes = 2048;
 constexpr std::uint32_t unwritten = 0xffffffffU;
 // Singular vertices of neighbouring nodes nearer than this (in node sides) are one.
 constexpr double weld_distance = 0.2;
+// The engine's points a slab may hold: each becomes a node of some 300 bytes.
+constexpr std::size_t slab_point_budget = 4'000'000;
 
 mesh::Lattice shifted_lattice(const EngineOptions& options) {
   mesh::Lattice lattice{options.box, options.depth};
@@ -70,7 +72,8 @@ class SlabMesher {
     }
   };
 
-  bool mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs);
+  enum class SlabOutcome { Meshed, TooManyPoints, Stopped };
+  SlabOutcome mesh_slab(std::int64_t z0, std::int64_t z1);
   std::vector<Candidate> candidates(const PointCloud& cloud, std::int64_t z0, std::int64_t z1,
                                     std::vector<std::array<double, 8>>& corners);
   std::vector<std::array<double, 8>> corners_of(const std::vector<Candidate>& cells);
@@ -101,12 +104,24 @@ class SlabMesher {
   MeshStats stats_;
 };
 
+// Slabs of options_.slab_layers layers, each halved (down to
+// mesh::loose_reach layers) while its engine run would pass the slab's point
+// budget: the memory a slab takes stays bounded whatever the depth.
 MeshStats SlabMesher::run() {
   const auto start = std::chrono::steady_clock::now();
-  const std::int64_t layers = lattice_.cells(), per_slab = std::max<std::int64_t>(mesh::loose_reach, options_.slab_layers);
-  const int slabs = static_cast<int>((layers + per_slab - 1) / per_slab);
-  for (int s = 0; s < slabs; ++s)
-    if (!mesh_slab(s * per_slab, std::min(layers, (s + 1) * per_slab), s, slabs)) return stats_;
+  const std::int64_t layers = lattice_.cells();
+  std::int64_t per_slab = std::max<std::int64_t>(mesh::loose_reach, options_.slab_layers);
+  for (std::int64_t z0 = 0; z0 < layers;) {
+    const std::int64_t z1 = std::min(layers, z0 + per_slab);
+    const SlabOutcome outcome = mesh_slab(z0, z1);
+    if (outcome == SlabOutcome::TooManyPoints && z1 - z0 > mesh::loose_reach) {
+      per_slab = std::max<std::int64_t>(mesh::loose_reach, (z1 - z0) / 2);
+      stats_.stopped = StopReason::Finished;
+      continue;
+    }
+    if (outcome != SlabOutcome::Meshed) return stats_;
+    z0 = z1;
+  }
   write_singular_crossings();
   write_loose_parts();
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -115,21 +130,25 @@ MeshStats SlabMesher::run() {
 
 // The engine on the slab's layers of nodes and one more on each side (the
 // lattice zeros of a node outside may belong to a node inside).
-bool SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs) {
+SlabMesher::SlabOutcome SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1) {
   EngineOptions engine = options_.engine;
+  engine.max_points = std::min(engine.max_points, slab_point_budget);
   engine.box = lattice_.box;
   const Vec h = lattice_.side();
   Box region = lattice_.box;
   region.lo[2] = lattice_.coordinate(2, z0 - 1) + 0.5 * h[2];
   region.hi[2] = lattice_.coordinate(2, z1 + 1) - 0.5 * h[2];
   engine.region = region;
+  const double layers = static_cast<double>(lattice_.cells());
   if (options_.engine.progress)
-    engine.progress = [&, slab, slabs](double fraction) { options_.engine.progress((slab + fraction) / slabs); };
+    engine.progress = [&, z0, z1, layers](double fraction) {
+      options_.engine.progress((static_cast<double>(z0) + fraction * static_cast<double>(z1 - z0)) / layers);
+    };
   const PointCloud cloud = generate(f_, engine);
   stats_.engine_seconds += cloud.stats.seconds;
   if (cloud.stats.stopped != StopReason::Finished) {
     stats_.stopped = cloud.stats.stopped;
-    return false;
+    return cloud.stats.stopped == StopReason::PointBudget ? SlabOutcome::TooManyPoints : SlabOutcome::Stopped;
   }
   std::vector<std::array<double, 8>> corners;
   const std::vector<Candidate> found = candidates(cloud, z0, z1, corners);
@@ -158,7 +177,7 @@ bool SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1, int slab, int slabs
   for (NodeSheets& node : map.nodes)
     if (node.cell[2] >= z1 - mesh::loose_reach) kept_.nodes.push_back(std::move(node));
   kept_.build();
-  return true;
+  return SlabOutcome::Meshed;
 }
 
 // The nodes of the engine's points in and beside the slab, and where a
@@ -440,8 +459,9 @@ void SlabMesher::write_loose_parts() {
 }  // namespace
 
 MeshStats mesh_surface(const SurfaceFunctions& f, const MeshOptions& options, MeshSink& sink) {
-  if (options.engine.depth < min_plot_depth || options.engine.depth > max_plot_depth)
-    throw std::invalid_argument("the mesh depth must be from " + std::to_string(min_plot_depth) + " to " + std::to_string(max_plot_depth));
+  if (options.engine.depth < min_plot_depth || options.engine.depth > max_mesh_depth)
+    throw std::invalid_argument("the mesh depth must be from " + std::to_string(min_plot_depth) + " to " + std::to_string(max_mesh_depth) +
+                                " (a sphere at depth 12 is some 10^8 triangles, gigabytes of file); `isocloud points` goes deeper");
   if (!(options.thicken >= 0) || !std::isfinite(options.thicken)) throw std::invalid_argument("the thickening radius must be a finite number >= 0");
   SlabMesher mesher(f, options, sink);
   return mesher.run();

@@ -23,8 +23,8 @@ runtime::MeshStats Session::mesh(const Scene& scene, const Run& run, double thic
   const runtime::MeshStats stats = runtime::mesh_surface(f, options, sink);
   if (stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
   if (stats.stopped == runtime::StopReason::PointBudget)
-    throw std::runtime_error("a slab of the mesh needed more than the point budget of " + std::to_string(run.max_points) +
-                             " points; raise --max-points or lower --depth");
+    throw std::runtime_error("two layers of nodes of the mesh hold more than the point budget (" + std::to_string(run.max_points) +
+                             " points, at most 4 million a slab); lower --depth or mesh a smaller --box");
   return stats;
 }
 

@@ -28,7 +28,8 @@ struct Meshed {
   double diagonal;  // of a node
 };
 
-Meshed mesh_of(const std::string& formula, int depth, double thicken = 0, int threads = 0, int slab_layers = 32) {
+Meshed mesh_of(const std::string& formula, int depth, double thicken = 0, int threads = 0, int slab_layers = 32,
+               std::size_t max_points = runtime::default_point_budget) {
   ir::Graph graph;
   const ir::NodeId f = parser::parse_formula(graph, parser::make_source("test", formula));
   runtime::MeshOptions options;
@@ -36,6 +37,7 @@ Meshed mesh_of(const std::string& formula, int depth, double thicken = 0, int th
   options.engine.threads = threads;
   options.thicken = thicken;
   options.slab_layers = slab_layers;
+  options.engine.max_points = max_points;
   Meshed m;
   m.stats = runtime::mesh_surface(runtime::compile_surface(graph, f, runtime::ExclusionTest::MeanValue), options, m.mesh);
   m.diagonal = std::sqrt(3.0) * 2.0 / std::ldexp(1.0, depth);
@@ -279,6 +281,15 @@ TEST_CASE("the mesh is the same for any thread count and slab thickness") {
   CHECK(pa == pb);
   CHECK(a.stats.crossing_edges == b.stats.crossing_edges);
   CHECK(a.stats.lines == b.stats.lines);
+}
+
+TEST_CASE("slabs too full for the point budget are halved, and the mesh is the same") {
+  const Meshed whole = mesh_of("x^2+y^2+z^2-0.5", 7), halved = mesh_of("x^2+y^2+z^2-0.5", 7, 0, 0, 32, 4000);
+  CHECK(halved.stats.stopped == runtime::StopReason::Finished);
+  REQUIRE(whole.mesh.vertices.size() == halved.mesh.vertices.size());
+  CHECK(std::equal(whole.mesh.triangles.begin(), whole.mesh.triangles.end(), halved.mesh.triangles.begin()));
+  const Meshed starved = mesh_of("x^2+y^2+z^2-0.5", 7, 0, 0, 32, 100);
+  CHECK(starved.stats.stopped == runtime::StopReason::PointBudget);
 }
 
 TEST_CASE("a function without a zero in the box meshes nothing") {
