@@ -2,6 +2,7 @@
 // the surface, with its rays as polylines and isolated points as points, or
 // thickened into tubes and spheres (docs/mesh.md).
 #include <iostream>
+#include <optional>
 #include <memory>
 #include <sstream>
 
@@ -41,21 +42,22 @@ struct BothSinks final : runtime::MeshSink {
   void point(std::uint32_t v) override { file.point(v), kept ? kept->point(v) : void(); }
 };
 
-// A mesh with no triangle is refused, whatever lines or points it has: the
-// file would hold no surface.
+// A mesh with no triangle of the surface is refused, whatever lines or
+// points it has: the file would hold no surface.
 void refuse_empty(const runtime::MeshStats& stats, const runtime::Box& box) {
-  if (stats.mesh_nodes > 0) return;
+  if (stats.surface_triangles > 0) return;
   std::ostringstream why;
-  why << "f changes sign nowhere in the box " << box_text(box) << " at this depth: there is no surface to mesh";
-  const std::uint64_t found = stats.lines + stats.isolated_points + stats.tubes + stats.spheres + stats.sheet_points;
-  if (found > 0) why << " (f touches zero without changing sign at " << stats.line_nodes << " nodes: `isocloud points` shows them)";
+  why << "f changes sign nowhere in the box " << box_text(box) << " at this depth";
+  if (stats.mesh_nodes > 0) why << " but at " << stats.mesh_nodes << " nodes on the box's faces, too few for a triangle";
+  why << ": there is no surface to mesh";
+  if (stats.line_nodes > 0) why << " (f touches zero without changing sign at " << stats.line_nodes << " nodes: `isocloud points` shows them)";
   throw std::runtime_error(why.str());
 }
 
 nlohmann::json stats_json(const runtime::MeshStats& s) {
   return {{"vertices", s.vertices},           {"triangles", s.triangles},   {"crossing_edges", s.crossing_edges},
           {"polylines", s.lines},             {"line_segments", s.line_segments}, {"isolated_points", s.isolated_points},
-          {"sheet_points", s.sheet_points},   {"tubes", s.tubes},           {"spheres", s.spheres},
+          {"unmeshed_points", s.unmeshed_points},  {"surface_triangles", s.surface_triangles},   {"tubes", s.tubes},           {"spheres", s.spheres},
           {"mesh_nodes", s.mesh_nodes},       {"line_nodes", s.line_nodes}, {"engine_seconds", s.engine_seconds},
           {"seconds", s.seconds}};
 }
@@ -68,7 +70,7 @@ std::string summary(const runtime::MeshStats& s, double thicken) {
   } else {
     out << ", " << s.lines << " polylines (" << s.line_segments << " segments), " << s.isolated_points << " isolated points";
   }
-  if (s.sheet_points > 0) out << ", " << s.sheet_points << " points of sheets where f keeps its sign";
+  if (s.unmeshed_points > 0) out << ", " << s.unmeshed_points << " points neither meshed nor on a line (flagged unmeshed)";
   out << "; mesh " << format_seconds(s.seconds) << " (engine " << format_seconds(s.engine_seconds) << ")";
   return out.str();
 }
@@ -79,6 +81,8 @@ void run_mesh(const MeshCommandOptions& o) {
   if (o.scene.surfaces.size() != 1) throw std::runtime_error("isocloud mesh takes one surface");
   const runtime::MeshFormat format = runtime::mesh_format_of(o.output);
   runtime::MeshFile file(o.output, format);
+  std::optional<codegen::OutputFile> stats_file;
+  if (!o.stats.empty()) stats_file.emplace(o.stats);
   scene::Session session = make_session(o.threads);
   const runtime::Box box = session.box_of(o.scene, o.run);
   runtime::MeshBuffer kept;
@@ -87,12 +91,16 @@ void run_mesh(const MeshCommandOptions& o) {
       interruptible(session, "nothing written", [&](scene::Session& s) { return s.mesh(o.scene, o.run, o.thicken, sinks); });
   refuse_empty(stats, box);
   if (!o.image.empty()) render::write_image(session.mesh_image(o.scene, o.run, o.view, kept), o.image);
+  if (stats_file) stats_file->write(stats_json(stats).dump(2) + "\n");
   file.commit();
-  if (!o.stats.empty()) codegen::write_output(o.stats, stats_json(stats).dump(2) + "\n");
+  if (stats_file) stats_file->commit();
   std::cout << "isocloud: " << o.output << ": " << summary(stats, o.thicken) << ", " << compile_text() << "\n";
-  if (file.dropped_lines() + file.dropped_points() > 0)
-    std::cerr << "isocloud: warning: STL holds triangles only: " << file.dropped_lines() << " polylines and crossing edges and "
-              << file.dropped_points() << " points are not in it (--thicken R makes lines tubes and points spheres)\n";
+  if (file.dropped_lines() + file.dropped_points() > 0) {
+    std::cerr << "isocloud: warning: STL holds triangles only: " << file.dropped_lines() << " lines (polylines and crossing edges) and "
+              << file.dropped_points() << " points are not in it";
+    if (o.thicken == 0 && stats.lines + stats.isolated_points > 0) std::cerr << " (--thicken R makes polylines tubes and isolated points spheres)";
+    std::cerr << "\n";
+  }
 }
 
 }  // namespace

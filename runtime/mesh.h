@@ -22,11 +22,15 @@ enum MeshVertexFlag : std::uint8_t {
   OnLine = 2,         // a vertex of a polyline (a ray, a handle)
   IsolatedPoint = 4,  // a point of the surface with nothing of it near
   OnThickening = 8,   // a vertex of a tube or sphere that --thicken made
+  // A point of the zero set that is neither meshed nor on a line or at an
+  // isolated point: nodes spread in two directions where f keeps its sign
+  // (f = g^2), or a strip along the edge of f's domain. Written as a point.
+  UnmeshedPoint = 16,
 };
 
 struct MeshVertex {
   std::array<float, 3> position;
-  std::array<float, 3> normal;  // unit gradient (outward: towards f > 0); 0 where flagged OnSingularity or OnLine
+  std::array<float, 3> normal;  // unit gradient (outward: towards f > 0); 0 at singular vertices, lines and points
   std::uint8_t flags;
 };
 
@@ -66,9 +70,10 @@ struct MeshStats {
   std::uint64_t crossing_edges = 0;
   std::uint64_t lines = 0, line_segments = 0;
   std::uint64_t isolated_points = 0;
-  // Nodes with no sign change, not thin enough for a line: a sheet on which
-  // f keeps its sign (f = g^2), written as points.
-  std::uint64_t sheet_points = 0;
+  // Nodes with no sign change, not thin enough for a line nor small enough
+  // for a point, written as points (UnmeshedPoint).
+  std::uint64_t unmeshed_points = 0;
+  std::uint64_t surface_triangles = 0;  // of the surface, not of thickening
   std::uint64_t tubes = 0, spheres = 0;  // made by thickening
   std::uint64_t mesh_nodes = 0;          // nodes with a sign change on an edge
   std::uint64_t line_nodes = 0;          // nodes that went into lines and points

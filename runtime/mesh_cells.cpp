@@ -130,7 +130,7 @@ struct NodeFrame {
   double h = 0;
   // Per sheet, its root nearest the surface to first order (|f| / |grad f|):
   // the vertex where the projection does not come nearer.
-  std::array<Vec, 4> root, root_gradient;
+  std::array<Vec, 4> root{}, root_gradient{};
   std::array<double, 4> root_distance{INFINITY, INFINITY, INFINITY, INFINITY};
   // Whether the roots' normals turn by more than 45 degrees: sheets may
   // cross (or a cone's apex lie) in the node even where the face rule
@@ -324,11 +324,13 @@ void project_vertices(const SurfaceFunctions& f, std::span<NodeSheets> nodes, co
         const auto si = static_cast<std::size_t>(s);
         const Vec g = probe.gradient(k);
         const double len = length(g), value = probe.out[0][k];
-        const bool singular = (node.flags[si] & OnSingularity) != 0 || !(len >= singular_slope * frames[i].slope) || !std::isfinite(value);
+        const bool singular = (node.flags[si] & OnSingularity) != 0 || !(len > 0) || !(len >= singular_slope * frames[i].slope) ||
+                              !std::isfinite(value) || !std::isfinite(len);
         if (step == projection_steps || singular) {
           node.flags[si] = singular ? OnSingularity : 0;
           const double off = std::fabs(value) / len;
-          const bool root = !singular && !(off <= root_floor * frames[i].h || off <= 2 * frames[i].root_distance[si]);
+          const bool root = !singular && std::isfinite(frames[i].root_distance[si]) &&
+                            !(off <= root_floor * frames[i].h || off <= 2 * frames[i].root_distance[si]);
           if (root)
             for (std::size_t a = 0; a < 3; ++a) {
               const double centre = 0.5 * (frames[i].lo[a] + frames[i].hi[a]);
@@ -336,7 +338,9 @@ void project_vertices(const SurfaceFunctions& f, std::span<NodeSheets> nodes, co
             }
           const Vec n = root ? frames[i].root_gradient[si] : g;
           const double n_len = length(n);
-          for (std::size_t a = 0; a < 3; ++a) node.normal[si][a] = singular ? 0.0F : static_cast<float>(n[a] / n_len);
+          const bool normal = !singular && n_len > 0 && std::isfinite(n_len);
+          if (!singular && !normal) node.flags[si] = OnSingularity;
+          for (std::size_t a = 0; a < 3; ++a) node.normal[si][a] = normal ? static_cast<float>(n[a] / n_len) : 0.0F;
           continue;
         }
         Vec next = node.vertex[si];

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 
 namespace isocloud::runtime::mesh {
 
@@ -53,7 +54,7 @@ class Component {
   void measure_levels();
   // Beads: nodes of one band of levels that touch one another.
   bool make_beads(double node_diagonal);
-  void write(LooseParts& parts) const;
+  void write(LooseParts& parts, double node_diagonal) const;
 
  private:
   template <class Visit>
@@ -65,6 +66,7 @@ class Component {
     }
   }
   std::map<std::uint32_t, std::int64_t> breadth_first(const std::vector<std::uint32_t>& sources) const;
+  void drop_spurs(std::vector<std::vector<std::size_t>>& adjacent, double node_diagonal) const;
 
   const LooseNodes& loose_;
   std::vector<std::uint32_t> members_;
@@ -103,16 +105,19 @@ void Component::measure_levels() {
 }
 
 bool Component::make_beads(double node_diagonal) {
-  UnionFind beads(loose_.nodes().size());
+  // Union-find over the component's own members, not all loose nodes.
+  std::unordered_map<std::uint32_t, std::size_t> local;
+  for (std::uint32_t u : members_) local.emplace(u, local.size());
+  UnionFind beads(members_.size());
   for (std::uint32_t u : members_)
     neighbours(u, [&](std::uint32_t v) {
-      if (level_[u] / band_hops == level_[v] / band_hops) beads.join(u, v);
+      if (level_[u] / band_hops == level_[v] / band_hops) beads.join(local.at(u), local.at(v));
     });
   std::map<std::size_t, std::size_t> bead_index;
   std::vector<Extent> extent;
   std::vector<std::size_t> count;
   for (std::uint32_t u : members_) {
-    const auto [it, added] = bead_index.emplace(beads.find(u), bead_at_.size());
+    const auto [it, added] = bead_index.emplace(beads.find(local.at(u)), bead_at_.size());
     if (added) bead_at_.push_back({0, 0, 0}), extent.emplace_back(), count.push_back(0), bead_mesh_vertex_.push_back(-1);
     const std::size_t b = it->second;
     bead_of_[u] = b;
@@ -141,12 +146,16 @@ bool Component::make_beads(double node_diagonal) {
 
 // The bead graph as polylines: chains between beads that do not have two
 // links (ends and branchings), then the cycles left.
-void Component::write(LooseParts& parts) const {
-  const std::size_t first = parts.vertices.size();
-  parts.vertices.insert(parts.vertices.end(), bead_at_.begin(), bead_at_.end());
+void Component::write(LooseParts& parts, double node_diagonal) const {
   std::vector<std::vector<std::size_t>> adjacent(bead_at_.size());
   for (const auto& [a, b] : links_) adjacent[a].push_back(b), adjacent[b].push_back(a);
-  const auto id = [&](std::size_t b) { return static_cast<std::int64_t>(first + b); };
+  drop_spurs(adjacent, node_diagonal);
+  // A bead's vertex, added when a polyline first passes it.
+  std::vector<std::int64_t> vertex(bead_at_.size(), -1);
+  const auto id = [&](std::size_t b) {
+    if (vertex[b] < 0) vertex[b] = static_cast<std::int64_t>(parts.vertices.size()), parts.vertices.push_back(bead_at_[b]);
+    return vertex[b];
+  };
   std::set<std::pair<std::size_t, std::size_t>> used;
   const auto walk = [&](std::size_t from, std::size_t next) {
     std::vector<std::int64_t> line;
@@ -173,6 +182,21 @@ void Component::write(LooseParts& parts) const {
       if (!used.contains(std::minmax(b, n))) walk(b, n);
   // A bead touching the mesh with no link: one segment to the mesh.
   if (bead_at_.size() == 1 && bead_mesh_vertex_[0] >= 0) parts.polylines.push_back({-1 - bead_mesh_vertex_[0], id(0)});
+}
+
+// Where two fronts of the breadth-first levels meet (a loop, a handle seen
+// from both ends), the nodes between them make a bead beside the meeting
+// bead, with nothing beyond: a spur. Leaf beads that touch no mesh vertex,
+// next to a branching bead and within a node diagonal and a half of it,
+// are cut off.
+void Component::drop_spurs(std::vector<std::vector<std::size_t>>& adjacent, double node_diagonal) const {
+  for (std::size_t b = 0; b < adjacent.size(); ++b) {
+    if (adjacent[b].size() != 1 || bead_mesh_vertex_[b] >= 0) continue;
+    const std::size_t n = adjacent[b][0];
+    if (adjacent[n].size() < 3 || !(distance(bead_at_[b], bead_at_[n]) < 1.5 * node_diagonal)) continue;
+    adjacent[b].clear();
+    adjacent[n].erase(std::find(adjacent[n].begin(), adjacent[n].end(), b));
+  }
 }
 
 // The connected groups (within loose_reach) of the loose nodes away from
@@ -272,7 +296,10 @@ LooseParts loose_parts(const LooseNodes& loose, const Vec3& side) {
       for (std::size_t a = 0; a < 3; ++a) mean[a] += loose.nodes()[m].position[a] / static_cast<double>(members.size());
     }
     auto touching = touching_mesh(loose, members, parts);
-    if (extent.diagonal() <= point_extent * diagonal) {
+    // A small group away from the mesh is a point; beside it, only one of a
+    // node or two is part of the mesh's own singular point, and a longer one
+    // is a short ray.
+    if (extent.diagonal() <= (touching.empty() ? point_extent : 1.0) * diagonal) {
       if (!touching.empty()) ++parts.absorbed;
       else parts.isolated.push_back(mean);
       continue;
@@ -280,9 +307,9 @@ LooseParts loose_parts(const LooseNodes& loose, const Vec3& side) {
     Component line(loose, members, std::move(touching));
     line.measure_levels();
     if (line.make_beads(diagonal)) {
-      line.write(parts);
+      line.write(parts, diagonal);
     } else {
-      for (std::uint32_t m : members) parts.sheet_points.push_back(loose.nodes()[m].position);
+      for (std::uint32_t m : members) parts.unmeshed_points.push_back(loose.nodes()[m].position);
     }
   }
   return parts;

@@ -61,7 +61,7 @@ struct LooseParts {
   std::vector<std::vector<std::int64_t>> polylines;
   std::unordered_map<std::int64_t, Vec3> mesh_vertex_at;  // where each mesh vertex named is (for tubes)
   std::vector<Vec3> isolated;
-  std::vector<Vec3> sheet_points;
+  std::vector<Vec3> unmeshed_points;
   std::uint64_t absorbed = 0;  // small groups beside the mesh: already in it
 };
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <map>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
@@ -33,6 +34,10 @@ constexpr double weld_distance = 0.2;
 // The engine's points a slab may hold: each becomes a node of some 300 bytes.
 constexpr std::size_t slab_point_budget = 4'000'000;
 
+// The box's nodes, moved down by lattice_shift of a node: the top of the
+// box, that fraction of a node, is left out (docs/mesh.md). Larger nodes
+// reaching past the box were tried, and moved Steiner's rays near node faces,
+// where the engine's pruning drops some of their nodes.
 mesh::Lattice shifted_lattice(const EngineOptions& options) {
   mesh::Lattice lattice{options.box, options.depth};
   const Vec h = lattice.side();
@@ -84,6 +89,7 @@ class SlabMesher {
   void write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular);
   void write_crossings(const NodeMap& slab);
   void attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0);
+  void write_singular_triangles();
   void write_singular_crossings();
   void write_loose_parts();
   std::uint32_t write_vertex(const Vec& p, const std::array<float, 3>& n, std::uint8_t flags);
@@ -97,9 +103,12 @@ class SlabMesher {
   tbb::task_arena arena_;
   NodeMap kept_;  // the last slab's top mesh::loose_reach layers of nodes
   mesh::LooseNodes loose_;
-  // Triangles' edges between singular vertices, by how many triangles have
-  // them: where welds join sheets the face rule cannot see it.
+  // Triangles' edges at singular vertices, by how many triangles have them
+  // (where welds join sheets the face rule cannot see it), and the slab's
+  // triangles at singular vertices by vertex set. Both grow with the
+  // singular curves, not with the mesh.
   std::unordered_map<std::uint64_t, int> singular_edges_;
+  std::map<std::array<std::uint32_t, 3>, std::pair<std::array<std::uint32_t, 3>, int>> singular_triangles_;  // this slab's
   std::uint32_t next_id_ = 0;
   MeshStats stats_;
 };
@@ -123,7 +132,10 @@ MeshStats SlabMesher::run() {
     z0 = z1;
   }
   write_singular_crossings();
-  write_loose_parts();
+  stats_.surface_triangles = stats_.triangles;
+  // Without a surface the caller refuses the mesh: its loose parts, maybe a
+  // whole box of nodes (f = 0 x), are not worth tracing.
+  if (stats_.surface_triangles > 0) write_loose_parts();
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats_;
 }
@@ -133,6 +145,7 @@ MeshStats SlabMesher::run() {
 SlabMesher::SlabOutcome SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1) {
   EngineOptions engine = options_.engine;
   engine.max_points = std::min(engine.max_points, slab_point_budget);
+  engine.render_point = RenderPoint::Center;  // names its node exactly
   engine.box = lattice_.box;
   const Vec h = lattice_.side();
   Box region = lattice_.box;
@@ -169,6 +182,7 @@ SlabMesher::SlabOutcome SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1) 
   map.build();
   write_vertices(map);
   write_quads(map);
+  write_singular_triangles();
   write_crossings(map);
   attach_loose(map, loose, z0);
   stats_.mesh_nodes += map.nodes.size();
@@ -191,9 +205,20 @@ std::vector<SlabMesher::Candidate> SlabMesher::candidates(const PointCloud& clou
     if (c[2] < z0 - 1 || c[2] > z1 || !seen.emplace(mesh::cell_key(c), found.size()).second) return;
     found.push_back({c, from_engine, p});
   };
+  // The engine's points are node centres (RenderPoint::Center) but for
+  // quandaries it proved, which lie on a zero in their node and may lie, in
+  // floats, on a face: the node across it is tried too.
+  const Vec h = lattice_.side();
   for (const CloudPoint& p : cloud.points) {
     const Vec at = {p.position[0], p.position[1], p.position[2]};
-    add(lattice_.cell_of(at), true, at);
+    const Cell cell = lattice_.cell_of(at);
+    add(cell, true, at);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double along = (at[a] - lattice_.coordinate(a, cell[a])) / h[a];
+      Cell across = cell;
+      across[a] += along < 1e-3 ? -1 : along > 1 - 1e-3 ? 1 : 0;
+      if (across != cell && across[a] >= 0 && across[a] < lattice_.cells()) add(across, false, {});
+    }
   }
   corners = corners_of(found);
   const std::size_t engine_found = found.size();
@@ -273,7 +298,8 @@ void SlabMesher::write_vertices(NodeMap& slab) {
 }
 
 const NodeSheets* SlabMesher::weld_to(const NodeMap& slab, const NodeSheets& node, const Vec& at, std::size_t& sheet) const {
-  const double reach = weld_distance * lattice_.side()[0];
+  const Vec side = lattice_.side();
+  const double reach = weld_distance * std::min({side[0], side[1], side[2]});
   for (const Cell& o : mesh::neighbour_offsets()) {
     const NodeSheets* other = node_at(slab, {node.cell[0] + o[0], node.cell[1] + o[1], node.cell[2] + o[2]});
     if (other == nullptr) continue;
@@ -334,25 +360,43 @@ void SlabMesher::write_quads(const NodeMap& slab) {
 }
 
 void SlabMesher::write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular) {
+  // A diagonal welded shut leaves no area: the quad is two triangles back to back.
+  if (v[0] == v[2] || v[1] == v[3]) return;
   // Split along the diagonal whose ends are not both singular where one is
-  // not, so that a crossing's quads keep their sides on the crossing; and
-  // not along a diagonal whose ends were welded into one vertex.
-  bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
-  if (v[0] == v[2]) split02 = false;
-  if (v[1] == v[3]) split02 = true;
+  // not, so that a crossing's quads keep their sides on the crossing.
+  const bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
   const std::array<std::array<std::size_t, 3>, 2> halves =
       split02 ? std::array<std::array<std::size_t, 3>, 2>{{{0, 1, 2}, {0, 2, 3}}} : std::array<std::array<std::size_t, 3>, 2>{{{1, 2, 3}, {1, 3, 0}}};
   for (const auto& h : halves) {
     const std::array<std::uint32_t, 3> t = {v[h[0]], v[h[1]], v[h[2]]};
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;  // a side welded shut
+    if (!(singular[h[0]] || singular[h[1]] || singular[h[2]])) {
+      sink_.triangle(t);
+      ++stats_.triangles;
+      continue;
+    }
+    std::array<std::uint32_t, 3> sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    auto& [first, copies] = singular_triangles_[sorted];
+    if (copies++ == 0) first = t;
+  }
+}
+
+// The slab's triangles at singular vertices. Welds can give two quads the
+// same three vertices, back to back: such a pair holds no area and is left
+// out (a single one stays), which keeps every edge's count even.
+void SlabMesher::write_singular_triangles() {
+  for (const auto& [sorted, triangle] : singular_triangles_) {
+    if (triangle.second % 2 == 0) continue;
+    const std::array<std::uint32_t, 3>& t = triangle.first;
     sink_.triangle(t);
     ++stats_.triangles;
-    for (std::size_t k = 0; k < 3; ++k)
-      if (singular[h[k]] && singular[h[(k + 1) % 3]]) {
-        const auto [lo, hi] = std::minmax(t[k], t[(k + 1) % 3]);
-        ++singular_edges_[static_cast<std::uint64_t>(lo) << 32 | hi];
-      }
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto [lo, hi] = std::minmax(t[k], t[(k + 1) % 3]);
+      ++singular_edges_[static_cast<std::uint64_t>(lo) << 32 | hi];
+    }
   }
+  singular_triangles_.clear();
 }
 
 // Loose nodes near a meshed node (within mesh::loose_reach) take its
@@ -378,8 +422,8 @@ void SlabMesher::attach_loose(const NodeMap& slab, const std::vector<Cell>& loos
 // joins the vertices of two nodes across a face, and its quads are those of
 // the face's sign-change edges whose sheets are those two vertices': each
 // node counts them on its three lower faces, whose other nodes are known.
-// Edges between two singular vertices are counted over the triangles
-// instead (write_singular_crossings), since welds change their quads.
+// Edges at a singular vertex are counted over the triangles instead
+// (write_singular_crossings), since welds change their quads.
 void SlabMesher::write_crossings(const NodeMap& slab) {
   for (const NodeSheets& node : slab.nodes)
     for (int a = 0; a < 3; ++a) {
@@ -397,7 +441,7 @@ void SlabMesher::write_crossings(const NodeMap& slab) {
       }
       for (std::size_t mine = 0; mine < 4; ++mine)
         for (std::size_t theirs = 0; theirs < 4; ++theirs) {
-          const bool singular = (other->flags[theirs] & OnSingularity) != 0 && (node.flags[mine] & OnSingularity) != 0;
+          const bool singular = (other->flags[theirs] & OnSingularity) != 0 || (node.flags[mine] & OnSingularity) != 0;
           if (quads[mine][theirs] < 4 || singular) continue;
           const std::array<std::uint32_t, 2> v = {other->id[theirs], node.id[mine]};
           sink_.line(v, MeshEdgeKind::Crossing);
@@ -406,7 +450,8 @@ void SlabMesher::write_crossings(const NodeMap& slab) {
     }
 }
 
-// The crossing edges between singular vertices, counted over the triangles.
+// The crossing edges at singular vertices, counted over the triangles: more
+// than two triangles on an edge.
 void SlabMesher::write_singular_crossings() {
   std::vector<std::uint64_t> crossing;
   for (const auto& [edge, triangles] : singular_edges_)
@@ -452,8 +497,8 @@ void SlabMesher::write_loose_parts() {
     for (const Vec& p : parts.isolated) sink_.point(write_vertex(p, {0, 0, 0}, IsolatedPoint));
     stats_.lines = parts.polylines.size(), stats_.isolated_points = parts.isolated.size();
   }
-  for (const Vec& p : parts.sheet_points) sink_.point(write_vertex(p, {0, 0, 0}, 0));
-  stats_.sheet_points = parts.sheet_points.size();
+  for (const Vec& p : parts.unmeshed_points) sink_.point(write_vertex(p, {0, 0, 0}, UnmeshedPoint));
+  stats_.unmeshed_points = parts.unmeshed_points.size();
 }
 
 }  // namespace

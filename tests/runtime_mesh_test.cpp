@@ -247,7 +247,7 @@ TEST_CASE("Steiner's surface is one piece, and its six half-rays are polylines o
   CHECK(polylines == 6);
   CHECK(rays.size() == 6);
   CHECK(m.stats.isolated_points == 0);
-  CHECK(m.stats.sheet_points == 0);
+  CHECK(m.stats.unmeshed_points == 0);
 }
 
 TEST_CASE("thickened, Steiner's surface and its rays are closed, with no lines left") {
