@@ -59,7 +59,12 @@ Child run_child(const std::vector<std::string>& args) {
 // cube's diagonals, both ways), steps doubling from 1e-9 find the nearest
 // change of sign, which 12 bisections then narrow; the least over the
 // directions bounds the distance. A point where f is 0 is on the surface.
-double largest_distance(const runtime::SurfaceFunctions& f, const std::vector<float>& xyz) {
+struct Distance {
+  double largest = 0;
+  std::size_t unbounded = 0;  // vertices with no sign change within half a box unit on any line
+};
+
+Distance largest_distance(const runtime::SurfaceFunctions& f, const std::vector<float>& xyz) {
   const std::size_t n = xyz.size() / 3;
   std::vector<double> px(n), py(n), pz(n), value(n);
   for (std::size_t i = 0; i < n; ++i) px[i] = xyz[3 * i], py[i] = xyz[3 * i + 1], pz[i] = xyz[3 * i + 2];
@@ -105,10 +110,12 @@ double largest_distance(const runtime::SurfaceFunctions& f, const std::vector<fl
     }
     for (std::size_t i : found) best[i] = std::min(best[i], hi[i]);
   }
-  double largest = 0;
-  for (double b : best)
-    if (std::isfinite(b)) largest = std::max(largest, b);
-  return largest;
+  Distance d;
+  for (double b : best) {
+    if (std::isfinite(b)) d.largest = std::max(d.largest, b);
+    else ++d.unbounded;
+  }
+  return d;
 }
 
 std::vector<float> read_floats(const std::filesystem::path& path) {
@@ -120,7 +127,8 @@ std::vector<float> read_floats(const std::filesystem::path& path) {
 }
 
 struct MarchingCubes {
-  double seconds = 0, largest = 0;
+  double seconds = 0;
+  Distance distance;
   long triangles = 0;
   bool ran = false;
 };
@@ -158,7 +166,7 @@ MarchingCubes marching_cubes(const runtime::SurfaceFunctions& f, const runtime::
     const std::size_t a = i % 3;
     verts[i] = static_cast<float>(box.lo[a] + (box.hi[a] - box.lo[a]) * verts[i] / static_cast<double>(n - 1));
   }
-  mc.largest = largest_distance(f, verts);
+  mc.distance = largest_distance(f, verts);
   mc.ran = true;
   return mc;
 }
@@ -193,16 +201,19 @@ int run_mesh_bench(const parser::SurfaceLibrary& library) {
     runtime::mesh_surface(f, options, buffer);
     std::vector<float> xyz;
     for (const auto& vertex : buffer.vertices)
-      if ((vertex.flags & (runtime::OnLine | runtime::IsolatedPoint)) == 0) xyz.insert(xyz.end(), vertex.position.begin(), vertex.position.end());
-    const double our_largest = largest_distance(f, xyz);
+      if ((vertex.flags & (runtime::OnLine | runtime::IsolatedPoint | runtime::UnmeshedPoint)) == 0) xyz.insert(xyz.end(), vertex.position.begin(), vertex.position.end());
+    const Distance ours_off = largest_distance(f, xyz);
     const MarchingCubes mc = marching_cubes(f, box, folder);
-    std::printf("%-14s %9.3f %10ld %8.0f %11.2e | %9.3f %10ld %11.2e | %s\n", name.c_str(), ours.seconds,
-                static_cast<long>(stats["triangles"]), ours.peak_mb, our_largest, mc.seconds, mc.triangles, mc.largest,
-                !mc.ran ? "no MC" : our_largest < mc.largest ? "yes" : "no");
+    std::printf("%-14s %9.3f %10ld %8.0f %11.2e | %9.3f %10ld %11.2e | %s", name.c_str(), ours.seconds,
+                static_cast<long>(stats["triangles"]), ours.peak_mb, ours_off.largest, mc.seconds, mc.triangles, mc.distance.largest,
+                !mc.ran ? "no MC" : ours_off.largest < mc.distance.largest ? "yes" : "no");
+    if (ours_off.unbounded + mc.distance.unbounded > 0)
+      std::printf(" (no bound: %zu ours, %zu MC)", ours_off.unbounded, mc.distance.unbounded);
+    std::printf("\n");
   }
   std::filesystem::remove_all(folder);
   std::printf("\nours s: `isocloud mesh` wall, kernels cached, writing the PLY; MC s: skimage.measure.marching_cubes alone, f's grid given.\n");
-  std::printf("max dist: the largest, over a mesh's vertices, of a bound on the distance from f = 0 (the nearest sign change along 14 lines); polyline vertices left out.\n");
+  std::printf("max dist: the largest, over a mesh's vertices, of a bound on the distance from f = 0 (the nearest sign change along 14 lines); line, point and unmeshed vertices left out.\n");
   return 0;
 }
 

@@ -4,7 +4,7 @@
 // sheets of a node merged where they cross; the nodes the mesh cannot hold
 // (rays, isolated points) become polylines and points, or with thickening,
 // tubes and spheres. The mesh streams to a sink slab by slab, so memory is
-// bounded by a slab of nodes, not by the mesh.
+// bounded by a slab of nodes, and by the singular curves, not by the mesh.
 #pragma once
 
 #include <array>
