@@ -1,32 +1,18 @@
-// The mesher's slabs (docs/mesh.md): the engine runs on one slab of nodes
-// at a time; the slab's nodes with a sign change get their vertices, each
-// sign-change edge of the lattice a quad of the four nodes around it, and
-// the nodes the engine keeps without one wait for the lines and points.
+// The mesher's slabs (slab_mesher.h): the engine's runs, the nodes they name,
+// the vertices and welds, and the lines and points left for the end.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-#include <map>
-#include <unordered_map>
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
-#include "isocloud/runtime/mesh.h"
-#include "mesh_cells.h"
-#include "mesh_lines.h"
-#include "mesh_tubes.h"
+#include "slab_mesher.h"
 
-namespace isocloud::runtime {
+namespace isocloud::runtime::mesh {
 
 namespace {
 
-using mesh::NodeSheets;
-using Vec = std::array<double, 3>;
-
-// How far the mesher's lattice is moved down from the box's, in node sides
-// on each axis: (sqrt 5 - 1) / 4, a fraction no formula's symmetry picks.
-constexpr double lattice_shift = 0.30901699437494742;
 constexpr std::size_t chunk_nodes = 2048;
 constexpr std::uint32_t unwritten = 0xffffffffU;
 // Singular vertices of neighbouring nodes nearer than this (in node sides) are one.
@@ -34,97 +20,33 @@ constexpr double weld_distance = 0.2;
 // The engine's points a slab may hold: each becomes a node of some 300 bytes.
 constexpr std::size_t slab_point_budget = 4'000'000;
 
+std::array<float, 3> to_float(const Vec& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
+
+}  // namespace
+
 // The box's nodes, moved down by lattice_shift of a node: the top of the
 // box, that fraction of a node, is left out (docs/mesh.md). Larger nodes
 // reaching past the box were tried, and moved Steiner's rays near node faces,
 // where the engine's pruning drops some of their nodes.
-mesh::Lattice shifted_lattice(const EngineOptions& options) {
-  mesh::Lattice lattice{options.box, options.depth};
+Lattice shifted_lattice(const EngineOptions& options) {
+  Lattice lattice{options.box, options.depth};
   const Vec h = lattice.side();
   for (std::size_t a = 0; a < 3; ++a) lattice.box.lo[a] -= lattice_shift * h[a], lattice.box.hi[a] -= lattice_shift * h[a];
   return lattice;
 }
 
-std::array<float, 3> to_float(const Vec& v) { return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}; }
-
-
-class SlabMesher {
- public:
-  SlabMesher(const SurfaceFunctions& f, const MeshOptions& options, MeshSink& sink)
-      : f_(f), options_(options), sink_(sink), lattice_(shifted_lattice(options.engine)),
-        arena_(options.engine.threads > 0 ? options.engine.threads : tbb::task_arena::automatic) {}
-
-  MeshStats run();
-
- private:
-  struct Candidate {
-    Cell cell;
-    bool from_engine;
-    Vec position;
-  };
-  // A slab's nodes in (z, y, x) order, found by cell.
-  struct NodeMap {
-    std::vector<NodeSheets> nodes;
-    std::unordered_map<std::uint64_t, std::uint32_t> index;
-    void build() {
-      index.clear();
-      index.reserve(2 * nodes.size());
-      for (std::uint32_t i = 0; i < nodes.size(); ++i) index.emplace(mesh::cell_key(nodes[i].cell), i);
-    }
-    const NodeSheets* find(std::uint64_t key) const {
-      const auto it = index.find(key);
-      return it == index.end() ? nullptr : &nodes[it->second];
-    }
-  };
-
-  enum class SlabOutcome { Meshed, TooManyPoints, Stopped };
-  SlabOutcome mesh_slab(std::int64_t z0, std::int64_t z1);
-  std::vector<Candidate> candidates(const PointCloud& cloud, std::int64_t z0, std::int64_t z1,
-                                    std::vector<std::array<double, 8>>& corners);
-  std::vector<std::array<double, 8>> corners_of(const std::vector<Candidate>& cells);
-  std::vector<NodeSheets> analyse(const std::vector<Cell>& cells, const std::vector<std::array<double, 8>>& corners);
-  void write_vertices(NodeMap& slab);
-  const NodeSheets* weld_to(const NodeMap& slab, const NodeSheets& node, const Vec& at, std::size_t& sheet) const;
-  void write_quads(const NodeMap& slab);
-  void write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular);
-  void write_crossings(const NodeMap& slab);
-  void attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0);
-  void write_singular_triangles();
-  void write_singular_crossings();
-  void write_loose_parts();
-  std::uint32_t write_vertex(const Vec& p, const std::array<float, 3>& n, std::uint8_t flags);
-  void write_closed(const mesh::ClosedSurface& s);
-  const NodeSheets* node_at(const NodeMap& slab, const Cell& c) const;
-
-  const SurfaceFunctions& f_;
-  const MeshOptions& options_;
-  MeshSink& sink_;
-  mesh::Lattice lattice_;
-  tbb::task_arena arena_;
-  NodeMap kept_;  // the last slab's top mesh::loose_reach layers of nodes
-  mesh::LooseNodes loose_;
-  // Triangles' edges at singular vertices, by how many triangles have them
-  // (where welds join sheets the face rule cannot see it), and the slab's
-  // triangles at singular vertices by vertex set. Both grow with the
-  // singular curves, not with the mesh.
-  std::unordered_map<std::uint64_t, int> singular_edges_;
-  std::map<std::array<std::uint32_t, 3>, std::pair<std::array<std::uint32_t, 3>, int>> singular_triangles_;  // this slab's
-  std::uint32_t next_id_ = 0;
-  MeshStats stats_;
-};
-
 // Slabs of options_.slab_layers layers, each halved (down to
-// mesh::loose_reach layers) while its engine run would pass the slab's point
+// loose_reach layers) while its engine run would pass the slab's point
 // budget: the memory a slab takes stays bounded whatever the depth.
 MeshStats SlabMesher::run() {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t layers = lattice_.cells();
-  std::int64_t per_slab = std::max<std::int64_t>(mesh::loose_reach, options_.slab_layers);
+  std::int64_t per_slab = std::max<std::int64_t>(loose_reach, options_.slab_layers);
   for (std::int64_t z0 = 0; z0 < layers;) {
     const std::int64_t z1 = std::min(layers, z0 + per_slab);
     const SlabOutcome outcome = mesh_slab(z0, z1);
-    if (outcome == SlabOutcome::TooManyPoints && z1 - z0 > mesh::loose_reach) {
-      per_slab = std::max<std::int64_t>(mesh::loose_reach, (z1 - z0) / 2);
+    if (outcome == SlabOutcome::TooManyPoints && z1 - z0 > loose_reach) {
+      per_slab = std::max<std::int64_t>(loose_reach, (z1 - z0) / 2);
       stats_.stopped = StopReason::Finished;
       continue;
     }
@@ -169,7 +91,7 @@ SlabMesher::SlabOutcome SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1) 
   std::vector<std::array<double, 8>> meshed_corners;
   for (std::size_t i = 0; i < found.size(); ++i) {
     if (found[i].cell[2] < z0 || found[i].cell[2] >= z1) continue;
-    if (mesh::has_sign_change(corners[i])) {
+    if (has_sign_change(corners[i])) {
       meshed.push_back(found[i].cell), meshed_corners.push_back(corners[i]);
     } else if (found[i].from_engine) {
       loose_.add(found[i].cell, found[i].position);
@@ -189,7 +111,7 @@ SlabMesher::SlabOutcome SlabMesher::mesh_slab(std::int64_t z0, std::int64_t z1) 
   stats_.line_nodes += loose.size();
   kept_.nodes.clear();
   for (NodeSheets& node : map.nodes)
-    if (node.cell[2] >= z1 - mesh::loose_reach) kept_.nodes.push_back(std::move(node));
+    if (node.cell[2] >= z1 - loose_reach) kept_.nodes.push_back(std::move(node));
   kept_.build();
   return SlabOutcome::Meshed;
 }
@@ -202,7 +124,7 @@ std::vector<SlabMesher::Candidate> SlabMesher::candidates(const PointCloud& clou
   std::unordered_map<std::uint64_t, std::size_t> seen;
   std::vector<Candidate> found;
   const auto add = [&](const Cell& c, bool from_engine, const Vec& p) {
-    if (c[2] < z0 - 1 || c[2] > z1 || !seen.emplace(mesh::cell_key(c), found.size()).second) return;
+    if (c[2] < z0 - 1 || c[2] > z1 || !seen.emplace(cell_key(c), found.size()).second) return;
     found.push_back({c, from_engine, p});
   };
   // The engine's points are node centres (RenderPoint::Center) but for
@@ -224,7 +146,7 @@ std::vector<SlabMesher::Candidate> SlabMesher::candidates(const PointCloud& clou
   const std::size_t engine_found = found.size();
   for (std::size_t i = 0; i < engine_found; ++i) {
     if (std::none_of(corners[i].begin(), corners[i].end(), [](double v) { return v == 0; })) continue;
-    for (const Cell& o : mesh::neighbour_offsets()) {
+    for (const Cell& o : neighbour_offsets()) {
       const Cell c = {found[i].cell[0] + o[0], found[i].cell[1] + o[1], found[i].cell[2] + o[2]};
       if (c[0] >= 0 && c[1] >= 0 && c[0] < lattice_.cells() && c[1] < lattice_.cells() && c[2] >= z0 && c[2] < z1)
         add(c, false, {});
@@ -243,7 +165,7 @@ std::vector<std::array<double, 8>> SlabMesher::corners_of(const std::vector<Cand
   arena_.execute([&] {
     tbb::parallel_for(std::size_t{0}, (cells.size() + chunk_nodes - 1) / chunk_nodes, [&](std::size_t k) {
       const std::size_t first = k * chunk_nodes, n = std::min(chunk_nodes, cells.size() - first);
-      const auto part = mesh::corner_values(f_, lattice_, std::span(cells).subspan(first, n));
+      const auto part = corner_values(f_, lattice_, std::span(cells).subspan(first, n));
       std::copy(part.begin(), part.end(), corners.begin() + static_cast<std::ptrdiff_t>(first));
     });
   });
@@ -254,7 +176,7 @@ std::vector<NodeSheets> SlabMesher::analyse(const std::vector<Cell>& cells, cons
   std::vector<std::size_t> order(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   // The key orders cells by z, then y, then x.
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return mesh::cell_key(cells[a]) < mesh::cell_key(cells[b]); });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell_key(cells[a]) < cell_key(cells[b]); });
   std::vector<Cell> sorted(cells.size());
   std::vector<std::array<double, 8>> sorted_corners(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = cells[order[i]], sorted_corners[i] = corners[order[i]];
@@ -262,7 +184,7 @@ std::vector<NodeSheets> SlabMesher::analyse(const std::vector<Cell>& cells, cons
   arena_.execute([&] {
     tbb::parallel_for(std::size_t{0}, (cells.size() + chunk_nodes - 1) / chunk_nodes, [&](std::size_t k) {
       const std::size_t first = k * chunk_nodes, n = std::min(chunk_nodes, cells.size() - first);
-      mesh::analyse_nodes(f_, lattice_, std::span(sorted).subspan(first, n), std::span(sorted_corners).subspan(first, n),
+      analyse_nodes(f_, lattice_, std::span(sorted).subspan(first, n), std::span(sorted_corners).subspan(first, n),
                           std::span(nodes).subspan(first, n));
     });
   });
@@ -300,7 +222,7 @@ void SlabMesher::write_vertices(NodeMap& slab) {
 const NodeSheets* SlabMesher::weld_to(const NodeMap& slab, const NodeSheets& node, const Vec& at, std::size_t& sheet) const {
   const Vec side = lattice_.side();
   const double reach = weld_distance * std::min({side[0], side[1], side[2]});
-  for (const Cell& o : mesh::neighbour_offsets()) {
+  for (const Cell& o : neighbour_offsets()) {
     const NodeSheets* other = node_at(slab, {node.cell[0] + o[0], node.cell[1] + o[1], node.cell[2] + o[2]});
     if (other == nullptr) continue;
     for (int t = 0; t < other->sheets; ++t) {
@@ -318,153 +240,31 @@ const NodeSheets* SlabMesher::weld_to(const NodeMap& slab, const NodeSheets& nod
 
 const NodeSheets* SlabMesher::node_at(const NodeMap& slab, const Cell& c) const {
   if (c[0] < 0 || c[1] < 0 || c[2] < 0) return nullptr;
-  const std::uint64_t key = mesh::cell_key(c);
+  const std::uint64_t key = cell_key(c);
   if (const NodeSheets* n = slab.find(key)) return n;
   return kept_.find(key);
 }
 
-// Dual contouring's quads: each sign-change edge of the lattice joins the
-// vertices of the sheets it belongs to in the four nodes around it, in the
-// order that faces f > 0. Each node makes the quads of the three edges from
-// its lowest corner, whose other nodes are in this slab or the last one's
-// top layer; an edge on the box's boundary, with fewer nodes, makes none.
-void SlabMesher::write_quads(const NodeMap& slab) {
-  for (const NodeSheets& n : slab.nodes) {
-    const NodeSheets* node = &n;
-    for (int a = 0; a < 3; ++a) {
-      if (node->sheet_of_edge[static_cast<std::size_t>(4 * a)] < 0) continue;
-      const int b = (a + 1) % 3, c = (a + 2) % 3;
-      // Counter-clockwise about +a: the nodes on the (+b, +c), (-b, +c), (-b, -c) and (+b, -c) sides of the edge.
-      constexpr std::array<std::array<int, 2>, 4> around = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
-      std::array<std::uint32_t, 4> v{};
-      std::array<bool, 4> singular{};
-      bool whole = true;
-      for (std::size_t k = 0; k < 4 && whole; ++k) {
-        Cell cell = node->cell;
-        cell[static_cast<std::size_t>(b)] -= around[k][0];
-        cell[static_cast<std::size_t>(c)] -= around[k][1];
-        const NodeSheets* other = node_at(slab, cell);
-        const int edge = 4 * a + around[k][0] + 2 * around[k][1];
-        whole = other != nullptr && other->sheet_of_edge[static_cast<std::size_t>(edge)] >= 0;
-        if (!whole) break;
-        const auto sheet = static_cast<std::size_t>(other->sheet_of_edge[static_cast<std::size_t>(edge)]);
-        v[k] = other->id[sheet];
-        singular[k] = (other->flags[sheet] & OnSingularity) != 0;
-      }
-      if (!whole) continue;
-      // f rises along +a when the edge's lower end is negative: the order faces +a.
-      if (!mesh::negative(node->corner[0])) std::swap(v[1], v[3]), std::swap(singular[1], singular[3]);
-      write_quad(v, singular);
-    }
-  }
-}
-
-void SlabMesher::write_quad(std::array<std::uint32_t, 4> v, const std::array<bool, 4>& singular) {
-  // A diagonal welded shut leaves no area: the quad is two triangles back to back.
-  if (v[0] == v[2] || v[1] == v[3]) return;
-  // Split along the diagonal whose ends are not both singular where one is
-  // not, so that a crossing's quads keep their sides on the crossing.
-  const bool split02 = !(singular[0] && singular[2]) || (singular[1] && singular[3]);
-  const std::array<std::array<std::size_t, 3>, 2> halves =
-      split02 ? std::array<std::array<std::size_t, 3>, 2>{{{0, 1, 2}, {0, 2, 3}}} : std::array<std::array<std::size_t, 3>, 2>{{{1, 2, 3}, {1, 3, 0}}};
-  for (const auto& h : halves) {
-    const std::array<std::uint32_t, 3> t = {v[h[0]], v[h[1]], v[h[2]]};
-    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;  // a side welded shut
-    if (!(singular[h[0]] || singular[h[1]] || singular[h[2]])) {
-      sink_.triangle(t);
-      ++stats_.triangles;
-      continue;
-    }
-    std::array<std::uint32_t, 3> sorted = t;
-    std::sort(sorted.begin(), sorted.end());
-    auto& [first, copies] = singular_triangles_[sorted];
-    if (copies++ == 0) first = t;
-  }
-}
-
-// The slab's triangles at singular vertices. Welds can give two quads the
-// same three vertices, back to back: such a pair holds no area and is left
-// out (a single one stays), which keeps every edge's count even.
-void SlabMesher::write_singular_triangles() {
-  for (const auto& [sorted, triangle] : singular_triangles_) {
-    if (triangle.second % 2 == 0) continue;
-    const std::array<std::uint32_t, 3>& t = triangle.first;
-    sink_.triangle(t);
-    ++stats_.triangles;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const auto [lo, hi] = std::minmax(t[k], t[(k + 1) % 3]);
-      ++singular_edges_[static_cast<std::uint64_t>(lo) << 32 | hi];
-    }
-  }
-  singular_triangles_.clear();
-}
-
-// Loose nodes near a meshed node (within mesh::loose_reach) take its
+// Loose nodes near a meshed node (within loose_reach) take its
 // nearest vertex, so that a ray starts where it leaves the surface: new
 // loose nodes against the slab and the kept layers below, and the slab's
 // bottom layers against the loose nodes below them.
 void SlabMesher::attach_loose(const NodeMap& slab, const std::vector<Cell>& loose, std::int64_t z0) {
-  const auto attach = [&](mesh::LooseNode& l, const NodeSheets& n) {
-    for (int s = 0; s < n.sheets; ++s) mesh::LooseNodes::attach(l, n.id[static_cast<std::size_t>(s)], n.vertex[static_cast<std::size_t>(s)]);
+  const auto attach = [&](LooseNode& l, const NodeSheets& n) {
+    for (int s = 0; s < n.sheets; ++s) LooseNodes::attach(l, n.id[static_cast<std::size_t>(s)], n.vertex[static_cast<std::size_t>(s)]);
   };
   for (const Cell& c : loose)
-    for (const Cell& o : mesh::reach_offsets())
+    for (const Cell& o : reach_offsets())
       if (const NodeSheets* n = node_at(slab, {c[0] + o[0], c[1] + o[1], c[2] + o[2]})) attach(*loose_.find(c), *n);
   for (const NodeSheets& n : slab.nodes) {
-    if (n.cell[2] >= z0 + mesh::loose_reach) continue;
-    for (const Cell& o : mesh::reach_offsets())
+    if (n.cell[2] >= z0 + loose_reach) continue;
+    for (const Cell& o : reach_offsets())
       if (n.cell[2] + o[2] < z0)
-        if (mesh::LooseNode* l = loose_.find({n.cell[0] + o[0], n.cell[1] + o[1], n.cell[2] + o[2]})) attach(*l, n);
+        if (LooseNode* l = loose_.find({n.cell[0] + o[0], n.cell[1] + o[1], n.cell[2] + o[2]})) attach(*l, n);
   }
 }
 
-// A mesh edge that four quads share is where two sheets cross. The edge
-// joins the vertices of two nodes across a face, and its quads are those of
-// the face's sign-change edges whose sheets are those two vertices': each
-// node counts them on its three lower faces, whose other nodes are known.
-// Edges at a singular vertex are counted over the triangles instead
-// (write_singular_crossings), since welds change their quads.
-void SlabMesher::write_crossings(const NodeMap& slab) {
-  for (const NodeSheets& node : slab.nodes)
-    for (int a = 0; a < 3; ++a) {
-      Cell below = node.cell;
-      --below[static_cast<std::size_t>(a)];
-      const NodeSheets* other = node_at(slab, below);
-      if (other == nullptr) continue;
-      std::array<std::array<int, 4>, 4> quads{};  // by the sheets of this node and the other
-      for (int e = 0; e < 12; ++e) {
-        const int lower = mesh::edge_lower_corner(e);
-        if (e / 4 == a || ((lower >> a) & 1) != 0 || node.sheet_of_edge[static_cast<std::size_t>(e)] < 0) continue;
-        const int across = mesh::edge_index(e / 4, lower | (1 << a));
-        const int theirs = other->sheet_of_edge[static_cast<std::size_t>(across)];
-        if (theirs >= 0) ++quads[static_cast<std::size_t>(node.sheet_of_edge[static_cast<std::size_t>(e)])][static_cast<std::size_t>(theirs)];
-      }
-      for (std::size_t mine = 0; mine < 4; ++mine)
-        for (std::size_t theirs = 0; theirs < 4; ++theirs) {
-          const bool singular = (other->flags[theirs] & OnSingularity) != 0 || (node.flags[mine] & OnSingularity) != 0;
-          if (quads[mine][theirs] < 4 || singular) continue;
-          const std::array<std::uint32_t, 2> v = {other->id[theirs], node.id[mine]};
-          sink_.line(v, MeshEdgeKind::Crossing);
-          ++stats_.crossing_edges;
-        }
-    }
-}
-
-// The crossing edges at singular vertices, counted over the triangles: more
-// than two triangles on an edge.
-void SlabMesher::write_singular_crossings() {
-  std::vector<std::uint64_t> crossing;
-  for (const auto& [edge, triangles] : singular_edges_)
-    if (triangles >= 3) crossing.push_back(edge);
-  std::sort(crossing.begin(), crossing.end());
-  for (std::uint64_t e : crossing) {
-    const std::array<std::uint32_t, 2> v = {static_cast<std::uint32_t>(e >> 32), static_cast<std::uint32_t>(e & 0xffffffffU)};
-    sink_.line(v, MeshEdgeKind::Crossing);
-  }
-  stats_.crossing_edges += crossing.size();
-}
-
-void SlabMesher::write_closed(const mesh::ClosedSurface& s) {
+void SlabMesher::write_closed(const ClosedSurface& s) {
   const std::uint32_t first = next_id_;
   for (std::size_t i = 0; i < s.vertices.size(); ++i) write_vertex(s.vertices[i], to_float(s.normals[i]), OnThickening);
   for (const auto& t : s.triangles) sink_.triangle({first + t[0], first + t[1], first + t[2]});
@@ -472,16 +272,16 @@ void SlabMesher::write_closed(const mesh::ClosedSurface& s) {
 }
 
 void SlabMesher::write_loose_parts() {
-  const mesh::LooseParts parts = mesh::loose_parts(loose_, lattice_.side());
+  const LooseParts parts = loose_parts(loose_, lattice_.side());
   const double r = options_.thicken;
   const auto position = [&](std::int64_t v) { return v >= 0 ? parts.vertices[static_cast<std::size_t>(v)] : parts.mesh_vertex_at.at(-1 - v); };
   if (r > 0) {
     for (const auto& line : parts.polylines) {
       std::vector<Vec> points(line.size());
       std::transform(line.begin(), line.end(), points.begin(), position);
-      write_closed(mesh::tube(points, r));
+      write_closed(tube(points, r));
     }
-    for (const Vec& p : parts.isolated) write_closed(mesh::sphere(p, r));
+    for (const Vec& p : parts.isolated) write_closed(sphere(p, r));
     stats_.tubes = parts.polylines.size(), stats_.spheres = parts.isolated.size();
   } else {
     const std::uint32_t first = next_id_;
@@ -501,14 +301,16 @@ void SlabMesher::write_loose_parts() {
   stats_.unmeshed_points = parts.unmeshed_points.size();
 }
 
-}  // namespace
+}  // namespace isocloud::runtime::mesh
+
+namespace isocloud::runtime {
 
 MeshStats mesh_surface(const SurfaceFunctions& f, const MeshOptions& options, MeshSink& sink) {
   if (options.engine.depth < min_plot_depth || options.engine.depth > max_mesh_depth)
     throw std::invalid_argument("the mesh depth must be from " + std::to_string(min_plot_depth) + " to " + std::to_string(max_mesh_depth) +
                                 " (a sphere at depth 12 is some 10^8 triangles, gigabytes of file); `isocloud points` goes deeper");
   if (!(options.thicken >= 0) || !std::isfinite(options.thicken)) throw std::invalid_argument("the thickening radius must be a finite number >= 0");
-  SlabMesher mesher(f, options, sink);
+  mesh::SlabMesher mesher(f, options, sink);
   return mesher.run();
 }
 
