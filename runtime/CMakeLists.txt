@@ -6,4 +6,4 @@ isocloud_layer(runtime
   DEPENDS isocloud::codegen isocloud::ir
   PRIVATE_DEPENDS TBB::tbb
   INTERNAL_HEADERS octree_worker.h plot_block.h point_arena.h quandary_search.h set_exclusion.h
-    singular_points.h slab_mesher.h mesh_cells.h mesh_lines.h mesh_tubes.h quadratic_error.h)
+    singular_points.h slab_mesher.h mesh_cells.h mesh_lines.h mesh_tubes.h quadratic_error.h vec3.h union_find.h)

@@ -3,13 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vec3.h"
+
 namespace isocloud::runtime {
-
-namespace {
-
-double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-}  // namespace
 
 bool gauss_newton_step(double f, const std::array<double, 3>& grad_f, double g, const std::array<double, 3>& grad_g,
                        std::array<double, 3>& step) {

@@ -6,6 +6,7 @@
 
 #include "isocloud/runtime/plotting_rules.h"
 #include "quadratic_error.h"
+#include "union_find.h"
 
 namespace isocloud::runtime::mesh {
 
@@ -13,8 +14,6 @@ namespace {
 
 using Vec = std::array<double, 3>;
 
-double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double length(const Vec& a) { return std::sqrt(dot(a, a)); }
 
 // A vertex's merge and projection are judged against the slope of f at the
 // node's edge roots (their mean |grad f|), and the node's largest side.
@@ -34,15 +33,7 @@ constexpr double crossing_damping = 0.01;
 constexpr double difference_step = 1.0 / 64;
 
 // Union-find over the twelve edges.
-struct EdgeSets {
-  std::array<std::int8_t, 12> parent;
-  EdgeSets() { std::iota(parent.begin(), parent.end(), std::int8_t{0}); }
-  int find(int e) {
-    while (parent[static_cast<std::size_t>(e)] != e) e = parent[static_cast<std::size_t>(e)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(e)])];
-    return e;
-  }
-  void join(int a, int b) { parent[static_cast<std::size_t>(find(a))] = static_cast<std::int8_t>(find(b)); }
-};
+using EdgeSets = UnionFind<std::array<std::int8_t, 12>>;
 
 // The edge between two corners that differ in one bit.
 int edge_between(int p, int q) {
@@ -88,7 +79,7 @@ void pair_face(const std::array<double, 8>& corner, int axis, int side, EdgeSets
 
 // Groups the sign-change edges into sheets; returns how many.
 int group_sheets(NodeSheets& node) {
-  EdgeSets sets;
+  EdgeSets sets({});
   for (int axis = 0; axis < 3; ++axis)
     for (int side = 0; side < 2; ++side) pair_face(node.corner, axis, side, sets);
   std::array<std::int8_t, 12> label;
@@ -98,7 +89,7 @@ int group_sheets(NodeSheets& node) {
   for (int e = 0; e < 12; ++e) {
     const int lower = edge_lower_corner(e), upper = lower | (1 << (e / 4));
     if (!sign_change(node.corner[static_cast<std::size_t>(lower)], node.corner[static_cast<std::size_t>(upper)])) continue;
-    std::int8_t& l = label[static_cast<std::size_t>(sets.find(e))];
+    std::int8_t& l = label[sets.find(static_cast<std::size_t>(e))];
     // More than four sheets cannot arise from the face rule; merge any excess into the last.
     if (l < 0) l = static_cast<std::int8_t>(std::min(sheets++, 3));
     node.sheet_of_edge[static_cast<std::size_t>(e)] = l;

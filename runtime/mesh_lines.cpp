@@ -8,6 +8,8 @@
 #include <set>
 #include <unordered_map>
 
+#include "union_find.h"
+
 namespace isocloud::runtime::mesh {
 
 namespace {
@@ -22,8 +24,6 @@ constexpr double widest_bead = 4;
 // A group no wider than this many node diagonals is a point.
 constexpr double point_extent = 2;
 
-double distance(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
-
 struct Extent {
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   void add(const Vec3& p) {
@@ -32,15 +32,7 @@ struct Extent {
   double diagonal() const { return distance(lo, hi); }
 };
 
-struct UnionFind {
-  std::vector<std::size_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t{0}); }
-  std::size_t find(std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void join(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
-};
+using Sets = UnionFind<std::vector<std::size_t>>;
 
 // One connected group of loose nodes, as indices into the nodes.
 class Component {
@@ -108,7 +100,7 @@ bool Component::make_beads(double node_diagonal) {
   // Union-find over the component's own members, not all loose nodes.
   std::unordered_map<std::uint32_t, std::size_t> local;
   for (std::uint32_t u : members_) local.emplace(u, local.size());
-  UnionFind beads(members_.size());
+  Sets beads(std::vector<std::size_t>(members_.size()));
   for (std::uint32_t u : members_)
     neighbours(u, [&](std::uint32_t v) {
       if (level_[u] / band_hops == level_[v] / band_hops) beads.join(local.at(u), local.at(v));
@@ -202,7 +194,7 @@ void Component::drop_spurs(std::vector<std::vector<std::size_t>>& adjacent, doub
 // The connected groups (within loose_reach) of the loose nodes away from
 // the mesh: those beside it are in the mesh already.
 std::vector<std::vector<std::uint32_t>> components(const LooseNodes& loose) {
-  UnionFind sets(loose.nodes().size());
+  Sets sets(std::vector<std::size_t>(loose.nodes().size()));
   for (std::uint32_t u = 0; u < loose.nodes().size(); ++u)
     for (const Cell& o : reach_offsets()) {
       const Cell& c = loose.nodes()[u].cell;

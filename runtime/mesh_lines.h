@@ -12,10 +12,9 @@
 #include <vector>
 
 #include "isocloud/runtime/engine.h"
+#include "vec3.h"
 
 namespace isocloud::runtime::mesh {
-
-using Vec3 = std::array<double, 3>;
 
 // Cells of a lattice of at most 2^21 a side, packed into one key.
 inline std::uint64_t cell_key(const Cell& c) {

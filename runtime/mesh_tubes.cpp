@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "vec3.h"
+
 namespace isocloud::runtime::mesh {
 
 namespace {
@@ -11,12 +13,6 @@ using Vec = std::array<double, 3>;
 
 constexpr std::uint32_t tube_sides = 12;
 constexpr std::uint32_t sphere_stacks = 8, sphere_slices = 12;
-
-Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec cross(const Vec& a, const Vec& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-Vec scaled(const Vec& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-Vec normalised(const Vec& a) { return scaled(a, 1 / std::sqrt(dot(a, a))); }
 
 // Some unit vector normal to unit t.
 Vec normal_to(const Vec& t) {
@@ -34,7 +30,7 @@ std::uint32_t add_vertex(ClosedSurface& s, const Vec& p, const Vec& n) {
 std::vector<Vec> distinct_points(std::span<const Vec> line, double radius) {
   std::vector<Vec> points;
   for (const Vec& p : line)
-    if (points.empty() || std::sqrt(dot(sub(p, points.back()), sub(p, points.back()))) > 1e-9 * radius) points.push_back(p);
+    if (points.empty() || distance(p, points.back()) > 1e-9 * radius) points.push_back(p);
   return points;
 }
 
@@ -42,8 +38,8 @@ std::vector<Vec> distinct_points(std::span<const Vec> line, double radius) {
 std::vector<Vec> tangents(const std::vector<Vec>& points) {
   std::vector<Vec> t(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec before = i > 0 ? normalised(sub(points[i], points[i - 1])) : Vec{0, 0, 0};
-    const Vec after = i + 1 < points.size() ? normalised(sub(points[i + 1], points[i])) : Vec{0, 0, 0};
+    const Vec before = i > 0 ? normalised(difference(points[i], points[i - 1])) : Vec{0, 0, 0};
+    const Vec after = i + 1 < points.size() ? normalised(difference(points[i + 1], points[i])) : Vec{0, 0, 0};
     const Vec sum = {before[0] + after[0], before[1] + after[1], before[2] + after[2]};
     t[i] = dot(sum, sum) > 1e-12 ? normalised(sum) : (i > 0 ? before : after);
   }
@@ -60,7 +56,7 @@ ClosedSurface tube(std::span<const Vec> line, double radius) {
   // Rings framed by parallel transport, so the tube does not twist.
   Vec u = normal_to(t[0]);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec along = sub(u, scaled(t[i], dot(u, t[i])));
+    const Vec along = difference(u, scaled(t[i], dot(u, t[i])));
     u = dot(along, along) > 1e-12 ? normalised(along) : normal_to(t[i]);
     const Vec v = cross(t[i], u);
     for (std::uint32_t k = 0; k < tube_sides; ++k) {

@@ -7,8 +7,6 @@ namespace isocloud::runtime::mesh {
 
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 // Eigen-decomposition of a symmetric 3x3 matrix by Jacobi rotations.
 void symmetric_eigen(std::array<std::array<double, 3>, 3> a, Vec3& values, std::array<Vec3, 3>& vectors) {
   std::array<std::array<double, 3>, 3> v = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};

@@ -6,9 +6,10 @@
 #include <array>
 #include <span>
 
+#include "vec3.h"
+
 namespace isocloud::runtime::mesh {
 
-using Vec3 = std::array<double, 3>;
 using Matrix3 = std::array<std::array<double, 3>, 3>;
 
 // The sum of squared distances to the tangent planes at a node's roots.

@@ -117,8 +117,7 @@ const runtime::KeptOctree* Session::resumable_octree(const Scene& scene, const R
   return &c.octree;
 }
 
-runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box) {
-  const runtime::KeptOctree* resumed = resumable_octree(scene, run, box);
+runtime::EngineOptions Session::engine_options(const Run& run, const runtime::Box& box) const {
   runtime::EngineOptions options;
   options.box = box;
   options.region = run.region;
@@ -131,6 +130,12 @@ runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, 
   options.threads = state_->threads;
   options.cancel = state_->cancel;
   if (state_->progress) options.progress = [this](double fraction) { state_->progress(Stage::Subdivide, fraction); };
+  return options;
+}
+
+runtime::PointCloud Session::generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box) {
+  const runtime::KeptOctree* resumed = resumable_octree(scene, run, box);
+  runtime::EngineOptions options = engine_options(run, box);
   const auto surface = [&](int i) -> const runtime::SurfaceFunctions& {
     if (i < 0 || static_cast<std::size_t>(i) >= scene.surfaces.size())
       throw std::invalid_argument("a curve names surface " + std::to_string(i) + ", which the scene does not have");

@@ -151,6 +151,8 @@ class Session {
   render::RenderOptions render_options(const Scene& scene, const View& view, const Drawn& drawn);
   HitFields hit_fields(const Scene& scene, const Run& run, const CloudResult& cloud);
   const runtime::KeptOctree* resumable_octree(const Scene& scene, const Run& run, const runtime::Box& box) const;
+  // The engine's options for a run in `box`, with the session's threads, cancel flag and progress.
+  runtime::EngineOptions engine_options(const Run& run, const runtime::Box& box) const;
   // The scene's cloud in `box` (box_of's, fitted once by the caller).
   runtime::PointCloud generate_cloud(const Scene& scene, const Run& run, const runtime::Box& box);
 

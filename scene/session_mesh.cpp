@@ -10,15 +10,7 @@ runtime::MeshStats Session::mesh(const Scene& scene, const Run& run, double thic
   if (scene.surfaces.empty()) throw std::invalid_argument("a mesh needs a surface");
   const runtime::SurfaceFunctions& f = functions(load(scene.surfaces.front()).plotted, run.test, run.backend);
   runtime::MeshOptions options;
-  options.engine.box = box_of(scene, run);
-  options.engine.depth = run.depth;
-  options.engine.prune = run.prune;
-  options.engine.render_point = run.render_point;
-  options.engine.closeness = run.closeness;
-  options.engine.max_points = run.max_points;
-  options.engine.threads = state_->threads;
-  options.engine.cancel = state_->cancel;
-  if (state_->progress) options.engine.progress = [this](double fraction) { state_->progress(Stage::Subdivide, fraction); };
+  options.engine = engine_options(run, box_of(scene, run));
   options.thicken = thicken;
   const runtime::MeshStats stats = runtime::mesh_surface(f, options, sink);
   if (stats.stopped == runtime::StopReason::Cancelled) throw Cancelled();
