@@ -1,13 +1,16 @@
 # The LLVM layer. evaluator_ops.h serves three ways: compiled natively here,
 # compiled to bitcode by clang-19 and embedded (the JIT links and inlines it),
 # and embedded as text (emitted C includes it). Never contracted into fused
-# multiply-adds (clang's default), so that all three round alike.
+# multiply-adds (clang's default), so that all three round alike. Loops over
+# an operation's n (T_n's recurrence) are not unrolled at run-time counts: the
+# JIT inlines them with n known, unrolls them whole and vectorises the box loop
+# around them, which a left-over remainder loop would stop.
 find_program(ISOCLOUD_CLANG clang-19 REQUIRED)
 
 set(ops ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.h)
 set(bitcode ${CMAKE_CURRENT_BINARY_DIR}/evaluator_ops.bc)
 add_custom_command(OUTPUT ${bitcode}
-  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -ffp-contract=off -fno-vectorize -fno-slp-vectorize -std=c99 -c -emit-llvm
+  COMMAND ${ISOCLOUD_CLANG} -O2 -fno-math-errno -ffp-contract=off -fno-vectorize -fno-slp-vectorize -mllvm -unroll-runtime=false -std=c99 -c -emit-llvm
     ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c -o ${bitcode}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evaluator_ops.c ${ops}
   COMMENT "Compiling evaluator_ops.h to LLVM bitcode")

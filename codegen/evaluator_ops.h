@@ -371,34 +371,50 @@ static inline double isocloud_iv_chebyshev_at(int n, double x) {
   return current;
 }
 
+/* acos(x) on [-1, 1] to within 2e-12 and without a library call, which
+   would keep the vectorised interval kernels from being vectorised: asin's
+   Taylor series to s^31 on |s| <= 1/2 (its tail is below 5e-13 there,
+   doubled by the outer branch), with
+   acos(x) = pi/2 - asin(x) for |x| <= 1/2, else 2 asin(sqrt((1 - |x|) / 2))
+   from the nearer end. */
+static inline double isocloud_acos_near(double x) {
+  const double pi = 3.141592653589793;
+  const int outer = fabs(x) > 0.5;
+  const double s = outer ? sqrt(0.5 * (1.0 - fabs(x))) : x, t = s * s;
+  /* written out, not a loop over a table: a loop inside the box loop would stop its vectorisation */
+  const double p =
+      1.0 + t * (1.0 / 6 + t * (3.0 / 40 + t * (5.0 / 112 + t * (35.0 / 1152 + t * (63.0 / 2816 + t * (231.0 / 13312 +
+      t * (143.0 / 10240 + t * (6435.0 / 557056 + t * (12155.0 / 1245184 + t * (46189.0 / 5505024 +
+      t * (88179.0 / 12058624 + t * (676039.0 / 104857600 + t * (1300075.0 / 226492416 +
+      t * (5014575.0 / 973078528 + t * (9694845.0 / 2080374784)))))))))))))));
+  const double as = s * p;
+  return !outer ? 0.5 * pi - as : (x > 0 ? 2.0 * as : pi - 2.0 * as);
+}
+
 /* The range of T_n over a: the endpoint values and, inside [-1, 1], the
    extrema +-1 at cos(k pi / n). The recurrence's rounding error grows like
    n^2 ulps of max(1, |T_n|), and the endpoint values are widened by that. */
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval a) {
-  if (isocloud_iv_is_empty(a)) return a;
-  if (n == 0) return isocloud_iv_const(1.0);
+  /* Without early returns, as the arithmetic above, so that box loops vectorise. */
   const double tl = isocloud_iv_chebyshev_at(n, a.lo), th = isocloud_iv_chebyshev_at(n, a.hi);
   const double error = (2.0 * n * n + 8.0) * 0x1p-52;
-  double lo = fmin(tl, th), hi = fmax(tl, th);
-  lo = isocloud_iv_finite_lower(lo - error * fmax(1.0, fabs(lo)));
-  hi = isocloud_iv_finite_upper(hi + error * fmax(1.0, fabs(hi)));
-  if (lo != lo || hi != hi) return isocloud_iv_entire(); /* inf - inf at huge arguments */
+  const double end_lo = fmin(tl, th), end_hi = fmax(tl, th);
+  const double lo = isocloud_iv_finite_lower(end_lo - error * fmax(1.0, fabs(end_lo)));
+  const double hi = isocloud_iv_finite_upper(end_hi + error * fmax(1.0, fabs(end_hi)));
+  const int huge = lo != lo || hi != hi; /* inf - inf at huge arguments */
+  /* x = cos(theta), T_n = cos(n theta); extrema where n theta = k pi */
   const double inner_lo = fmax(a.lo, -1.0), inner_hi = fmin(a.hi, 1.0);
-  if (inner_lo <= inner_hi) {
-    /* x = cos(theta), T_n = cos(n theta); extrema where n theta = k pi */
-    const double slack = 1e-9 * n;
-    const double first = ceil(n * acos(inner_hi) / 3.141592653589793 - slack);
-    const double last = floor(n * acos(inner_lo) / 3.141592653589793 + slack);
-    if (first <= last) {
-      if (last > first || fmod(first, 2.0) == 0.0) hi = fmax(hi, 1.0);
-      if (last > first || fmod(first, 2.0) == 1.0) lo = fmin(lo, -1.0);
-    }
-    if (a.lo >= -1.0 && a.hi <= 1.0) {
-      lo = fmax(lo, -1.0);
-      hi = fmin(hi, 1.0);
-    }
-  }
-  return isocloud_iv_make(lo, hi);
+  const double slack = 1e-9 * n;
+  const double first = ceil(n * isocloud_acos_near(inner_hi) / 3.141592653589793 - slack);
+  const double last = floor(n * isocloud_acos_near(inner_lo) / 3.141592653589793 + slack);
+  const int first_even = first == 2.0 * floor(0.5 * first);
+  const int extrema = inner_lo <= inner_hi && first <= last;
+  const int maximum = extrema && (last > first || first_even), minimum = extrema && (last > first || !first_even);
+  const int within = a.lo >= -1.0 && a.hi <= 1.0;
+  const double range_lo = within ? fmax(minimum ? -1.0 : lo, -1.0) : (minimum ? fmin(lo, -1.0) : lo);
+  const double range_hi = within ? fmin(maximum ? 1.0 : hi, 1.0) : (maximum ? fmax(hi, 1.0) : hi);
+  if (n == 0) return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), 1.0, 1.0);
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), huge ? -INFINITY : range_lo, huge ? INFINITY : range_hi);
 }
 
 /* Both enclosures hold the range, so their intersection does too. */

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <algorithm>
 #include <array>
 #include <random>
 #include <string>
@@ -177,6 +178,33 @@ TEST_CASE("interval conventions") {
   CHECK(t14.hi == doctest::Approx(isocloud_iv_chebyshev_at(14, 0.1)));
   const isocloud_interval t8 = isocloud_iv_chebyshev(8, iv(0.999, 1.001));
   CHECK(t8.lo > 0.9);  // and only the values near T_8(1) = 1 here
+}
+
+TEST_CASE("T_n's interval finds its extrema without a library acos: within 2e-12 of acos, and sound at every extremum") {
+  double worst = 0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double x = -1 + i * 1e-5;
+    worst = std::max(worst, std::fabs(isocloud_acos_near(x) - std::acos(x)));
+  }
+  CHECK(worst < 2e-12);
+  // Intervals that end a hair before, at and after each extremum cos(k pi / n).
+  for (int n : {3, 8, 14, 20}) {
+    for (int k = 0; k <= n; ++k) {
+      const double at = std::cos(k * 3.141592653589793 / n), extremum = k % 2 == 0 ? 1.0 : -1.0;
+      for (double end : {std::max(-1.0, std::nextafter(at, -2.0)), at, std::min(1.0, std::nextafter(at, 2.0))}) {
+        for (const isocloud_interval a : {isocloud_iv_make(end, std::min(1.0, end + 1e-3)), isocloud_iv_make(std::max(-1.0, end - 1e-3), end)}) {
+          const isocloud_interval t = isocloud_iv_chebyshev(n, a);
+          for (double u : {a.lo, a.hi, 0.5 * (a.lo + a.hi)}) {
+            // T_n's exact value, which the recurrence may overshoot by ulps near +-1
+            const long double exact = std::cos(n * std::acos(static_cast<long double>(u)));
+            CHECK(t.lo <= exact);
+            CHECK(t.hi >= exact);
+          }
+          if (a.lo <= at && at <= a.hi) CHECK((extremum > 0 ? t.hi >= 1.0 : t.lo <= -1.0));
+        }
+      }
+    }
+  }
 }
 
 namespace {
