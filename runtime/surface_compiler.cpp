@@ -1,5 +1,8 @@
 #include "isocloud/runtime/surface_compiler.h"
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -17,31 +20,58 @@ std::optional<ExclusionTest> parse_exclusion_test(std::string_view name) {
 
 namespace {
 
-// The natural enclosure first, since it is several times cheaper; the
-// mean-value form for the boxes it cannot exclude, gathered into one batch.
-struct MeanValueAfterNatural {
-  std::shared_ptr<const codegen::Evaluator> evaluator;
-  std::vector<isocloud_interval> x, y, z, out;
-  std::vector<std::size_t> index;
+// The natural enclosure first where it pays, since it is several times
+// cheaper; the mean-value form for the boxes it cannot exclude, gathered
+// into one batch. The form is intersected with the natural enclosure, so a
+// box the natural one excludes, the form excludes too: the verdicts are the
+// same either way. Where the natural enclosure excludes few boxes, the form
+// alone may cost less (Cyclide, Steiner), or not (Boy, whose form is 4 times
+// the natural enclosure's work): each thread keeps the time per box of both
+// ways, takes the cheaper, and tries the other on one call in 16.
+class MeanValueAfterNatural {
+ public:
+  explicit MeanValueAfterNatural(std::shared_ptr<const codegen::Evaluator> e) : evaluator_(std::move(e)) {}
 
   void operator()(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by, const isocloud_interval* bz,
                   isocloud_interval* result) {
-    evaluator->interval_batch(n, bx, by, bz, result);
-    x.clear();
-    y.clear();
-    z.clear();
-    index.clear();
+    const bool explore = calls_++ % 16 == 0;
+    const bool natural_first = explore ? (calls_ / 16) % 2 == 0 : seconds_per_box_[0] <= seconds_per_box_[1];
+    const auto start = std::chrono::steady_clock::now();
+    if (natural_first) {
+      natural_then_form(n, bx, by, bz, result);
+    } else {
+      evaluator_->mean_value_batch(n, bx, by, bz, result);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double& average = seconds_per_box_[natural_first ? 0 : 1];
+    average = 0.9 * average + 0.1 * seconds / static_cast<double>(std::max<std::size_t>(n, 1));
+  }
+
+ private:
+  void natural_then_form(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by,
+                         const isocloud_interval* bz, isocloud_interval* result) {
+    evaluator_->interval_batch(n, bx, by, bz, result);
+    x_.clear();
+    y_.clear();
+    z_.clear();
+    index_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (!(result[i].lo <= 0 && result[i].hi >= 0)) continue;
-      x.push_back(bx[i]);
-      y.push_back(by[i]);
-      z.push_back(bz[i]);
-      index.push_back(i);
+      x_.push_back(bx[i]);
+      y_.push_back(by[i]);
+      z_.push_back(bz[i]);
+      index_.push_back(i);
     }
-    out.resize(index.size());
-    evaluator->mean_value_batch(index.size(), x.data(), y.data(), z.data(), out.data());
-    for (std::size_t k = 0; k < index.size(); ++k) result[index[k]] = out[k];
+    out_.resize(index_.size());
+    evaluator_->mean_value_batch(index_.size(), x_.data(), y_.data(), z_.data(), out_.data());
+    for (std::size_t k = 0; k < index_.size(); ++k) result[index_[k]] = out_[k];
   }
+
+  std::shared_ptr<const codegen::Evaluator> evaluator_;
+  std::vector<isocloud_interval> x_, y_, z_, out_;
+  std::vector<std::size_t> index_;
+  std::size_t calls_ = 0;
+  std::array<double, 2> seconds_per_box_{0, 0};  // decaying averages: natural first, the form alone
 };
 
 // Whether f has an operation with a pole: where its argument jumps through
@@ -77,7 +107,7 @@ SurfaceFunctions compile_surface(ir::Graph& graph, ir::NodeId f, ExclusionTest t
       };
       break;
     case ExclusionTest::MeanValue:
-      s.make_enclosure = [e] { return BoxEnclosure(MeanValueAfterNatural{e, {}, {}, {}, {}, {}}); };
+      s.make_enclosure = [e] { return BoxEnclosure(MeanValueAfterNatural(e)); };
       break;
     case ExclusionTest::Affine: {
       auto tape = std::make_shared<const ir::Tape>(graph, std::vector<ir::NodeId>{f});
