@@ -193,7 +193,10 @@ bool BlockPlotter::held_across_upper_face(int u, int v, int w) const {
 void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats) {
   ++stats.plotting_nodes;
   const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
-  PendingPoint point{};
+  // Not value-initialised: zeroing all of it (a rep stos) cost an eighth of
+  // emit. Each way below sets every field.
+  PendingPoint point;
+  point.corner_spread = {};
   const bool surface = set_.functions.size() == 1;
   if (rules::changes_sign(sampled)) {
     if (surface && (sampled & rules::Zero) != 0 && held_across_upper_face(u, v, w)) {
@@ -208,10 +211,8 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
                          ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
                          : rules::node_centre(lo(u, v, w), hi(u, v, w));
     point.flags = SignChange;
-    if (surface) {
-      point.corners_known = true;
-      point.node = {lo(u, v, w), hi(u, v, w), first};
-    }
+    point.corners_known = surface;
+    point.node = surface ? NodeCorners{lo(u, v, w), hi(u, v, w), first} : NodeCorners{};
   } else if ((sampled & rules::Finite) == 0) {
     // No finite value at any corner (f overflows there, or has a pole):
     // nothing says where in the node a zero would be, so it holds no point.
@@ -230,6 +231,8 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
 // sub-nodes. A kept one's point is its centre.
 bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats) {
   point.flags = Quandary;
+  point.corners_known = false;
+  point.node = {};
   const std::uint8_t slot = search_slot_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   const QuandarySearch::Result* searched = slot != not_searched ? &searched_[slot] : nullptr;
   if (searched != nullptr && searched->found) {

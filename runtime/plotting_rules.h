@@ -167,8 +167,9 @@ inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo,
     const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
     // A root where the values are finite, of opposite signs (or one zero) and
     // differ, and t is finite (not both halves underflowed to 0).
-    const bool root = ((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0)) && fa != fb && std::isfinite(fa) &&
-                      std::isfinite(fb) && std::isfinite(t);
+    // & and | rather than && and ||, which the compiler turns into branches.
+    const bool opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
+    const bool root = opposite & (fa != fb) & std::isfinite(fa) & std::isfinite(fb) & std::isfinite(t);
     for (std::size_t k = 0; k < 3; ++k) {
       const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
       const double at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
