@@ -2,8 +2,8 @@
 // the surface, with its rays as polylines and isolated points as points, or
 // thickened into tubes and spheres (docs/mesh.md).
 #include <iostream>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>

@@ -42,6 +42,7 @@ typedef struct {
 } isocloud_interval;
 #endif
 
+#define ISOCLOUD_IV_PI 3.141592653589793             /* the double nearest pi */
 #define ISOCLOUD_IV_PI_UP 3.1415926535897936         /* the double just above pi */
 #define ISOCLOUD_IV_HALF_PI_UP 1.5707963267948968    /* the double just above pi/2 */
 
@@ -247,7 +248,7 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_log(isocloud_interval a) {
    with the first and last such k. The slack makes the test err on the side
    of "yes", so that rounding in the divisions cannot hide a point. */
 static inline int isocloud_iv_multiples_of_pi(double lo, double hi, double offset, double* first, double* last) {
-  const double a = lo / 3.141592653589793 - offset, b = hi / 3.141592653589793 - offset;
+  const double a = lo / ISOCLOUD_IV_PI - offset, b = hi / ISOCLOUD_IV_PI - offset;
   *first = ceil(a - 1e-9 * fmax(1.0, fabs(a)));
   *last = floor(b + 1e-9 * fmax(1.0, fabs(b)));
   return *first <= *last;
@@ -378,7 +379,6 @@ static inline double isocloud_iv_chebyshev_at(int n, double x) {
    acos(x) = pi/2 - asin(x) for |x| <= 1/2, else 2 asin(sqrt((1 - |x|) / 2))
    from the nearer end. */
 static inline double isocloud_acos_near(double x) {
-  const double pi = 3.141592653589793;
   const int outer = fabs(x) > 0.5;
   const double s = outer ? sqrt(0.5 * (1.0 - fabs(x))) : x, t = s * s;
   /* written out, not a loop over a table: a loop inside the box loop would stop its vectorisation */
@@ -388,7 +388,7 @@ static inline double isocloud_acos_near(double x) {
       t * (88179.0 / 12058624 + t * (676039.0 / 104857600 + t * (1300075.0 / 226492416 +
       t * (5014575.0 / 973078528 + t * (9694845.0 / 2080374784)))))))))))))));
   const double as = s * p;
-  return !outer ? 0.5 * pi - as : (x > 0 ? 2.0 * as : pi - 2.0 * as);
+  return !outer ? 0.5 * ISOCLOUD_IV_PI - as : (x > 0 ? 2.0 * as : ISOCLOUD_IV_PI - 2.0 * as);
 }
 
 /* The range of T_n over a: the endpoint values and, inside [-1, 1], the
@@ -405,8 +405,8 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval
   /* x = cos(theta), T_n = cos(n theta); extrema where n theta = k pi */
   const double inner_lo = fmax(a.lo, -1.0), inner_hi = fmin(a.hi, 1.0);
   const double slack = 1e-9 * n;
-  const double first = ceil(n * isocloud_acos_near(inner_hi) / 3.141592653589793 - slack);
-  const double last = floor(n * isocloud_acos_near(inner_lo) / 3.141592653589793 + slack);
+  const double first = ceil(n * isocloud_acos_near(inner_hi) / ISOCLOUD_IV_PI - slack);
+  const double last = floor(n * isocloud_acos_near(inner_lo) / ISOCLOUD_IV_PI + slack);
   const int first_even = first == 2.0 * floor(0.5 * first);
   const int extrema = inner_lo <= inner_hi && first <= last;
   const int maximum = extrema && (last > first || first_even), minimum = extrema && (last > first || !first_even);

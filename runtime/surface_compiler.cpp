@@ -27,7 +27,8 @@ namespace {
 // same either way. Where the natural enclosure excludes few boxes, the form
 // alone may cost less (Cyclide, Steiner), or not (Boy, whose form is 4 times
 // the natural enclosure's work): each thread keeps the time per box of both
-// ways, takes the cheaper, and tries the other on one call in 16.
+// ways and takes the cheaper, but for one call in 16, which takes each way in
+// turn so that both times stay current.
 class MeanValueAfterNatural {
  public:
   explicit MeanValueAfterNatural(std::shared_ptr<const codegen::Evaluator> e) : evaluator_(std::move(e)) {}

@@ -3,10 +3,10 @@
 // in the enclosure of the box.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
-#include <algorithm>
 #include <array>
 #include <random>
 #include <string>
