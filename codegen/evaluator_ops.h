@@ -70,8 +70,10 @@ ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != 
    lower one of +inf) is an overflow of a finite value beyond -DBL_MAX (or
    DBL_MAX), so the bound moves to that finite double: still outside the exact
    value, and an enclosure, where the infinity would exclude everything. */
-static inline double isocloud_iv_finite_lower(double d) { return d == INFINITY ? ISOCLOUD_IV_MAX : d; }
-static inline double isocloud_iv_finite_upper(double u) { return u == -INFINITY ? -ISOCLOUD_IV_MAX : u; }
+/* (Compared with the finite end first, so that each is one minpd or maxpd
+   that keeps a NaN.) */
+static inline double isocloud_iv_finite_lower(double d) { return ISOCLOUD_IV_MAX < d ? ISOCLOUD_IV_MAX : d; }
+static inline double isocloud_iv_finite_upper(double u) { return -ISOCLOUD_IV_MAX > u ? -ISOCLOUD_IV_MAX : u; }
 #ifndef ISOCLOUD_IV_UNSOUND_FOR_BENCHMARKS
 static inline double isocloud_iv_up_by(double r, double ulps) {
   return isocloud_iv_finite_upper(r + (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
@@ -98,6 +100,12 @@ static inline isocloud_interval isocloud_iv_libm(double lo, double hi) {
 
 static inline double isocloud_iv_min4(double a, double b, double c, double d) { return fmin(fmin(a, b), fmin(c, d)); }
 static inline double isocloud_iv_max4(double a, double b, double c, double d) { return fmax(fmax(a, b), fmax(c, d)); }
+
+/* The lesser and greater of a and b where neither is NaN (or where a NaN
+   result is overridden): one minpd or maxpd each, where fmin and fmax, which
+   must pass over a NaN, take three instructions in a vectorised loop. */
+static inline double isocloud_iv_lesser(double a, double b) { return a < b ? a : b; }
+static inline double isocloud_iv_greater(double a, double b) { return a > b ? a : b; }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_const(double c) { return isocloud_iv_make(c, c); }
 
@@ -136,7 +144,8 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_sub(isocloud_interval a, isocloud_
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_neg(isocloud_interval a) { return isocloud_iv_make(-a.hi, -a.lo); }
 
-/* A product of bounds in which 0 * inf counts as 0, as interval arithmetic needs. */
+/* A product of bounds in which 0 * inf counts as 0, as interval arithmetic
+   needs: never NaN. */
 static inline double isocloud_iv_bound_product(double a, double b) {
   const double p = a * b;
   return p != p ? 0.0 : p;
@@ -145,8 +154,9 @@ static inline double isocloud_iv_bound_product(double a, double b) {
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_interval b) {
   const double p1 = isocloud_iv_bound_product(a.lo, b.lo), p2 = isocloud_iv_bound_product(a.lo, b.hi);
   const double p3 = isocloud_iv_bound_product(a.hi, b.lo), p4 = isocloud_iv_bound_product(a.hi, b.hi);
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down(isocloud_iv_min4(p1, p2, p3, p4)),
-                                  isocloud_iv_up(isocloud_iv_max4(p1, p2, p3, p4)));
+  const double lo = isocloud_iv_lesser(isocloud_iv_lesser(p1, p2), isocloud_iv_lesser(p3, p4));
+  const double hi = isocloud_iv_greater(isocloud_iv_greater(p1, p2), isocloud_iv_greater(p3, p4));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down(lo), isocloud_iv_up(hi));
 }
 
 /* a / b. Division by zero is a pole, not a value, so the quotients are
@@ -198,15 +208,16 @@ static inline double isocloud_iv_pow_chain(double a, int n, int* products) {
 /* a^n for n >= 0; n is a constant in generated code, so its tests fold away. */
 static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a, int n) {
   const int even = n % 2 == 0;
-  /* even powers are even functions: work on |a|, and never below 0 */
-  const double lo = even ? ((a.lo <= 0 && a.hi >= 0) ? 0.0 : fmin(fabs(a.lo), fabs(a.hi))) : a.lo;
-  const double hi = even ? fmax(-a.lo, a.hi) : a.hi;
+  /* even powers are even functions: work on |a|, and never below 0 (a NaN
+     of an empty a is overridden) */
+  const double lo = even ? ((a.lo <= 0 && a.hi >= 0) ? 0.0 : isocloud_iv_lesser(fabs(a.lo), fabs(a.hi))) : a.lo;
+  const double hi = even ? isocloud_iv_greater(-a.lo, a.hi) : a.hi;
   int products = 0;
   const double plo = isocloud_iv_pow_chain(lo, n, &products);
   const double phi = isocloud_iv_pow_chain(hi, n, &products);
   const double ulps = products + 1.0;
   const double low = isocloud_iv_down_by(plo, ulps);
-  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? fmax(low, 0.0) : low, isocloud_iv_up_by(phi, ulps));
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? isocloud_iv_greater(low, 0.0) : low, isocloud_iv_up_by(phi, ulps));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {
