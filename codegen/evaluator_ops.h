@@ -55,7 +55,8 @@ static inline isocloud_interval isocloud_iv_make(double lo, double hi) {
 
 static inline isocloud_interval isocloud_iv_empty(void) { return isocloud_iv_make(NAN, NAN); }
 static inline isocloud_interval isocloud_iv_entire(void) { return isocloud_iv_make(-INFINITY, INFINITY); }
-static inline int isocloud_iv_is_empty(isocloud_interval a) { return a.lo != a.lo || a.hi != a.hi; }
+/* Either bound NaN, in one comparison (a.lo != a.lo || a.hi != a.hi takes two). */
+static inline int isocloud_iv_is_empty(isocloud_interval a) { return isunordered(a.lo, a.hi); }
 
 /* Scalar operations with the interpreter's meaning (ir/scalar.cpp). */
 ISOCLOUD_IV_API double isocloud_sign(double a) { return a != a ? a : (a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0)); }
