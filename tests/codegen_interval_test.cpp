@@ -333,3 +333,69 @@ TEST_CASE("division: by [0, 0] is empty, by an interval with 0 at one end a half
   CHECK(both.lo == -INFINITY);
   CHECK(both.hi == INFINITY);
 }
+
+namespace {
+
+// The forms of a product and a power that evaluator_ops.h had before it took
+// their bounds with single min and max instructions (fmin, fmax, and clamps
+// that compare with the infinity): the oracle of the test below.
+double clamped_below(double d) { return d == INFINITY ? 1.7976931348623157e308 : d; }
+double clamped_above(double u) { return u == -INFINITY ? -1.7976931348623157e308 : u; }
+double widened_down(double r, double ulps) {
+  return clamped_below(r - (std::fmin(std::fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074));
+}
+double widened_up(double r, double ulps) {
+  return clamped_above(r + (std::fmin(std::fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074));
+}
+bool empty(isocloud_interval a) { return std::isnan(a.lo) || std::isnan(a.hi); }
+
+isocloud_interval product_by_fmin(isocloud_interval a, isocloud_interval b) {
+  if (empty(a) || empty(b)) return isocloud_iv_empty();
+  const auto bound = [](double u, double v) { return std::isnan(u * v) ? 0.0 : u * v; };
+  const double p[4] = {bound(a.lo, b.lo), bound(a.lo, b.hi), bound(a.hi, b.lo), bound(a.hi, b.hi)};
+  return isocloud_iv_make(widened_down(std::fmin(std::fmin(p[0], p[1]), std::fmin(p[2], p[3])), 1),
+                          widened_up(std::fmax(std::fmax(p[0], p[1]), std::fmax(p[2], p[3])), 1));
+}
+
+isocloud_interval power_by_fmin(isocloud_interval a, int n) {
+  if (empty(a)) return isocloud_iv_empty();
+  const bool even = n % 2 == 0;
+  const double lo = even ? (a.lo <= 0 && a.hi >= 0 ? 0.0 : std::fmin(std::fabs(a.lo), std::fabs(a.hi))) : a.lo;
+  const double hi = even ? std::fmax(-a.lo, a.hi) : a.hi;
+  int products = 0;
+  const double plo = isocloud_iv_pow_chain(lo, n, &products), phi = isocloud_iv_pow_chain(hi, n, &products);
+  const double low = widened_down(plo, products + 1.0);
+  return isocloud_iv_make(even ? std::fmax(low, 0.0) : low, widened_up(phi, products + 1.0));
+}
+
+bool same_bits(isocloud_interval a, isocloud_interval b) {
+  if (empty(a) || empty(b)) return empty(a) && empty(b);
+  return std::memcmp(&a.lo, &b.lo, sizeof(double)) == 0 && std::memcmp(&a.hi, &b.hi, sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("products and powers give the bits of their fmin and fmax forms, on every pair of awkward intervals") {
+  const double max = 1.7976931348623157e308, tiny = 4.9406564584124654e-324;
+  const double ends[] = {NAN, -INFINITY, -max, -1e300, -1e200, -4, -1, -1e-310, -tiny, -0.0, 0.0, tiny, 1e-310, 0.5, 3,
+                         1e200, 1e300, max, INFINITY};
+  std::vector<isocloud_interval> intervals;
+  for (double a : ends) {
+    for (double b : ends) {
+      if (a <= b || std::isnan(a) || std::isnan(b)) intervals.push_back(isocloud_iv_make(a, b));
+    }
+  }
+  long long differences = 0;
+  for (const isocloud_interval& a : intervals) {
+    for (const isocloud_interval& b : intervals) {
+      if (!same_bits(isocloud_iv_mul(a, b), product_by_fmin(a, b)) && ++differences <= 5)
+        FAIL_CHECK("[" << a.lo << ", " << a.hi << "] * [" << b.lo << ", " << b.hi << "]");
+    }
+    for (int n = 0; n <= 9; ++n) {
+      if (!same_bits(isocloud_iv_pow_int(a, n), power_by_fmin(a, n)) && ++differences <= 5)
+        FAIL_CHECK("[" << a.lo << ", " << a.hi << "]^" << n);
+    }
+  }
+  CHECK(intervals.size() > 150);
+  CHECK(differences == 0);
+}
