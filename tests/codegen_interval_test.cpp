@@ -88,28 +88,37 @@ TEST_CASE("interval kernels enclose every sampled value: over a million checks")
   CHECK(checks >= 1000000);
 }
 
-TEST_CASE("the batch interval kernels, vectorised or not, give the single-box results") {
+// Batches of every length up to three blocks of eight and beyond: the
+// vectorised kernels run in blocks of eight, the last one padded, and must
+// write the n results and nothing past them.
+TEST_CASE("the batch interval kernels, vectorised or not, give the single-box results, and write only n of them") {
   std::mt19937 rng(82);
+  const isocloud_interval untouched = isocloud_iv_make(-7, 7);
   for (int e = 0; e < 100; ++e) {
     ir::Graph g;
     const ir::NodeId f = testing::random_expression(g, rng);
     codegen::KernelSet set;
     set.vectorized_intervals = e % 2 == 1;
     const auto compiled = codegen::compile(g, f, set);
-    std::vector<isocloud_interval> x, y, z, natural(64), mean(64);
-    for (int i = 0; i < 64; ++i) {
+    const std::size_t n = e < 50 ? static_cast<std::size_t>(e / 2) : 64;
+    std::vector<isocloud_interval> x, y, z, natural(n + 9, untouched), mean(n + 9, untouched);
+    for (std::size_t i = 0; i < n + 9; ++i) {
       const Box b = random_box(rng);
       x.push_back(b.side[0]);
       y.push_back(b.side[1]);
       z.push_back(b.side[2]);
     }
-    compiled->kernels().interval_batch()(64, x.data(), y.data(), z.data(), natural.data());
-    compiled->kernels().mean_value_batch()(64, x.data(), y.data(), z.data(), mean.data());
-    for (std::size_t i = 0; i < 64; ++i) {
+    compiled->kernels().interval_batch()(n, x.data(), y.data(), z.data(), natural.data());
+    compiled->kernels().mean_value_batch()(n, x.data(), y.data(), z.data(), mean.data());
+    for (std::size_t i = 0; i < n; ++i) {
       const isocloud_interval one = compiled->interval(x[i], y[i], z[i]);
       const isocloud_interval m = compiled->mean_value(x[i], y[i], z[i]);
       CHECK((std::memcmp(&one, &natural[i], sizeof one) == 0));
       CHECK((std::memcmp(&m, &mean[i], sizeof m) == 0));
+    }
+    for (std::size_t i = n; i < n + 9; ++i) {
+      CHECK((std::memcmp(&untouched, &natural[i], sizeof untouched) == 0));
+      CHECK((std::memcmp(&untouched, &mean[i], sizeof untouched) == 0));
     }
   }
 }

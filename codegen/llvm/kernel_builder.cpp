@@ -1,6 +1,7 @@
 #include "kernel_builder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -353,14 +354,39 @@ class KernelBuilder {
     b_.CreateStore(v.hi, b_.CreateStructGEP(interval_, element, 1));
   }
 
-  // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval.
+  // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval, in
+  // blocks of vector_width boxes copied to and from arrays on the stack (the
+  // last block padded with copies of the last box). The loop over a block
+  // has a constant count, so it is vectorised whole: over the arrays
+  // themselves the vectoriser could not mask the remainder of the loads of
+  // {lo, hi} pairs and added a scalar copy of the body, which doubled the
+  // compile time. The copies cost a few dozen moves for a block's hundreds
+  // of vector instructions.
   void batch_loop(Kernel kernel, const IntervalBody& body) {
     llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
-    loop(f, [&](llvm::Value* i) {
-      std::vector<IntervalValue> box;
-      for (unsigned a = 1; a <= 3; ++a) box.push_back(load_interval(f->getArg(a), i));
-      store_interval(body(box), f->getArg(4), i);
-    });
+    llvm::Value* const width = llvm::ConstantInt::get(i64_, vector_width);
+    std::array<llvm::Value*, 4> block{};  // x, y, z, out
+    for (llvm::Value*& a : block) a = b_.CreateAlloca(interval_, width);
+    llvm::Value* n = f->getArg(0);
+    llvm::Value* last = b_.CreateSub(n, llvm::ConstantInt::get(i64_, 1));
+    llvm::Value* blocks = b_.CreateUDiv(b_.CreateAdd(n, llvm::ConstantInt::get(i64_, vector_width - 1)), width);
+    counted_loop(b_, blocks, [&](llvm::Value* k) {
+      llvm::Value* first = b_.CreateMul(k, width);
+      counted_loop(b_, width, [&](llvm::Value* j) {
+        llvm::Value* from = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, b_.CreateAdd(first, j), last);
+        for (unsigned a = 0; a < 3; ++a) store_interval(load_interval(f->getArg(a + 1), from), block[a], j);
+      }, no_vectorization(context_));
+      counted_loop(b_, width, [&](llvm::Value* j) {
+        std::vector<IntervalValue> box;
+        for (unsigned a = 0; a < 3; ++a) box.push_back(load_interval(block[a], j));
+        store_interval(body(box), block[3], j);
+      }, vectorize_with_masked_tail(context_));
+      llvm::Value* count = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, width, b_.CreateSub(n, first));
+      counted_loop(b_, count, [&](llvm::Value* j) {
+        store_interval(load_interval(block[3], j), f->getArg(4), b_.CreateAdd(first, j));
+      }, no_vectorization(context_));
+    }, no_vectorization(context_));
+    b_.CreateRetVoid();
   }
 
   // The natural enclosure's batch kernel for a long tape.
