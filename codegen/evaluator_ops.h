@@ -70,9 +70,9 @@ ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != 
    infinite r infinite instead of NaN. A computed upper bound of -inf (or a
    lower one of +inf) is an overflow of a finite value beyond -DBL_MAX (or
    DBL_MAX), so the bound moves to that finite double: still outside the exact
-   value, and an enclosure, where the infinity would exclude everything. */
-/* (Compared with the finite end first, so that each is one minpd or maxpd
-   that keeps a NaN.) */
+   value, and an enclosure, where the infinity would exclude everything.
+   Each clamp compares with the finite end first: one minpd or maxpd, which
+   keeps a NaN. */
 static inline double isocloud_iv_finite_lower(double d) { return ISOCLOUD_IV_MAX < d ? ISOCLOUD_IV_MAX : d; }
 static inline double isocloud_iv_finite_upper(double u) { return -ISOCLOUD_IV_MAX > u ? -ISOCLOUD_IV_MAX : u; }
 #ifndef ISOCLOUD_IV_UNSOUND_FOR_BENCHMARKS
@@ -82,14 +82,31 @@ static inline double isocloud_iv_up_by(double r, double ulps) {
 static inline double isocloud_iv_down_by(double r, double ulps) {
   return isocloud_iv_finite_lower(r - (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
 }
+/* The same bits for an r that is not NaN, one instruction fewer (the
+   hottest operations use these): without fmin, an infinite r going inward
+   (-inf up, +inf down) makes the sum NaN, and these clamps, comparing the
+   other way round, take that NaN to the finite end, as the ones above take
+   the infinity. */
+static inline double isocloud_iv_up_number_by(double r, double ulps) {
+  const double u = r + (fabs(r) * (ulps * 0x1p-52) + ulps * 0x1p-1074);
+  return u > -ISOCLOUD_IV_MAX ? u : -ISOCLOUD_IV_MAX;
+}
+static inline double isocloud_iv_down_number_by(double r, double ulps) {
+  const double d = r - (fabs(r) * (ulps * 0x1p-52) + ulps * 0x1p-1074);
+  return d < ISOCLOUD_IV_MAX ? d : ISOCLOUD_IV_MAX;
+}
 #else
 /* No widening, so rounding may lose the range: only isocloud-bench builds
    this, to measure what soundness costs. */
 static inline double isocloud_iv_up_by(double r, double ulps) { return r + 0 * ulps; }
 static inline double isocloud_iv_down_by(double r, double ulps) { return r - 0 * ulps; }
+static inline double isocloud_iv_up_number_by(double r, double ulps) { return r + 0 * ulps; }
+static inline double isocloud_iv_down_number_by(double r, double ulps) { return r - 0 * ulps; }
 #endif
 static inline double isocloud_iv_up(double r) { return isocloud_iv_up_by(r, 1.0); }
 static inline double isocloud_iv_down(double r) { return isocloud_iv_down_by(r, 1.0); }
+static inline double isocloud_iv_up_number(double r) { return isocloud_iv_up_number_by(r, 1.0); }
+static inline double isocloud_iv_down_number(double r) { return isocloud_iv_down_number_by(r, 1.0); }
 
 /* Library functions (exp, sin, ...) are accurate to about one ulp in glibc;
    their results are widened by this many. */
@@ -114,11 +131,11 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_const(double c) { return isocloud_
    as [inf, inf]) counts as the widest bound. */
 static inline double isocloud_iv_lower_sum(double a, double b) {
   const double s = a + b;
-  return s != s ? -INFINITY : isocloud_iv_down(s);
+  return s != s ? -INFINITY : isocloud_iv_down_number(s);
 }
 static inline double isocloud_iv_upper_sum(double a, double b) {
   const double s = a + b;
-  return s != s ? INFINITY : isocloud_iv_up(s);
+  return s != s ? INFINITY : isocloud_iv_up_number(s);
 }
 
 /* The arithmetic below is written without early returns: one return of
@@ -157,7 +174,7 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_
   const double p3 = isocloud_iv_bound_product(a.hi, b.lo), p4 = isocloud_iv_bound_product(a.hi, b.hi);
   const double lo = isocloud_iv_lesser(isocloud_iv_lesser(p1, p2), isocloud_iv_lesser(p3, p4));
   const double hi = isocloud_iv_greater(isocloud_iv_greater(p1, p2), isocloud_iv_greater(p3, p4));
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down(lo), isocloud_iv_up(hi));
+  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down_number(lo), isocloud_iv_up_number(hi));
 }
 
 /* a / b. Division by zero is a pole, not a value, so the quotients are
@@ -217,8 +234,8 @@ static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a,
   const double plo = isocloud_iv_pow_chain(lo, n, &products);
   const double phi = isocloud_iv_pow_chain(hi, n, &products);
   const double ulps = products + 1.0;
-  const double low = isocloud_iv_down_by(plo, ulps);
-  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? isocloud_iv_greater(low, 0.0) : low, isocloud_iv_up_by(phi, ulps));
+  const double low = isocloud_iv_down_number_by(plo, ulps);
+  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? isocloud_iv_greater(low, 0.0) : low, isocloud_iv_up_number_by(phi, ulps));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {

@@ -345,9 +345,10 @@ TEST_CASE("division: by [0, 0] is empty, by an interval with 0 at one end a half
 
 namespace {
 
-// The forms of a product and a power that evaluator_ops.h had before it took
-// their bounds with single min and max instructions (fmin, fmax, and clamps
-// that compare with the infinity): the oracle of the test below.
+// The forms of a sum, a difference, a product and a power that
+// evaluator_ops.h had before it took their bounds with single min and max
+// instructions (fmin, fmax, and clamps that compare with the infinity): the
+// oracle of the test below.
 double clamped_below(double d) { return d == INFINITY ? 1.7976931348623157e308 : d; }
 double clamped_above(double u) { return u == -INFINITY ? -1.7976931348623157e308 : u; }
 double widened_down(double r, double ulps) {
@@ -357,6 +358,12 @@ double widened_up(double r, double ulps) {
   return clamped_above(r + (std::fmin(std::fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074));
 }
 bool empty(isocloud_interval a) { return std::isnan(a.lo) || std::isnan(a.hi); }
+
+isocloud_interval sum_by_fmin(isocloud_interval a, isocloud_interval b) {
+  if (empty(a) || empty(b)) return isocloud_iv_empty();
+  const double lo = a.lo + b.lo, hi = a.hi + b.hi;
+  return isocloud_iv_make(std::isnan(lo) ? -INFINITY : widened_down(lo, 1), std::isnan(hi) ? INFINITY : widened_up(hi, 1));
+}
 
 isocloud_interval product_by_fmin(isocloud_interval a, isocloud_interval b) {
   if (empty(a) || empty(b)) return isocloud_iv_empty();
@@ -384,7 +391,7 @@ bool same_bits(isocloud_interval a, isocloud_interval b) {
 
 }  // namespace
 
-TEST_CASE("products and powers give the bits of their fmin and fmax forms, on every pair of awkward intervals") {
+TEST_CASE("sums, differences, products and powers give the bits of their fmin and fmax forms, on every pair of awkward intervals") {
   const double max = 1.7976931348623157e308, tiny = 4.9406564584124654e-324;
   const double ends[] = {NAN, -INFINITY, -max, -1e300, -1e200, -4, -1, -1e-310, -tiny, -0.0, 0.0, tiny, 1e-310, 0.5, 3,
                          1e200, 1e300, max, INFINITY};
@@ -399,6 +406,10 @@ TEST_CASE("products and powers give the bits of their fmin and fmax forms, on ev
     for (const isocloud_interval& b : intervals) {
       if (!same_bits(isocloud_iv_mul(a, b), product_by_fmin(a, b)) && ++differences <= 5)
         FAIL_CHECK("[" << a.lo << ", " << a.hi << "] * [" << b.lo << ", " << b.hi << "]");
+      if (!same_bits(isocloud_iv_add(a, b), sum_by_fmin(a, b)) && ++differences <= 5)
+        FAIL_CHECK("[" << a.lo << ", " << a.hi << "] + [" << b.lo << ", " << b.hi << "]");
+      if (!same_bits(isocloud_iv_sub(a, b), sum_by_fmin(a, isocloud_iv_neg(b))) && ++differences <= 5)
+        FAIL_CHECK("[" << a.lo << ", " << a.hi << "] - [" << b.lo << ", " << b.hi << "]");
     }
     for (int n = 0; n <= 9; ++n) {
       if (!same_bits(isocloud_iv_pow_int(a, n), power_by_fmin(a, n)) && ++differences <= 5)
