@@ -118,10 +118,15 @@ TEST_CASE("processes filling the cache at once all succeed, and leave whole entr
 
 TEST_CASE("the cache stays within ISOCLOUD_CACHE_MAX_MB, the least recently used going first") {
   TempFolder home("cache-bound");
-  const std::string bound = "ISOCLOUD_CACHE_MAX_MB=0.15 ";
-  for (const char* surface : {"sphere", "steiner", "torus", "cyclide", "mitre"})
-    REQUIRE(points(home, surface, "p.ply", "p.json", bound));
-  CHECK(bytes_in(cache_of(home)) <= static_cast<std::uintmax_t>(0.15 * 1024 * 1024));
+  const char* const surfaces[] = {"sphere", "steiner", "torus", "cyclide", "mitre"};
+  // The bound is half of what the five entries take unbounded, so that some
+  // must go whatever size the kernels compile to.
+  for (const char* surface : surfaces) REQUIRE(points(home, surface, "p.ply", "p.json"));
+  const double megabytes = 0.5 * static_cast<double>(bytes_in(cache_of(home))) / (1024 * 1024);
+  fs::remove_all(cache_of(home));
+  const std::string bound = "ISOCLOUD_CACHE_MAX_MB=" + std::to_string(megabytes) + " ";
+  for (const char* surface : surfaces) REQUIRE(points(home, surface, "p.ply", "p.json", bound));
+  CHECK(bytes_in(cache_of(home)) <= static_cast<std::uintmax_t>(megabytes * 1024 * 1024));
   REQUIRE(points(home, "mitre", "p.ply", "p.json", bound));
   CHECK(read_file(home.path / "p.json").find("\"kernel_sets_from_cache\": 1") != std::string::npos);
   REQUIRE(points(home, "sphere", "p.ply", "p.json", bound));
