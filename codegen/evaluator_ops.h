@@ -66,27 +66,19 @@ ISOCLOUD_IV_API double isocloud_max(double a, double b) { return a != a || b != 
 #define ISOCLOUD_IV_MAX 1.7976931348623157e308 /* DBL_MAX, the largest finite double */
 
 /* r moved outward by `ulps` units in the last place (at least): the relative
-   term covers normal numbers, the absolute one zero and subnormals; fmin keeps
-   infinite r infinite instead of NaN. A computed upper bound of -inf (or a
-   lower one of +inf) is an overflow of a finite value beyond -DBL_MAX (or
-   DBL_MAX), so the bound moves to that finite double: still outside the exact
-   value, and an enclosure, where the infinity would exclude everything.
-   Each clamp compares with the finite end first: one minpd or maxpd, which
-   keeps a NaN. */
+   term covers normal numbers, the absolute one zero and subnormals. A
+   computed upper bound of -inf (or a lower one of +inf) is an overflow of a
+   finite value beyond -DBL_MAX (or DBL_MAX), so the bound moves to that
+   finite double: still outside the exact value, and an enclosure, where the
+   infinity would exclude everything. An infinite r moving inward (-inf up,
+   +inf down) makes the sum NaN, and the clamps below, one minpd or maxpd
+   that takes a NaN to the finite end, move it there too. The _number forms
+   are for an r that is not NaN (the hottest operations); the others keep a
+   NaN r NaN. finite_lower and finite_upper, for bounds computed otherwise,
+   compare the other way round and keep a NaN. */
 static inline double isocloud_iv_finite_lower(double d) { return ISOCLOUD_IV_MAX < d ? ISOCLOUD_IV_MAX : d; }
 static inline double isocloud_iv_finite_upper(double u) { return -ISOCLOUD_IV_MAX > u ? -ISOCLOUD_IV_MAX : u; }
 #ifndef ISOCLOUD_IV_UNSOUND_FOR_BENCHMARKS
-static inline double isocloud_iv_up_by(double r, double ulps) {
-  return isocloud_iv_finite_upper(r + (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
-}
-static inline double isocloud_iv_down_by(double r, double ulps) {
-  return isocloud_iv_finite_lower(r - (fmin(fabs(r) * (ulps * 0x1p-52), ISOCLOUD_IV_MAX) + ulps * 0x1p-1074));
-}
-/* The same bits for an r that is not NaN, one instruction fewer (the
-   hottest operations use these): without fmin, an infinite r going inward
-   (-inf up, +inf down) makes the sum NaN, and these clamps, comparing the
-   other way round, take that NaN to the finite end, as the ones above take
-   the infinity. */
 static inline double isocloud_iv_up_number_by(double r, double ulps) {
   const double u = r + (fabs(r) * (ulps * 0x1p-52) + ulps * 0x1p-1074);
   return u > -ISOCLOUD_IV_MAX ? u : -ISOCLOUD_IV_MAX;
@@ -98,11 +90,11 @@ static inline double isocloud_iv_down_number_by(double r, double ulps) {
 #else
 /* No widening, so rounding may lose the range: only isocloud-bench builds
    this, to measure what soundness costs. */
-static inline double isocloud_iv_up_by(double r, double ulps) { return r + 0 * ulps; }
-static inline double isocloud_iv_down_by(double r, double ulps) { return r - 0 * ulps; }
 static inline double isocloud_iv_up_number_by(double r, double ulps) { return r + 0 * ulps; }
 static inline double isocloud_iv_down_number_by(double r, double ulps) { return r - 0 * ulps; }
 #endif
+static inline double isocloud_iv_up_by(double r, double ulps) { return r != r ? r : isocloud_iv_up_number_by(r, ulps); }
+static inline double isocloud_iv_down_by(double r, double ulps) { return r != r ? r : isocloud_iv_down_number_by(r, ulps); }
 static inline double isocloud_iv_up(double r) { return isocloud_iv_up_by(r, 1.0); }
 static inline double isocloud_iv_down(double r) { return isocloud_iv_down_by(r, 1.0); }
 static inline double isocloud_iv_up_number(double r) { return isocloud_iv_up_number_by(r, 1.0); }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <array>
 #include <random>
 #include <string>
@@ -349,13 +350,14 @@ namespace {
 // evaluator_ops.h had before it took their bounds with single min and max
 // instructions (fmin, fmax, and clamps that compare with the infinity): the
 // oracle of the test below.
-double clamped_below(double d) { return d == INFINITY ? 1.7976931348623157e308 : d; }
-double clamped_above(double u) { return u == -INFINITY ? -1.7976931348623157e308 : u; }
+constexpr double largest = std::numeric_limits<double>::max();
+double clamped_below(double d) { return d == INFINITY ? largest : d; }
+double clamped_above(double u) { return u == -INFINITY ? -largest : u; }
 double widened_down(double r, double ulps) {
-  return clamped_below(r - (std::fmin(std::fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074));
+  return clamped_below(r - (std::fmin(std::fabs(r) * (ulps * 0x1p-52), largest) + ulps * 0x1p-1074));
 }
 double widened_up(double r, double ulps) {
-  return clamped_above(r + (std::fmin(std::fabs(r) * (ulps * 0x1p-52), 1.7976931348623157e308) + ulps * 0x1p-1074));
+  return clamped_above(r + (std::fmin(std::fabs(r) * (ulps * 0x1p-52), largest) + ulps * 0x1p-1074));
 }
 bool empty(isocloud_interval a) { return std::isnan(a.lo) || std::isnan(a.hi); }
 
@@ -414,6 +416,14 @@ TEST_CASE("sums, differences, products and powers give the bits of their fmin an
     for (int n = 0; n <= 9; ++n) {
       if (!same_bits(isocloud_iv_pow_int(a, n), power_by_fmin(a, n)) && ++differences <= 5)
         FAIL_CHECK("[" << a.lo << ", " << a.hi << "]^" << n);
+    }
+  }
+  for (double r : ends) {
+    for (double ulps : {1.0, 3.0, ISOCLOUD_IV_LIBM_ULPS}) {
+      const isocloud_interval widened = isocloud_iv_make(isocloud_iv_down_by(r, ulps), isocloud_iv_up_by(r, ulps));
+      if (!same_bits(widened, isocloud_iv_make(widened_down(r, ulps), widened_up(r, ulps))) &&
+          ++differences <= 5)
+        FAIL_CHECK(r << " widened by " << ulps << " ulps");
     }
   }
   CHECK(intervals.size() > 150);
