@@ -1,5 +1,6 @@
 #include "object_writer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <stdexcept>
@@ -34,6 +35,16 @@ std::string object_bytes(llvm::Module& module, llvm::TargetMachine& machine) {
   return {bytes.data(), bytes.size()};
 }
 
+// The box blocks' pipeline for the vectorised interval kernels alone: on
+// point and gradient kernels it gave slower code than O3 (T_8's batch
+// kernel a seventh slower), and they compile in a few milliseconds.
+Pipeline pipeline_for(const KernelSet& set, const std::vector<KernelGroup>& groups) {
+  const bool boxes = std::all_of(groups.begin(), groups.end(), [](KernelGroup g) {
+    return g == KernelGroup::Interval || g == KernelGroup::MeanValue;
+  });
+  return set.vectorized_intervals && boxes ? Pipeline::BoxBlocks : Pipeline::Standard;
+}
+
 // The kernels of `groups`, optimised, as an object file or IR text; in a
 // context and with a target machine of its own, so that groups can be
 // compiled on threads at once.
@@ -45,7 +56,7 @@ std::string compile_groups(const KernelSources& sources, const KernelSet& set, s
   prepare_module(module, *machine);
   build_kernels(module, sources, name, set, groups);
   if (!tag.empty()) define_tag(module, name, tag);
-  optimize(module, *machine);
+  optimize(module, *machine, pipeline_for(set, groups));
   if (!as_text) return object_bytes(module, *machine);
   std::string text;
   llvm::raw_string_ostream out(text);

@@ -19,8 +19,13 @@ std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic);
 // diagnostic handler that keeps the optimisers' remarks to itself.
 void prepare_module(llvm::Module& module, const llvm::TargetMachine& machine);
 
-// The O3 pipeline for the machine. Throws std::runtime_error if the module
-// does not verify.
-void optimize(llvm::Module& module, llvm::TargetMachine& machine);
+// Standard: LLVM's O3 pipeline for the machine. BoxBlocks: a shorter one
+// for modules that hold only vectorised interval batch kernels (KernelSet::
+// vectorized_intervals), whose optimisation takes most of a cold compile.
+enum class Pipeline { Standard, BoxBlocks };
+
+// Optimises the module with `pipeline`. Throws std::runtime_error if the
+// module does not verify.
+void optimize(llvm::Module& module, llvm::TargetMachine& machine, Pipeline pipeline);
 
 }  // namespace isocloud::codegen::llvm_backend
