@@ -28,7 +28,7 @@ std::optional<CachedKernels> load_cached(const std::string& tag, const KernelSet
 
 // Compiles the kernels of `set` through the JIT module into an entry for
 // `tag` and loads it; nothing when the entry cannot be written or linked
-// (no C compiler, an unwritable folder), so that the caller compiles in
+// (no linker, an unwritable folder), so that the caller compiles in
 // memory instead. Errors of compilation itself are thrown.
 std::optional<CachedKernels> compile_cached(const std::string& tag, const KernelSources& sources, const KernelSet& set);
 

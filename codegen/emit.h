@@ -17,7 +17,7 @@ std::optional<EmitFormat> parse_emit_format(std::string_view name);
 
 // Writes the evaluators of f, with functions named from `name` (a C
 // identifier), to `path`; `formula` goes into a comment. Object code is for
-// the host CPU. A shared library is linked by the system C compiler (cc).
+// the host CPU. A shared library is linked by the system linker (ld).
 // `path` is an output as output_file.h takes it ("-" is standard output,
 // except for a shared library). Throws std::runtime_error.
 void emit(ir::Graph& graph, ir::NodeId f, std::string_view name, std::string_view formula, EmitFormat format,

@@ -1,4 +1,4 @@
-// What codegen asks of the system: running a program (the C compiler).
+// What codegen asks of the system: running a program (the C compiler, the linker).
 // Files are written by output_file.h.
 #pragma once
 
@@ -16,7 +16,7 @@ namespace isocloud::codegen {
 void run_program(const std::vector<std::string>& argv, const std::string& purpose);
 
 // Links the object files `objects` (their bytes) into the shared library
-// `library` with cc, through temporary files in $TMPDIR. Throws
+// `library` with ld (binutils), through temporary files in $TMPDIR. Throws
 // std::runtime_error with the reason.
 void link_objects(const std::vector<std::string>& objects, const std::filesystem::path& library);
 
