@@ -42,11 +42,16 @@ set_source_files_properties(interpreter_backend.cpp interval_interpreter.cpp sca
 
 # codegen's LLVM half, a module opened on first use (module_loader.h). Only
 # its entry point is exported: the copies of codegen and ir it links stay
-# its own.
+# its own. It links the LLVM components it uses from their static archives,
+# unused sections dropped, rather than the whole of libLLVM.so: opening it
+# then takes 15 ms instead of 50 (libLLVM's relocations, for every target
+# LLVM has), the greater part of a small surface's cold compile.
+llvm_map_components_to_libnames(isocloud_llvm_components orcjit native passes bitreader linker)
 isocloud_module(isocloud_jit
   SOURCES llvm/module_entry.cpp llvm/target.cpp llvm/loops.cpp llvm/program_builder.cpp llvm/kernel_builder.cpp
     llvm/jit_engine.cpp llvm/object_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_bitcode.cpp
-  DEPENDS isocloud_codegen LLVM)
+  DEPENDS isocloud_codegen ${isocloud_llvm_components})
+target_link_options(isocloud_jit PRIVATE -Wl,--gc-sections)
 separate_arguments(llvm_definitions NATIVE_COMMAND "${LLVM_DEFINITIONS}")
 target_include_directories(isocloud_jit SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_include_directories(isocloud_jit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
