@@ -4,6 +4,7 @@
 // grazing crossings of a surface.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -106,18 +107,25 @@ TEST_CASE("the ray kernel encloses f and its slope at points sampled on random r
   CHECK(count.skipped * 20 < count.values);
 }
 
-TEST_CASE("the ray kernel gives each segment the same result in any batch, vectorised or not") {
+// Every batch length up to three vectors of eight, and 64: the vectorised
+// kernel's last vector is masked, and it must write the n results and
+// nothing past them.
+TEST_CASE("the ray kernel gives each segment the same result in any batch, vectorised or not, and writes only n") {
   std::mt19937 rng(102);
+  const isocloud_interval untouched = isocloud_iv_make(-7, 7);
   for (int i = 0; i < 40; ++i) {
     ir::Graph g;
     const ir::NodeId f = testing::random_expression(g, rng);
     const auto vectorized = jit(g, f, true), scalar = jit(g, f, false);
     const Ray ray = testing::random_ray(rng);
-    Segments all(testing::random_segments(rng, 13)), other(all.t);
-    all.evaluate(*vectorized, ray);
+    const std::size_t n = i < 25 ? static_cast<std::size_t>(i) : 64;
+    Segments all(testing::random_segments(rng, static_cast<int>(n) + 9)), other(all.t);
+    std::fill(all.value.begin(), all.value.end(), untouched);
+    std::fill(all.slope.begin(), all.slope.end(), untouched);
+    vectorized->ray_batch(n, ray.data(), all.t.data(), all.value.data(), all.slope.data());
     other.evaluate(*scalar, ray);
     int wrong = 0;
-    for (std::size_t k = 0; k < all.t.size(); ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       Segments one({all.t[k]});
       one.evaluate(*vectorized, ray);
       wrong += std::memcmp(&one.value[0], &all.value[k], sizeof(isocloud_interval)) != 0 ||
@@ -125,6 +133,8 @@ TEST_CASE("the ray kernel gives each segment the same result in any batch, vecto
                std::memcmp(&other.value[k], &all.value[k], sizeof(isocloud_interval)) != 0 ||
                std::memcmp(&other.slope[k], &all.slope[k], sizeof(isocloud_interval)) != 0;
     }
+    for (std::size_t k = n; k < all.t.size(); ++k)
+      wrong += std::memcmp(&untouched, &all.value[k], sizeof untouched) != 0 || std::memcmp(&untouched, &all.slope[k], sizeof untouched) != 0;
     CHECK_MESSAGE(wrong == 0, ir::to_formula(g, f, " "));
   }
 }
