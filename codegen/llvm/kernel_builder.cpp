@@ -120,7 +120,7 @@ class KernelBuilder {
       single_kernel(single, body);
       long_interval_batch(batch, s.value);
     } else if (set.vectorized_intervals) {
-      batch_loop(batch, body);
+      batch_loop(batch, body, true);
       single_through_batch(single, batch);
     } else {
       single_kernel(single, body);
@@ -128,7 +128,7 @@ class KernelBuilder {
       batch_loop(batch, [&](const std::vector<IntervalValue>& box) {
         llvm::Value* r = b_.CreateCall(one, {box[0].lo, box[0].hi, box[1].lo, box[1].hi, box[2].lo, box[2].hi});
         return IntervalValue{b_.CreateExtractValue(r, 0), b_.CreateExtractValue(r, 1)};
-      });
+      }, false);
     }
   }
 
@@ -354,16 +354,26 @@ class KernelBuilder {
     b_.CreateStore(v.hi, b_.CreateStructGEP(interval_, element, 1));
   }
 
-  // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval, in
-  // blocks of vector_width boxes copied to and from arrays on the stack (the
-  // last block padded with copies of the last box). The loop over a block
+  // out[i] = body(x[i], y[i], z[i]) over arrays of isocloud_interval; box by
+  // box unless `vectorized`. Vectorised, in blocks of vector_width boxes
+  // copied to and from arrays on the stack (the last block padded with
+  // copies of the last box: free in vector lanes, but a scalar body would
+  // run for each of them, eight calls for one box). The loop over a block
   // has a constant count, so it is vectorised whole: over the arrays
   // themselves the vectoriser could not mask the remainder of the loads of
   // {lo, hi} pairs and added a scalar copy of the body, which doubled the
   // compile time. The copies cost a few dozen moves for a block's hundreds
   // of vector instructions.
-  void batch_loop(Kernel kernel, const IntervalBody& body) {
+  void batch_loop(Kernel kernel, const IntervalBody& body, bool vectorized) {
     llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+    if (!vectorized) {
+      loop(f, [&](llvm::Value* i) {
+        std::vector<IntervalValue> box;
+        for (unsigned a = 1; a <= 3; ++a) box.push_back(load_interval(f->getArg(a), i));
+        store_interval(body(box), f->getArg(4), i);
+      }, false);
+      return;
+    }
     llvm::Value* const width = llvm::ConstantInt::get(i64_, vector_width);
     std::array<llvm::Value*, 4> block{};  // x, y, z, out
     for (llvm::Value*& a : block) a = b_.CreateAlloca(interval_, width);
