@@ -141,15 +141,31 @@ static inline int isocloud_iv_either_empty(isocloud_interval a, isocloud_interva
 static inline isocloud_interval isocloud_iv_unless_empty(int empty, double lo, double hi) {
   return isocloud_iv_make(empty ? NAN : lo, empty ? NAN : hi);
 }
+static inline isocloud_interval isocloud_iv_or_empty(int empty, isocloud_interval r) {
+  return isocloud_iv_unless_empty(empty, r.lo, r.hi);
+}
+
+/* The _nonempty forms of the operations that are defined everywhere take
+   arguments known not to be empty: they are the operations without the test
+   for an empty argument, the same bounds where no argument is empty. A JIT
+   kernel uses them where the operands cannot be empty unless an input is,
+   and tests the inputs once, at the end (codegen/kernels.h,
+   nonempty_operations). The tests and the NaN they select cost a fifth of
+   an enclosure's instructions. */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_add_nonempty(isocloud_interval a, isocloud_interval b) {
+  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, b.lo), isocloud_iv_upper_sum(a.hi, b.hi));
+}
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_add(isocloud_interval a, isocloud_interval b) {
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_lower_sum(a.lo, b.lo),
-                                  isocloud_iv_upper_sum(a.hi, b.hi));
+  return isocloud_iv_or_empty(isocloud_iv_either_empty(a, b), isocloud_iv_add_nonempty(a, b));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_sub_nonempty(isocloud_interval a, isocloud_interval b) {
+  return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, -b.hi), isocloud_iv_upper_sum(a.hi, -b.lo));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_sub(isocloud_interval a, isocloud_interval b) {
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_lower_sum(a.lo, -b.hi),
-                                  isocloud_iv_upper_sum(a.hi, -b.lo));
+  return isocloud_iv_or_empty(isocloud_iv_either_empty(a, b), isocloud_iv_sub_nonempty(a, b));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_neg(isocloud_interval a) { return isocloud_iv_make(-a.hi, -a.lo); }
@@ -161,12 +177,16 @@ static inline double isocloud_iv_bound_product(double a, double b) {
   return p != p ? 0.0 : p;
 }
 
-ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_interval b) {
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul_nonempty(isocloud_interval a, isocloud_interval b) {
   const double p1 = isocloud_iv_bound_product(a.lo, b.lo), p2 = isocloud_iv_bound_product(a.lo, b.hi);
   const double p3 = isocloud_iv_bound_product(a.hi, b.lo), p4 = isocloud_iv_bound_product(a.hi, b.hi);
   const double lo = isocloud_iv_lesser(isocloud_iv_lesser(p1, p2), isocloud_iv_lesser(p3, p4));
   const double hi = isocloud_iv_greater(isocloud_iv_greater(p1, p2), isocloud_iv_greater(p3, p4));
-  return isocloud_iv_unless_empty(isocloud_iv_either_empty(a, b), isocloud_iv_down_number(lo), isocloud_iv_up_number(hi));
+  return isocloud_iv_make(isocloud_iv_down_number(lo), isocloud_iv_up_number(hi));
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_mul(isocloud_interval a, isocloud_interval b) {
+  return isocloud_iv_or_empty(isocloud_iv_either_empty(a, b), isocloud_iv_mul_nonempty(a, b));
 }
 
 /* a / b. Division by zero is a pole, not a value, so the quotients are
@@ -216,7 +236,7 @@ static inline double isocloud_iv_pow_chain(double a, int n, int* products) {
 }
 
 /* a^n for n >= 0; n is a constant in generated code, so its tests fold away. */
-static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a, int n) {
+static inline isocloud_interval isocloud_iv_pow_nonnegative_bounds(isocloud_interval a, int n) {
   const int even = n % 2 == 0;
   /* even powers are even functions: work on |a|, and never below 0 (a NaN
      of an empty a is overridden) */
@@ -227,12 +247,21 @@ static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a,
   const double phi = isocloud_iv_pow_chain(hi, n, &products);
   const double ulps = products + 1.0;
   const double low = isocloud_iv_down_number_by(plo, ulps);
-  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), even ? isocloud_iv_greater(low, 0.0) : low, isocloud_iv_up_number_by(phi, ulps));
+  return isocloud_iv_make(even ? isocloud_iv_greater(low, 0.0) : low, isocloud_iv_up_number_by(phi, ulps));
+}
+
+static inline isocloud_interval isocloud_iv_pow_nonnegative(isocloud_interval a, int n) {
+  return isocloud_iv_or_empty(isocloud_iv_is_empty(a), isocloud_iv_pow_nonnegative_bounds(a, n));
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int(isocloud_interval a, int n) {
   if (n < 0) return isocloud_iv_div(isocloud_iv_const(1.0), isocloud_iv_pow_nonnegative(a, -n));
   return isocloud_iv_pow_nonnegative(a, n);
+}
+
+/* For n >= 0 only (a negative power divides, and 1 / [0, 0] is empty). */
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_pow_int_nonempty(isocloud_interval a, int n) {
+  return isocloud_iv_pow_nonnegative_bounds(a, n);
 }
 
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_sqrt(isocloud_interval a) {
@@ -415,7 +444,7 @@ static inline double isocloud_acos_near(double x) {
 /* The range of T_n over a: the endpoint values and, inside [-1, 1], the
    extrema +-1 at cos(k pi / n). The recurrence's rounding error grows like
    n^2 ulps of max(1, |T_n|), and the endpoint values are widened by that. */
-ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval a) {
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev_nonempty(int n, isocloud_interval a) {
   /* Without early returns, as the arithmetic above, so that box loops vectorise. */
   const double tl = isocloud_iv_chebyshev_at(n, a.lo), th = isocloud_iv_chebyshev_at(n, a.hi);
   const double error = (2.0 * n * n + 8.0) * 0x1p-52;
@@ -434,8 +463,12 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval
   const int within = a.lo >= -1.0 && a.hi <= 1.0;
   const double range_lo = within ? fmax(minimum ? -1.0 : lo, -1.0) : (minimum ? fmin(lo, -1.0) : lo);
   const double range_hi = within ? fmin(maximum ? 1.0 : hi, 1.0) : (maximum ? fmax(hi, 1.0) : hi);
-  if (n == 0) return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), 1.0, 1.0);
-  return isocloud_iv_unless_empty(isocloud_iv_is_empty(a), huge ? -INFINITY : range_lo, huge ? INFINITY : range_hi);
+  if (n == 0) return isocloud_iv_make(1.0, 1.0);
+  return isocloud_iv_make(huge ? -INFINITY : range_lo, huge ? INFINITY : range_hi);
+}
+
+ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev(int n, isocloud_interval a) {
+  return isocloud_iv_or_empty(isocloud_iv_is_empty(a), isocloud_iv_chebyshev_nonempty(n, a));
 }
 
 /* Both enclosures hold the range, so their intersection does too. */

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <iterator>
 #include <stdexcept>
 
@@ -133,6 +134,56 @@ std::string interval_function(ir::Op op) {
     case ir::Op::Cheb: return "isocloud_iv_chebyshev";
     default: return "isocloud_iv_" + std::string(ir::op_info(op).name);  // neg, sqrt, pow, sin, ...
   }
+}
+
+namespace {
+
+bool has_nonempty_form(const ir::Instruction& in) {
+  switch (in.op) {
+    case ir::Op::Add: case ir::Op::Sub: case ir::Op::Mul: case ir::Op::Cheb: return true;
+    case ir::Op::PowInt: return in.n >= 0;
+    default: return false;
+  }
+}
+
+// Whether `in` may be empty where its operands are not.
+bool may_make_empty(const ir::Instruction& in) {
+  switch (in.op) {
+    case ir::Op::Const: return std::isnan(in.value);
+    case ir::Op::Sqrt: case ir::Op::Log: case ir::Op::Div: case ir::Op::Asin: case ir::Op::Acos: case ir::Op::Pow:
+      return true;
+    case ir::Op::PowInt: return in.n < 0;
+    default: return false;
+  }
+}
+
+}  // namespace
+
+NonemptyOperations::NonemptyOperations(const ir::Tape& tape) {
+  const auto code = tape.instructions();
+  std::vector<bool> may_be_empty(code.size());
+  std::vector<std::uint8_t> depends(code.size());
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const ir::Instruction& in = code[i];
+    const int operands = ir::arity(in.op);
+    bool operand_may_be_empty = false;
+    std::uint8_t inputs = in.op == ir::Op::Var ? static_cast<std::uint8_t>(1U << in.n) : 0;
+    for (int k = 0; k < operands; ++k) {
+      const std::uint32_t slot = k == 0 ? in.a : in.b;
+      operand_may_be_empty = operand_may_be_empty || may_be_empty[slot];
+      inputs = static_cast<std::uint8_t>(inputs | depends[slot]);
+    }
+    may_be_empty[i] = operand_may_be_empty || may_make_empty(in);
+    depends[i] = inputs;
+    skips_test.push_back(!operand_may_be_empty && has_nonempty_form(in));
+    any = any || skips_test.back();
+  }
+  for (std::uint32_t out : tape.outputs()) reads.push_back(depends[out]);
+}
+
+std::string nonempty_interval_function(const ir::Instruction& in) {
+  if (!has_nonempty_form(in)) throw std::logic_error("no _nonempty form of " + interval_function(in.op));
+  return interval_function(in.op) + "_nonempty";
 }
 
 namespace {

@@ -128,6 +128,23 @@ std::string kernel_name_problem(std::string_view name);
 // The name of the evaluator_ops.h function that encloses `op` (isocloud_iv_add, ...).
 std::string interval_function(ir::Op op);
 
+// Where an interval tape may skip the tests for empty arguments: an
+// operation defined everywhere (a sum, a product, a power n >= 0, T_n) of
+// operands that are empty only where an input is has the same bounds in its
+// _nonempty form (evaluator_ops.h), which the JIT calls instead. The tape's
+// outputs then take the inputs' emptiness from `reads`. A partial operation
+// (sqrt, log, division, ...) or a NaN constant may make an empty interval of
+// non-empty arguments, and the operations that use it keep their tests.
+struct NonemptyOperations {
+  explicit NonemptyOperations(const ir::Tape& tape);
+  std::vector<bool> skips_test;        // per instruction
+  std::vector<std::uint8_t> reads;  // per output: bit a for each input (x, y, z) it depends on
+  bool any = false;                    // whether some instruction skips its test
+};
+
+// The _nonempty form of `in`'s interval function; `in` must have one.
+std::string nonempty_interval_function(const ir::Instruction& in);
+
 // What the generators translate: the expression, and the expression with its
 // gradient, both as tapes (for interval code) and as scalar programs.
 struct KernelSources {

@@ -274,6 +274,33 @@ TEST_CASE_TEMPLATE("enclosures of degenerate, huge, infinite and NaN boxes", T, 
   }
 }
 
+// The JIT skips the tests for empty arguments in sums and products, and
+// tests the sides f reads once, at the end (codegen/kernels.h,
+// NonemptyOperations): an empty side f does not read leaves it non-empty,
+// and an empty value from a partial operation still spreads.
+TEST_CASE_TEMPLATE("an enclosure is empty where a side it reads is empty, or f is undefined", T, EVERY_BACKEND) {
+  ir::Graph g;
+  const ir::NodeId x = g.x(), z = g.z();  // neither reads y
+  const ir::NodeId polynomial = g.sub(g.mul(g.pow_int(x, 3), g.chebyshev(4, z)), g.constant(0.5));  // reads x and z
+  const ir::NodeId partial = g.add(g.mul(g.apply(ir::Op::Sqrt, g.sub(x, g.constant(2))), z), g.mul(z, z));  // sqrt(x - 2) z + z^2
+  const isocloud_interval empty = {NAN, NAN}, side = {-1.0, 1.0};
+  for (const ir::NodeId f : {polynomial, partial}) {
+    const auto e = make(T::backend, g, f);
+    for (int axis = 0; axis < 3; ++axis) {
+      isocloud_interval box[3] = {side, side, side};
+      box[axis] = empty;
+      const bool reads = axis != 1;
+      // x in [-1, 1] makes sqrt(x - 2) empty everywhere.
+      const bool expected_empty = f == partial || reads;
+      CHECK(isocloud_iv_is_empty(e->interval(box[0], box[1], box[2])) == expected_empty);
+      // The form falls back to the natural enclosure where it is empty.
+      CHECK(isocloud_iv_is_empty(e->mean_value(box[0], box[1], box[2])) == expected_empty);
+    }
+    const isocloud_interval whole = e->interval(side, side, side);
+    CHECK(isocloud_iv_is_empty(whole) == (f == partial));
+  }
+}
+
 TEST_CASE_TEMPLATE("a kernel that was not asked for throws std::logic_error", T, EVERY_BACKEND) {
   ir::Graph g;
   const ir::NodeId f = g.add(g.mul(g.x(), g.y()), g.z());
@@ -347,6 +374,11 @@ Disagreements compare(const codegen::Evaluator& e, const codegen::Evaluator& ref
   std::vector<double> v[2], gx[2], gy[2], gz[2];
   std::vector<Box> boxes;
   for (int i = 0; i < 100; ++i) boxes.push_back(testing::random_box(rng, c.spread));
+  // And boxes with one empty side, where f is empty only if it reads that side.
+  for (std::size_t i = 0; i < 6; ++i) {
+    boxes.push_back(boxes[i]);
+    boxes.back().side[i % 3] = {NAN, NAN};
+  }
   const BoxColumns b(boxes);
   std::vector<isocloud_interval> natural[2], form[2];
   const codegen::Evaluator* both[2] = {&e, &reference};

@@ -204,12 +204,17 @@ class KernelBuilder {
             vectorized};
   }
 
-  Program intervals(const ir::Tape& tape) {
+  // The tape's enclosures; with `nonempty`, the instructions it marks call
+  // the operations' _nonempty forms, and the caller tests the inputs.
+  Program intervals(const ir::Tape& tape, const NonemptyOperations* nonempty = nullptr) {
     return {tape.instructions(), tape.outputs(), 2,
-            [this](const ir::Instruction& in, llvm::ArrayRef<Lanes> operands, llvm::ArrayRef<Lanes> inputs) -> Lanes {
+            [this, code = tape.instructions().data(), nonempty](const ir::Instruction& in, llvm::ArrayRef<Lanes> operands,
+                                                                  llvm::ArrayRef<Lanes> inputs) -> Lanes {
               if (in.op == Op::Var) return inputs[static_cast<std::size_t>(in.n)];
               if (in.op == Op::Const) return {constant(in.value), constant(in.value)};
-              const std::string f = interval_function(in.op);
+              // The program hands over the tape's own instructions.
+              const bool skip_test = nonempty != nullptr && nonempty->skips_test[static_cast<std::size_t>(&in - code)];
+              const std::string f = skip_test ? nonempty_interval_function(in) : interval_function(in.op);
               llvm::Type* i32 = llvm::Type::getInt32Ty(context_);
               std::vector<llvm::Value*> args = {operands[0][0], operands[0][1]};
               if (in.op == Op::PowInt) args.push_back(llvm::ConstantInt::get(i32, in.n));
@@ -236,10 +241,30 @@ class KernelBuilder {
 
   static Lanes lanes(const IntervalValue& v) { return {v.lo, v.hi}; }
 
+  // The tape's outputs over the box, each empty where a side it reads is:
+  // the operations that skip that test leave it to the end.
   std::vector<IntervalValue> interval_tape(const ir::Tape& tape, const std::vector<IntervalValue>& box) {
+    const NonemptyOperations nonempty(tape);
+    const auto values = programs_.lower(intervals(tape, &nonempty), {lanes(box[0]), lanes(box[1]), lanes(box[2])});
     std::vector<IntervalValue> out;
-    for (const Lanes& v : programs_.lower(intervals(tape), {lanes(box[0]), lanes(box[1]), lanes(box[2])})) out.push_back({v[0], v[1]});
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      IntervalValue v{values[k][0], values[k][1]};
+      if (nonempty.any) v = empty_where_read_side_is(v, nonempty.reads[k], box);
+      out.push_back(v);
+    }
     return out;
+  }
+
+  IntervalValue empty_where_read_side_is(const IntervalValue& v, std::uint8_t reads, const std::vector<IntervalValue>& box) {
+    llvm::Value* empty = nullptr;
+    for (unsigned a = 0; a < 3; ++a) {
+      if (((reads >> a) & 1U) == 0) continue;
+      llvm::Value* side_empty = b_.CreateFCmpUNO(box[a].lo, box[a].hi);
+      empty = empty == nullptr ? side_empty : b_.CreateOr(empty, side_empty);
+    }
+    if (empty == nullptr) return v;
+    llvm::Value* nan = constant(NAN);
+    return {b_.CreateSelect(empty, nan, v.lo), b_.CreateSelect(empty, nan, v.hi)};
   }
 
   // for (i = 0; i < n; ++i) body(i), with n the first argument of f;
