@@ -136,6 +136,7 @@ std::string interval_function(ir::Op op);
 // (sqrt, log, division, ...) or a NaN constant may make an empty interval of
 // non-empty arguments, and the operations that use it keep their tests.
 struct NonemptyOperations {
+  NonemptyOperations() = default;  // none skips its test
   explicit NonemptyOperations(const ir::Tape& tape);
   std::vector<bool> skips_test;        // per instruction
   std::vector<std::uint8_t> reads;  // per output: bit a for each input (x, y, z) it depends on

@@ -84,12 +84,21 @@ class KernelBuilder {
       case KernelGroup::Gradient: return gradient(s.gradient_program), gradient_batch(s.gradient_program);
       case KernelGroup::Interval: return interval_kernels(Kernel::Interval, Kernel::IntervalBatch, s, set, false);
       case KernelGroup::MeanValue: return interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, s, set, true);
+      case KernelGroup::MeanValueCentres: return batch_loop(centres_function(), [&](const std::vector<IntervalValue>& box) {
+        return value_at_centre(s, box);
+      }, true);
       case KernelGroup::Ray: {
         // A loop that calls a long program's parts once an element is not vectorised.
         const ir::Tape& used = s.use_ray_form ? s.with_gradient : s.value;
         return ray_batch(s, set.vectorized_intervals && ProgramBuilder::fits_one_function(used.instructions()));
       }
     }
+  }
+
+  // The vectorised mean-value form's F(c) is computed by a batch function
+  // of its own, in a module of its own (KernelGroup::MeanValueCentres).
+  static bool centres_apart(const KernelSources& s, const KernelSet& set) {
+    return set.vectorized_intervals && set.contains(Kernel::MeanValue) && s.use_mean_value;
   }
 
   // See max_compiled_instructions.
@@ -119,13 +128,16 @@ class KernelBuilder {
     if (!ProgramBuilder::fits_one_function(s.value.instructions())) {
       single_kernel(single, body);
       long_interval_batch(batch, s.value);
+    } else if (mean_value_form && centres_apart(s, set)) {
+      mean_value_batch_from_centres(s);
+      single_through_batch(single, batch);
     } else if (set.vectorized_intervals) {
-      batch_loop(batch, body, true);
+      batch_loop(define_box_batch(batch), body, true);
       single_through_batch(single, batch);
     } else {
       single_kernel(single, body);
       llvm::Function* one = module_.getFunction(kernel_symbol(prefix_, single));
-      batch_loop(batch, [&](const std::vector<IntervalValue>& box) {
+      batch_loop(define_box_batch(batch), [&](const std::vector<IntervalValue>& box) {
         llvm::Value* r = b_.CreateCall(one, {box[0].lo, box[0].hi, box[1].lo, box[1].hi, box[2].lo, box[2].hi});
         return IntervalValue{b_.CreateExtractValue(r, 0), b_.CreateExtractValue(r, 1)};
       }, false);
@@ -134,8 +146,14 @@ class KernelBuilder {
 
  private:
   llvm::Function* define(Kernel kernel, llvm::Type* result, std::vector<llvm::Type*> params) {
+    return define(kernel_symbol(prefix_, kernel), result, params);
+  }
+
+  // A function of the module, perhaps declared already (as the mean-value
+  // kernel declares the one that computes F at the centres).
+  llvm::Function* define(const std::string& name, llvm::Type* result, std::vector<llvm::Type*> params) {
     auto* type = llvm::FunctionType::get(result, params, false);
-    auto* f = llvm::Function::Create(type, llvm::GlobalValue::ExternalLinkage, kernel_symbol(prefix_, kernel), module_);
+    auto* f = llvm::cast<llvm::Function>(module_.getOrInsertFunction(name, type).getCallee());
     f->addFnAttr(llvm::Attribute::NoUnwind);
     f->addFnAttr("prefer-vector-width", "512");
     for (unsigned i = 0; i < params.size(); ++i) {
@@ -243,9 +261,13 @@ class KernelBuilder {
 
   // The tape's outputs over the box, each empty where a side it reads is:
   // the operations that skip that test leave it to the end.
+  // A long tape keeps every test: its parts serve the batch kernel too
+  // (ProgramBuilder keeps them by program), which does not test the inputs.
   std::vector<IntervalValue> interval_tape(const ir::Tape& tape, const std::vector<IntervalValue>& box) {
-    const NonemptyOperations nonempty(tape);
-    const auto values = programs_.lower(intervals(tape, &nonempty), {lanes(box[0]), lanes(box[1]), lanes(box[2])});
+    const NonemptyOperations nonempty =
+        ProgramBuilder::fits_one_function(tape.instructions()) ? NonemptyOperations(tape) : NonemptyOperations();
+    const auto values =
+        programs_.lower(intervals(tape, nonempty.any ? &nonempty : nullptr), {lanes(box[0]), lanes(box[1]), lanes(box[2])});
     std::vector<IntervalValue> out;
     for (std::size_t k = 0; k < values.size(); ++k) {
       IntervalValue v{values[k][0], values[k][1]};
@@ -354,15 +376,22 @@ class KernelBuilder {
     b_.CreateRet(b_.CreateLoad(interval_, out));
   }
 
-  IntervalValue mean_value(const KernelSources& s, const std::vector<IntervalValue>& box) {
-    if (!s.use_mean_value) return interval_tape(s.value, box)[0];
-    const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
+  // F(c), the mean-value form's start, at the centre of the box.
+  IntervalValue value_at_centre(const KernelSources& s, const std::vector<IntervalValue>& box) {
     std::vector<IntervalValue> center;
     for (const IntervalValue& side : box) {
       llvm::Value* mid = helper("isocloud_iv_mid", {side.lo, side.hi});
       center.push_back({mid, mid});
     }
-    IntervalValue form = interval_tape(s.value, center)[0];
+    return interval_tape(s.value, center)[0];
+  }
+
+  // The form over the box, from F(c) where it is given.
+  IntervalValue mean_value(const KernelSources& s, const std::vector<IntervalValue>& box,
+                           const IntervalValue* at_centre = nullptr) {
+    if (!s.use_mean_value) return interval_tape(s.value, box)[0];
+    const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
+    IntervalValue form = at_centre != nullptr ? *at_centre : value_at_centre(s, box);
     for (std::size_t i = 0; i < 3; ++i)
       form = call_interval("isocloud_iv_mean_value_term", {form.lo, form.hi, g[i + 1].lo, g[i + 1].hi, box[i].lo, box[i].hi});
     return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
@@ -389,8 +418,8 @@ class KernelBuilder {
   // {lo, hi} pairs and added a scalar copy of the body, which doubled the
   // compile time. The copies cost a few dozen moves for a block's hundreds
   // of vector instructions.
-  void batch_loop(Kernel kernel, const IntervalBody& body, bool vectorized) {
-    llvm::Function* f = define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+  // With `read_out`, the body also takes out[i], as a fourth interval.
+  void batch_loop(llvm::Function* f, const IntervalBody& body, bool vectorized, bool read_out = false) {
     if (!vectorized) {
       loop(f, [&](llvm::Value* i) {
         std::vector<IntervalValue> box;
@@ -409,11 +438,11 @@ class KernelBuilder {
       llvm::Value* first = b_.CreateMul(k, width);
       counted_loop(b_, width, [&](llvm::Value* j) {
         llvm::Value* from = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, b_.CreateAdd(first, j), last);
-        for (unsigned a = 0; a < 3; ++a) store_interval(load_interval(f->getArg(a + 1), from), block[a], j);
+        for (unsigned a = 0; a < (read_out ? 4U : 3U); ++a) store_interval(load_interval(f->getArg(a + 1), from), block[a], j);
       }, no_vectorization(context_));
       counted_loop(b_, width, [&](llvm::Value* j) {
         std::vector<IntervalValue> box;
-        for (unsigned a = 0; a < 3; ++a) box.push_back(load_interval(block[a], j));
+        for (unsigned a = 0; a < (read_out ? 4U : 3U); ++a) box.push_back(load_interval(block[a], j));
         store_interval(body(box), block[3], j);
       }, vectorize_with_masked_tail(context_));
       llvm::Value* count = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, width, b_.CreateSub(n, first));
@@ -422,6 +451,25 @@ class KernelBuilder {
       }, no_vectorization(context_));
     }, no_vectorization(context_));
     b_.CreateRetVoid();
+  }
+
+  llvm::Function* define_box_batch(Kernel kernel) {
+    return define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+  }
+
+  llvm::Function* centres_function() {
+    return define(prefix_ + centres_suffix, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
+  }
+
+  // out[i] = F(c) by the centres function, then the form from it.
+  void mean_value_batch_from_centres(const KernelSources& s) {
+    llvm::Function* f = define_box_batch(Kernel::MeanValueBatch);
+    llvm::Function* centres = llvm::cast<llvm::Function>(
+        module_.getOrInsertFunction(prefix_ + centres_suffix, f->getFunctionType()).getCallee());
+    b_.CreateCall(centres, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
+    batch_loop(f, [&](const std::vector<IntervalValue>& box) {
+      return mean_value(s, {box[0], box[1], box[2]}, &box[3]);
+    }, true, true);
   }
 
   // The natural enclosure's batch kernel for a long tape.
@@ -472,6 +520,9 @@ class KernelBuilder {
     }, vectorized);
   }
 
+  // Not a kernel of the table: the mean-value batch kernel's helper.
+  static constexpr const char* centres_suffix = "_mvf_centres";
+
   llvm::Module& module_;
   const llvm::Module& ops_;
   llvm::LLVMContext& context_;
@@ -487,12 +538,13 @@ class KernelBuilder {
 
 }  // namespace
 
-std::vector<KernelGroup> kernel_groups(const KernelSet& set) {
+std::vector<KernelGroup> kernel_groups(const KernelSources& sources, const KernelSet& set) {
   std::vector<KernelGroup> groups = {KernelGroup::Values};
   if (set.contains(Kernel::Gradient)) groups.push_back(KernelGroup::Gradient);
   if (set.contains(Kernel::Interval)) groups.push_back(KernelGroup::Interval);
   if (set.contains(Kernel::MeanValue)) groups.push_back(KernelGroup::MeanValue);
   if (set.contains(Kernel::RayBatch)) groups.push_back(KernelGroup::Ray);
+  if (KernelBuilder::centres_apart(sources, set)) groups.push_back(KernelGroup::MeanValueCentres);
   return groups;
 }
 

@@ -40,7 +40,7 @@ std::string object_bytes(llvm::Module& module, llvm::TargetMachine& machine) {
 // kernel a seventh slower), and they compile in a few milliseconds.
 Pipeline pipeline_for(const KernelSet& set, const std::vector<KernelGroup>& groups) {
   const bool boxes = std::all_of(groups.begin(), groups.end(), [](KernelGroup g) {
-    return g == KernelGroup::Interval || g == KernelGroup::MeanValue;
+    return g == KernelGroup::Interval || g == KernelGroup::MeanValue || g == KernelGroup::MeanValueCentres;
   });
   return set.vectorized_intervals && boxes ? Pipeline::BoxBlocks : Pipeline::Standard;
 }
@@ -68,12 +68,12 @@ std::string compile_groups(const KernelSources& sources, const KernelSet& set, s
 
 std::string module_bytes(const KernelSources& sources, const KernelSet& set, std::string_view name, bool as_text,
                          std::string_view tag) {
-  return compile_groups(sources, set, name, kernel_groups(set), tag, as_text);
+  return compile_groups(sources, set, name, kernel_groups(sources, set), tag, as_text);
 }
 
 std::vector<std::string> object_files(const KernelSources& sources, const KernelSet& set, std::string_view name,
                                       std::string_view tag) {
-  const std::vector<KernelGroup> groups = kernel_groups(set);
+  const std::vector<KernelGroup> groups = kernel_groups(sources, set);
   std::vector<std::string> objects(groups.size());
   std::vector<std::exception_ptr> errors(groups.size());
   std::atomic<std::size_t> taken{0};
