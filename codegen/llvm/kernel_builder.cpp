@@ -96,9 +96,14 @@ class KernelBuilder {
   }
 
   // The vectorised mean-value form's F(c) is computed by a batch function
-  // of its own, in a module of its own (KernelGroup::MeanValueCentres).
+  // of its own, in a module of its own (KernelGroup::MeanValueCentres),
+  // where f is long enough to pay for a module: one more costs several
+  // milliseconds (Steiner's and Mitre's sets, f of 14 and 16 instructions,
+  // compiled 7% slower with theirs; Boy's has 70).
+  static constexpr std::size_t min_centres_apart_instructions = 64;
   static bool centres_apart(const KernelSources& s, const KernelSet& set) {
-    return set.vectorized_intervals && set.contains(Kernel::MeanValue) && s.use_mean_value;
+    return set.vectorized_intervals && set.contains(Kernel::MeanValue) && s.use_mean_value &&
+           s.value.instructions().size() >= min_centres_apart_instructions;
   }
 
   // See max_compiled_instructions.
