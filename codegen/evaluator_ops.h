@@ -150,7 +150,7 @@ static inline isocloud_interval isocloud_iv_or_empty(int empty, isocloud_interva
    for an empty argument, the same bounds where no argument is empty. A JIT
    kernel uses them where the operands cannot be empty unless an input is,
    and tests the inputs once, at the end (codegen/kernels.h,
-   nonempty_operations). The tests and the NaN they select cost a fifth of
+   NonemptyOperations). The tests and the NaN they select cost a fifth of
    an enclosure's instructions. */
 ISOCLOUD_IV_API isocloud_interval isocloud_iv_add_nonempty(isocloud_interval a, isocloud_interval b) {
   return isocloud_iv_make(isocloud_iv_lower_sum(a.lo, b.lo), isocloud_iv_upper_sum(a.hi, b.hi));
@@ -451,7 +451,8 @@ ISOCLOUD_IV_API isocloud_interval isocloud_iv_chebyshev_nonempty(int n, isocloud
   const double end_lo = fmin(tl, th), end_hi = fmax(tl, th);
   const double lo = isocloud_iv_finite_lower(end_lo - error * fmax(1.0, fabs(end_lo)));
   const double hi = isocloud_iv_finite_upper(end_hi + error * fmax(1.0, fabs(end_hi)));
-  const int huge = lo != lo || hi != hi; /* inf - inf at huge arguments */
+  /* inf - inf at huge arguments, in the recurrence (which fmin and fmax would pass over) or the widening */
+  const int huge = tl != tl || th != th || lo != lo || hi != hi;
   /* x = cos(theta), T_n = cos(n theta); extrema where n theta = k pi */
   const double inner_lo = fmax(a.lo, -1.0), inner_hi = fmin(a.hi, 1.0);
   const double slack = 1e-9 * n;

@@ -146,18 +146,23 @@ bool has_nonempty_form(const ir::Instruction& in) {
   }
 }
 
-// Whether `in` may be empty where its operands are not.
-bool may_make_empty(const ir::Instruction& in) {
+}  // namespace
+
+// Every operation is listed, so that the compiler names a new one here.
+bool may_be_empty_of_nonempty(const ir::Instruction& in) {
   switch (in.op) {
-    case ir::Op::Const: return std::isnan(in.value);
+    case ir::Op::Const: return std::isnan(in.value);  // Graph::constant refuses NaN: a defence only
     case ir::Op::Sqrt: case ir::Op::Log: case ir::Op::Div: case ir::Op::Asin: case ir::Op::Acos: case ir::Op::Pow:
       return true;
     case ir::Op::PowInt: return in.n < 0;
-    default: return false;
+    case ir::Op::Var: case ir::Op::Add: case ir::Op::Sub: case ir::Op::Mul: case ir::Op::Neg: case ir::Op::Abs:
+    case ir::Op::Sign: case ir::Op::Exp: case ir::Op::Sin: case ir::Op::Cos: case ir::Op::Tan: case ir::Op::Atan:
+    case ir::Op::Atan2: case ir::Op::Sinh: case ir::Op::Cosh: case ir::Op::Tanh: case ir::Op::Min: case ir::Op::Max:
+    case ir::Op::Cheb:
+      return false;
   }
+  throw std::logic_error("unknown operation");
 }
-
-}  // namespace
 
 NonemptyOperations::NonemptyOperations(const ir::Tape& tape) {
   const auto code = tape.instructions();
@@ -173,7 +178,7 @@ NonemptyOperations::NonemptyOperations(const ir::Tape& tape) {
       operand_may_be_empty = operand_may_be_empty || may_be_empty[slot];
       inputs = static_cast<std::uint8_t>(inputs | depends[slot]);
     }
-    may_be_empty[i] = operand_may_be_empty || may_make_empty(in);
+    may_be_empty[i] = operand_may_be_empty || may_be_empty_of_nonempty(in);
     depends[i] = inputs;
     skips_test.push_back(!operand_may_be_empty && has_nonempty_form(in));
     any = any || skips_test.back();

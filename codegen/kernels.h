@@ -143,6 +143,11 @@ struct NonemptyOperations {
   bool any = false;                    // whether some instruction skips its test
 };
 
+// Whether the enclosure of `in` may be empty where no argument is: a
+// partial operation's (sqrt, log, division, asin, acos, pow, a negative
+// power) or a NaN constant's.
+bool may_be_empty_of_nonempty(const ir::Instruction& in);
+
 // The _nonempty form of `in`'s interval function; `in` must have one.
 std::string nonempty_interval_function(const ir::Instruction& in);
 

@@ -374,7 +374,7 @@ Disagreements compare(const codegen::Evaluator& e, const codegen::Evaluator& ref
   std::vector<double> v[2], gx[2], gy[2], gz[2];
   std::vector<Box> boxes;
   for (int i = 0; i < 100; ++i) boxes.push_back(testing::random_box(rng, c.spread));
-  // And boxes with one empty side, where f is empty only if it reads that side.
+  // And boxes with one empty side, where f is empty if it reads that side.
   for (std::size_t i = 0; i < 6; ++i) {
     boxes.push_back(boxes[i]);
     boxes.back().side[i % 3] = {NAN, NAN};

@@ -16,10 +16,13 @@
 #include "isocloud/codegen/affine.h"
 #include "isocloud/codegen/compiled.h"
 #include "isocloud/codegen/evaluator.h"
+#include "isocloud/codegen/kernels.h"
 #include "isocloud/ir/interpreter.h"
 #include "isocloud/ir/printer.h"
+#include "isocloud/ir/tape.h"
 #include "isocloud/ir/scalar.h"
 #include "support/boxes.h"
+#include "support/library.h"
 #include "support/random_expressions.h"
 
 using namespace isocloud;
@@ -89,39 +92,60 @@ TEST_CASE("interval kernels enclose every sampled value: over a million checks")
   CHECK(checks >= 1000000);
 }
 
+namespace {
+
+// Both batch kernels on n random boxes against the single-box kernels, to
+// the bit, and the 9 results past n left as they were.
+void check_batches(const codegen::CompiledExpression& compiled, std::size_t n, std::mt19937& rng) {
+  const isocloud_interval untouched = isocloud_iv_make(-7, 7);
+  std::vector<isocloud_interval> x, y, z, natural(n + 9, untouched), mean(n + 9, untouched);
+  for (std::size_t i = 0; i < n + 9; ++i) {
+    const Box b = random_box(rng);
+    x.push_back(b.side[0]);
+    y.push_back(b.side[1]);
+    z.push_back(b.side[2]);
+  }
+  compiled.kernels().interval_batch()(n, x.data(), y.data(), z.data(), natural.data());
+  compiled.kernels().mean_value_batch()(n, x.data(), y.data(), z.data(), mean.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    const isocloud_interval one = compiled.interval(x[i], y[i], z[i]);
+    const isocloud_interval m = compiled.mean_value(x[i], y[i], z[i]);
+    CHECK((std::memcmp(&one, &natural[i], sizeof one) == 0));
+    CHECK((std::memcmp(&m, &mean[i], sizeof m) == 0));
+  }
+  for (std::size_t i = n; i < n + 9; ++i) {
+    CHECK((std::memcmp(&untouched, &natural[i], sizeof untouched) == 0));
+    CHECK((std::memcmp(&untouched, &mean[i], sizeof untouched) == 0));
+  }
+}
+
+}  // namespace
+
 // Batches of every length up to three blocks of eight and beyond: the
 // vectorised kernels run in blocks of eight, the last one padded, and must
 // write the n results and nothing past them.
 TEST_CASE("the batch interval kernels, vectorised or not, give the single-box results, and write only n of them") {
   std::mt19937 rng(82);
-  const isocloud_interval untouched = isocloud_iv_make(-7, 7);
   for (int e = 0; e < 100; ++e) {
     ir::Graph g;
     const ir::NodeId f = testing::random_expression(g, rng);
     codegen::KernelSet set;
     set.vectorized_intervals = e % 2 == 1;
-    const auto compiled = codegen::compile(g, f, set);
-    const std::size_t n = e < 50 ? static_cast<std::size_t>(e / 2) : 64;
-    std::vector<isocloud_interval> x, y, z, natural(n + 9, untouched), mean(n + 9, untouched);
-    for (std::size_t i = 0; i < n + 9; ++i) {
-      const Box b = random_box(rng);
-      x.push_back(b.side[0]);
-      y.push_back(b.side[1]);
-      z.push_back(b.side[2]);
-    }
-    compiled->kernels().interval_batch()(n, x.data(), y.data(), z.data(), natural.data());
-    compiled->kernels().mean_value_batch()(n, x.data(), y.data(), z.data(), mean.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      const isocloud_interval one = compiled->interval(x[i], y[i], z[i]);
-      const isocloud_interval m = compiled->mean_value(x[i], y[i], z[i]);
-      CHECK((std::memcmp(&one, &natural[i], sizeof one) == 0));
-      CHECK((std::memcmp(&m, &mean[i], sizeof m) == 0));
-    }
-    for (std::size_t i = n; i < n + 9; ++i) {
-      CHECK((std::memcmp(&untouched, &natural[i], sizeof untouched) == 0));
-      CHECK((std::memcmp(&untouched, &mean[i], sizeof untouched) == 0));
-    }
+    check_batches(*codegen::compile(g, f, set), e < 50 ? static_cast<std::size_t>(e / 2) : 64, rng);
   }
+  // Boy's f is long enough (70 instructions) for the vectorised form to take F(c) from a function of its own.
+  ir::Graph g;
+  const auto compiled = codegen::compile(g, testing::load_surface(g, "boy").root, {.vectorized_intervals = true});
+  for (std::size_t n : {0, 1, 9, 64}) check_batches(*compiled, n, rng);
+}
+
+TEST_CASE("T_n of an interval reaching infinity is unbounded there, not the recurrence's NaN passed over") {
+  // T_3(-inf) and T_4(1e300) are inf - inf in the recurrence.
+  const isocloud_interval below = isocloud_iv_chebyshev(3, isocloud_iv_make(-INFINITY, 0));
+  const isocloud_interval huge = isocloud_iv_chebyshev(4, isocloud_iv_make(0.5, 1e300));
+  CHECK(below.lo == -INFINITY);
+  CHECK(huge.hi == INFINITY);
+  CHECK(!isocloud_iv_is_empty(below));
 }
 
 TEST_CASE("the mean-value form encloses every sampled value: over a million checks") {
@@ -271,7 +295,10 @@ TEST_CASE("every interval operation encloses its values on awkward intervals, in
     long long checks = 0, violations = 0;
     for (const Operation& op : ops) {
       ir::Graph g;
-      const auto e = codegen::make_evaluator(g, op.build(g), {}, backend);
+      const ir::NodeId f = op.build(g);
+      const auto e = codegen::make_evaluator(g, f, {}, backend);
+      // The JIT skips the empty tests after an operation that cannot be empty of non-empty arguments.
+      const bool never_empty = !codegen::may_be_empty_of_nonempty(ir::Tape(g, std::vector<ir::NodeId>{f}).instructions().back());
       for (double a : ends) {
         for (double b : ends) {
           if (!(a <= b)) continue;
@@ -281,6 +308,9 @@ TEST_CASE("every interval operation encloses its values on awkward intervals, in
               if (!(c <= d) || (!op.binary && (c != 0 || d != 0))) continue;
               const isocloud_interval y = isocloud_iv_make(c, d);
               const isocloud_interval r = e->interval(x, y, isocloud_iv_const(0));
+              if (never_empty && isocloud_iv_is_empty(r) && ++violations <= 5)
+                FAIL_CHECK(codegen::backend_name(backend) << ": " << op.name << " over [" << a << ", " << b << "] x ["
+                                                          << c << ", " << d << "] is empty");
               // from finite bounds, a lower bound of +inf (an upper one of -inf) is an overflow that excludes everything
               const bool finite = std::isfinite(a) && std::isfinite(b) && std::isfinite(c) && std::isfinite(d);
               if (finite && !isocloud_iv_is_empty(r) && (r.lo == INFINITY || r.hi == -INFINITY) && ++violations <= 5)

@@ -159,6 +159,7 @@ class KernelBuilder {
   llvm::Function* define(const std::string& name, llvm::Type* result, std::vector<llvm::Type*> params) {
     auto* type = llvm::FunctionType::get(result, params, false);
     auto* f = llvm::cast<llvm::Function>(module_.getOrInsertFunction(name, type).getCallee());
+    if (!f->isDeclaration()) throw std::logic_error(name + " is defined twice");
     f->addFnAttr(llvm::Attribute::NoUnwind);
     f->addFnAttr("prefer-vector-width", "512");
     for (unsigned i = 0; i < params.size(); ++i) {
@@ -458,19 +459,17 @@ class KernelBuilder {
     b_.CreateRetVoid();
   }
 
-  llvm::Function* define_box_batch(Kernel kernel) {
-    return define(kernel, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
-  }
+  // void (n, x, y, z, out), as every box batch kernel.
+  std::vector<llvm::Type*> box_batch_params() const { return {i64_, ptr_, ptr_, ptr_, ptr_}; }
 
-  llvm::Function* centres_function() {
-    return define(prefix_ + centres_suffix, llvm::Type::getVoidTy(context_), {i64_, ptr_, ptr_, ptr_, ptr_});
-  }
+  llvm::Function* define_box_batch(Kernel kernel) { return define(kernel, llvm::Type::getVoidTy(context_), box_batch_params()); }
+
+  llvm::Function* centres_function() { return define(prefix_ + centres_suffix, llvm::Type::getVoidTy(context_), box_batch_params()); }
 
   // out[i] = F(c) by the centres function, then the form from it.
   void mean_value_batch_from_centres(const KernelSources& s) {
     llvm::Function* f = define_box_batch(Kernel::MeanValueBatch);
-    llvm::Function* centres = llvm::cast<llvm::Function>(
-        module_.getOrInsertFunction(prefix_ + centres_suffix, f->getFunctionType()).getCallee());
+    const llvm::FunctionCallee centres = module_.getOrInsertFunction(prefix_ + centres_suffix, f->getFunctionType());
     b_.CreateCall(centres, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
     batch_loop(f, [&](const std::vector<IntervalValue>& box) {
       return mean_value(s, {box[0], box[1], box[2]}, &box[3]);
@@ -546,10 +545,10 @@ class KernelBuilder {
 std::vector<KernelGroup> kernel_groups(const KernelSources& sources, const KernelSet& set) {
   std::vector<KernelGroup> groups = {KernelGroup::Values};
   if (set.contains(Kernel::Gradient)) groups.push_back(KernelGroup::Gradient);
+  if (KernelBuilder::centres_apart(sources, set)) groups.push_back(KernelGroup::MeanValueCentres);
   if (set.contains(Kernel::Interval)) groups.push_back(KernelGroup::Interval);
   if (set.contains(Kernel::MeanValue)) groups.push_back(KernelGroup::MeanValue);
   if (set.contains(Kernel::RayBatch)) groups.push_back(KernelGroup::Ray);
-  if (KernelBuilder::centres_apart(sources, set)) groups.push_back(KernelGroup::MeanValueCentres);
   return groups;
 }
 

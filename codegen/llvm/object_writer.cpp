@@ -77,7 +77,7 @@ std::vector<std::string> object_files(const KernelSources& sources, const Kernel
   std::vector<std::string> objects(groups.size());
   std::vector<std::exception_ptr> errors(groups.size());
   std::atomic<std::size_t> taken{0};
-  // The interval groups, last in the table, cost the most: they go first.
+  // The last groups (the interval kernels) cost the most: they go first.
   const auto work = [&] {
     for (std::size_t k; (k = taken++) < groups.size();) {
       const std::size_t g = groups.size() - 1 - k;
