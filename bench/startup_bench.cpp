@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "timing.h"
 
 extern char** environ;
 
@@ -54,8 +55,7 @@ double median_run(int runs, const std::vector<std::string>& argv) {
     if (s < 0) return -1;
     seconds.push_back(s);
   }
-  std::sort(seconds.begin(), seconds.end());
-  return seconds[seconds.size() / 2];
+  return median(seconds);
 }
 
 std::string verdict(double seconds, double target) { return seconds < 0 ? "failed" : seconds <= target ? "yes" : "NO"; }
@@ -136,16 +136,26 @@ void compile_table(const fs::path& folder) {
   };
   const Case cases[] = {{"steiner", 0.2}, {"boy", 0.2}, {"chmutov14", 0.2}, {"gauss(@boy) + 1", 2.0},
                         {"gauss(@steiner) + 1", 2.0}};
-  std::printf("\nCompiling the engine's kernels (points S: point, batch, gradient, interval, mean-value), seconds\n");
+  // One cold compile swings by half on this kind of machine: the median of runs, each with a cache of its own.
+  constexpr int runs = 5;
+  std::printf("\nCompiling the engine's kernels (points S: point, batch, gradient, interval, mean-value), seconds, "
+              "median of %d runs, each with an empty cache and then with the one it filled\n", runs);
   std::printf("%-22s %8s %7s %6s %12s %7s\n", "surface", "cold", "target", "met", "second run", "met");
   for (const Case& c : cases) {
-    setenv("XDG_CACHE_HOME", (folder / ("compile-" + std::to_string(&c - cases))).c_str(), 1);
-    const nlohmann::json cold = compile_stats(c.surface, folder, true), warm = compile_stats(c.surface, folder, true);
-    if (cold.is_null() || warm.is_null()) {
+    std::vector<double> cold, warm;
+    for (int r = 0; r < runs; ++r) {
+      const fs::path cache = folder / ("compile-" + std::to_string(&c - cases) + "-" + std::to_string(r));
+      setenv("XDG_CACHE_HOME", cache.c_str(), 1);
+      const nlohmann::json first = compile_stats(c.surface, folder, true), second = compile_stats(c.surface, folder, true);
+      if (first.is_null() || second.is_null()) break;
+      cold.push_back(first["seconds"]);
+      warm.push_back(second["seconds"]);
+    }
+    if (warm.size() != static_cast<std::size_t>(runs)) {
       std::printf("%-22s failed\n", c.surface);
       continue;
     }
-    const double a = cold["seconds"], b = warm["seconds"];
+    const double a = median(cold), b = median(warm);
     std::printf("%-22s %8.3f %7.2f %6s %12.4f %7s\n", c.surface, a, c.cold_target, verdict(a, c.cold_target).c_str(), b,
                 verdict(b, 0.005).c_str());
   }

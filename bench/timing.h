@@ -7,6 +7,12 @@
 
 namespace isocloud::bench {
 
+// The median of some figures (not none).
+inline double median(std::vector<double> figures) {
+  std::sort(figures.begin(), figures.end());
+  return figures[figures.size() / 2];
+}
+
 // Median seconds of `runs` calls of `work`.
 template <class F>
 double median_seconds(int runs, F&& work) {
@@ -16,8 +22,7 @@ double median_seconds(int runs, F&& work) {
     work();
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  std::sort(seconds.begin(), seconds.end());
-  return seconds[seconds.size() / 2];
+  return median(seconds);
 }
 
 }  // namespace isocloud::bench

@@ -35,6 +35,7 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
   sample_corners();
   settle_plotting_nodes(stats);
   search_quandaries(stats);
+  centroid_count_ = 0;
   for (int p = 0; p < 8; ++p) {
     if (!parent_holds_[static_cast<std::size_t>(p)]) continue;
     for (int c = 0; c < 8; ++c) {
@@ -43,6 +44,17 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
       if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
       emit(u, v, w, out, stats);
     }
+  }
+  place_at_centroids(out);
+}
+
+// The render points that emit left at their nodes' centres for the
+// centroid, all of the block's in one batch.
+void BlockPlotter::place_at_centroids(std::vector<PendingPoint>& out) {
+  if (centroid_count_ == 0) return;
+  rules::edge_root_centroids(centroid_count_, centroids_);
+  for (std::size_t i = 0; i < centroid_count_; ++i) {
+    for (std::size_t a = 0; a < 3; ++a) out[centroid_of_[i]].position[a] = centroids_.centroid[a][i];
   }
 }
 
@@ -206,10 +218,10 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
     const rules::Corners first = corners(0, u, v, w);
     // A curve's singular rule reads its functions' corner spreads.
     if (!surface) point.corner_spread = {rules::corner_spread(first), rules::corner_spread(corners(1, u, v, w))};
-    // A curve's render point starts at the centre, to be projected onto it.
-    point.position = surface && options_.render_point == RenderPoint::Centroid
-                         ? rules::edge_root_centroid(lo(u, v, w), hi(u, v, w), first)
-                         : rules::node_centre(lo(u, v, w), hi(u, v, w));
+    // A curve's render point starts at the centre, to be projected onto
+    // it; a surface's moves to the centroid in place_at_centroids.
+    point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
+    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(out.size(), u, v, w, first);
     point.flags = SignChange;
     point.corners_known = surface;
     point.node = surface ? NodeCorners{lo(u, v, w), hi(u, v, w), first} : NodeCorners{};
@@ -222,6 +234,17 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
     return;
   }
   out.push_back(point);
+}
+
+void BlockPlotter::to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner) {
+  const std::size_t i = centroid_count_++;
+  centroid_of_[i] = point;
+  const std::array<double, 3> l = lo(u, v, w), h = hi(u, v, w);
+  for (std::size_t a = 0; a < 3; ++a) {
+    centroids_.lo[a][i] = l[a];
+    centroids_.hi[a][i] = h[a];
+  }
+  for (std::size_t k = 0; k < 8; ++k) centroids_.corner[k][i] = corner[k];
 }
 
 // The paper's quandary: no sign change, yet the test cannot exclude it. A

@@ -52,6 +52,9 @@ class BlockPlotter {
   bool quandary(int u, int v, int w) const;
   bool held_across_upper_face(int u, int v, int w) const;
   void emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats);
+  // Queues out[point] for the centroid of node (u, v, w)'s edge roots.
+  void to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner);
+  void place_at_centroids(std::vector<PendingPoint>& out);
   bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
   bool excluded_below(int u, int v, int w, EngineStats& stats);
@@ -96,6 +99,10 @@ class BlockPlotter {
   std::array<QuandarySearch::Result, 64> searched_{};
   std::array<std::uint8_t, 64> search_slot_{};
   static constexpr std::uint8_t not_searched = 0xff;
+  // The block's render points waiting for their centroids (one a plotting node at most).
+  rules::CentroidColumns centroids_;
+  std::array<std::size_t, rules::CentroidColumns::capacity> centroid_of_{};  // their indices in the output
+  std::size_t centroid_count_ = 0;
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
 };

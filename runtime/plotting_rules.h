@@ -9,6 +9,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <span>
 
 #include "isocloud/runtime/surface_functions.h"
@@ -72,6 +74,19 @@ inline isocloud_interval lattice_side(const Box& box, std::size_t axis, std::int
 inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner);
+
+// The edge-root centroids of up to `capacity` nodes at once, node i's from
+// lo[a][i], hi[a][i] and corner[k][i] into centroid[a][i]: each the bits of
+// edge_root_centroid, two nodes at a time in SSE2's lanes (a render point's
+// twelve divisions were most of its cost). Where n is odd, node n is set to
+// a copy of node n - 1.
+struct CentroidColumns {
+  static constexpr std::size_t capacity = 64;
+  using Column = std::array<double, capacity>;
+  std::array<Column, 3> lo, hi, centroid;
+  std::array<Column, 8> corner;
+};
+inline void edge_root_centroids(std::size_t n, CentroidColumns& c);
 
 // Whether a point's gradient of length `gradient_length` predicts much less
 // change across a node of size h than its corners show (`spread`), or is not
@@ -155,31 +170,78 @@ inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const 
 inline constexpr std::array<std::array<int, 2>, 12> node_edges = {
     {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
 
+// Two nodes' values, one in each lane, and the masks (all ones or zeros)
+// that comparing them gives. GCC's vector extensions, as SSE2 runs them.
+using NodePair = double __attribute__((vector_size(16)));
+using PairMask = std::int64_t __attribute__((vector_size(16)));
+
+inline NodePair pair_at(const CentroidColumns::Column& column, std::size_t i) {
+  NodePair v;
+  std::memcpy(&v, &column[i], sizeof v);
+  return v;
+}
+
+// Lane by lane, a where `first` is set, else b; on the bits.
+inline NodePair choose(PairMask first, NodePair a, NodePair b) {
+  return reinterpret_cast<NodePair>((reinterpret_cast<PairMask>(a) & first) | (reinterpret_cast<PairMask>(b) & ~first));
+}
+
+inline PairMask finite(NodePair v) {
+  const NodePair magnitude = reinterpret_cast<NodePair>(reinterpret_cast<PairMask>(v) & std::numeric_limits<std::int64_t>::max());
+  return magnitude <= std::numeric_limits<double>::max();
+}
+
 // Without branches on the corner signs, which a plotting node's corners make
 // unpredictable: every edge's root is computed, and an edge without one adds
 // +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
+inline void edge_root_centroids(std::size_t n, CentroidColumns& c) {
+  if (n % 2 == 1) {
+    for (auto* column : {&c.lo, &c.hi}) {
+      for (auto& axis : *column) axis[n] = axis[n - 1];
+    }
+    for (auto& corner : c.corner) corner[n] = corner[n - 1];
+  }
+  for (std::size_t i = 0; i < n; i += 2) {
+    std::array<NodePair, 3> sum{}, lo{}, hi{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      lo[k] = pair_at(c.lo[k], i);
+      hi[k] = pair_at(c.hi[k], i);
+    }
+    NodePair roots{};
+    for (const auto& [a, axis] : node_edges) {
+      const NodePair fa = pair_at(c.corner[static_cast<std::size_t>(a)], i);
+      const NodePair fb = pair_at(c.corner[static_cast<std::size_t>(a | (1 << axis))], i);
+      const NodePair t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
+      // A root where the values are finite, of opposite signs (or one zero)
+      // and differ, and t is finite (not both halves underflowed to 0).
+      const PairMask opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
+      const PairMask root = opposite & (fa != fb) & finite(fa) & finite(fb) & finite(t);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const NodePair from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+        const NodePair at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+        sum[k] += choose(root, at, NodePair{});
+      }
+      roots += choose(root, NodePair{1.0, 1.0}, NodePair{});
+    }
+    const PairMask none = roots == 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const NodePair centre = 0.5 * (lo[k] + hi[k]), mean = sum[k] / roots;
+      const NodePair chosen = choose(none, centre, mean);
+      std::memcpy(&c.centroid[k][i], &chosen, sizeof chosen);
+    }
+  }
+}
+
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner) {
-  std::array<double, 3> sum{0, 0, 0};
-  int roots = 0;
-  for (const auto& [a, axis] : node_edges) {
-    const double fa = corner[static_cast<std::size_t>(a)], fb = corner[static_cast<std::size_t>(a | (1 << axis))];
-    const double t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
-    // A root where the values are finite, of opposite signs (or one zero) and
-    // differ, and t is finite (not both halves underflowed to 0).
-    // & and | rather than && and ||, which the compiler turns into branches.
-    const bool opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
-    const bool root = opposite & (fa != fb) & std::isfinite(fa) & std::isfinite(fb) & std::isfinite(t);
-    for (std::size_t k = 0; k < 3; ++k) {
-      const double from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
-      const double at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
-      sum[k] += root ? at : 0.0;
-    }
-    roots += root ? 1 : 0;
+  CentroidColumns c;
+  for (std::size_t a = 0; a < 3; ++a) {
+    c.lo[a][0] = lo[a];
+    c.hi[a][0] = hi[a];
   }
-  if (roots == 0) return node_centre(lo, hi);
-  for (double& s : sum) s /= roots;
-  return sum;
+  for (std::size_t k = 0; k < 8; ++k) c.corner[k][0] = corner[k];
+  edge_root_centroids(1, c);
+  return {c.centroid[0][0], c.centroid[1][0], c.centroid[2][0]};
 }
 
 // One smooth sheet through the node keeps every corner within sqrt(3)/2 node

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "isocloud/runtime/curve_projection.h"
 #include "isocloud/runtime/plotting_rules.h"
@@ -72,6 +73,38 @@ TEST_CASE("property: the branch-free edge-root centroid is the definition's, bit
     }
     const Vec fast = rules::edge_root_centroid(lo, hi, corner), oracle = centroid_by_definition(lo, hi, corner);
     for (std::size_t a = 0; a < 3; ++a) CHECK(std::bit_cast<std::uint64_t>(fast[a]) == std::bit_cast<std::uint64_t>(oracle[a]));
+  }
+}
+
+TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> value(-1, 1), corner_at(-2, 2), side(1e-3, 0.5);
+  const double spicy[] = {std::numeric_limits<double>::quiet_NaN(), INFINITY, 0.0, -0.0};
+  for (std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{37}, rules::CentroidColumns::capacity}) {
+    rules::CentroidColumns batch;
+    std::vector<Vec> alone;
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec lo{}, hi{};
+      for (std::size_t a = 0; a < 3; ++a) {
+        lo[a] = corner_at(rng);
+        hi[a] = lo[a] + side(rng);
+        batch.lo[a][i] = lo[a];
+        batch.hi[a][i] = hi[a];
+      }
+      rules::Corners corner{};
+      for (std::size_t k = 0; k < 8; ++k) {
+        corner[k] = rng() % 5 == 0 ? spicy[rng() % 4] : value(rng);
+        batch.corner[k][i] = corner[k];
+      }
+      alone.push_back(rules::edge_root_centroid(lo, hi, corner));
+    }
+    rules::edge_root_centroids(n, batch);
+    int wrong = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t a = 0; a < 3; ++a)
+        wrong += std::bit_cast<std::uint64_t>(batch.centroid[a][i]) != std::bit_cast<std::uint64_t>(alone[i][a]);
+    }
+    CHECK_MESSAGE(wrong == 0, n);
   }
 }
 
