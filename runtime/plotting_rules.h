@@ -208,6 +208,8 @@ inline void edge_root_centroids(std::size_t n, CentroidColumns& c) {
       hi[k] = pair_at(c.hi[k], i);
     }
     NodePair roots{};
+    // Unrolled, so that each edge's corners and axis are constants.
+#pragma GCC unroll 12
     for (const auto& [a, axis] : node_edges) {
       const NodePair fa = pair_at(c.corner[static_cast<std::size_t>(a)], i);
       const NodePair fb = pair_at(c.corner[static_cast<std::size_t>(a | (1 << axis))], i);
