@@ -10,11 +10,22 @@ option(ISOCLOUD_WERROR "Treat compiler warnings as errors" OFF)
 option(ISOCLOUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOCLOUD_TESTS "Build the test suite" ON)
 option(ISOCLOUD_FUZZ "Build the parser fuzzer with clang-19 (libFuzzer) as part of the tests" ON)
+option(ISOCLOUD_NATIVE "Compile for this machine's CPU (-march=native); off for a portable build" ON)
 set(ISOCLOUD_INSTALL ON)
 
 include(GNUInstallDirs)
 set(ISOCLOUD_MODULE_DIR ${CMAKE_BINARY_DIR}/lib/isocloud)
 include(cmake/isocloud_layer.cmake)
+
+# The engine's loops use the widest vectors of the CPU that builds it, as
+# the JIT's kernels do (issue 13: 10-30% off the engine's time). No
+# contraction into fused multiply-adds, which -march=native would allow:
+# the C++ code rounds every operation as the JIT and the emitted C do, and
+# the points stay the same bits as a portable build's (docs/backends.md).
+add_compile_options(-ffp-contract=off)
+if(ISOCLOUD_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 if(ISOCLOUD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -36,9 +36,6 @@ target_compile_definitions(isocloud_codegen PRIVATE
   ISOCLOUD_MODULE_BUILD_DIR="${ISOCLOUD_MODULE_DIR}"
   ISOCLOUD_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/isocloud"
   ISOCLOUD_VERSION_TEXT="${PROJECT_VERSION}" ISOCLOUD_LLVM_VERSION="${LLVM_PACKAGE_VERSION}")
-# The interpreter must round as the JIT does: no fused multiply-adds.
-set_source_files_properties(interpreter_backend.cpp interval_interpreter.cpp scalar_program.cpp
-  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # codegen's LLVM half, a module opened on first use (module_loader.h). Only
 # its entry point is exported: the copies of codegen and ir it links stay

@@ -13,6 +13,7 @@
 #include <limits>
 #include <span>
 
+#include "isocloud/runtime/lanes.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::runtime {
@@ -77,9 +78,9 @@ inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo,
 
 // The edge-root centroids of up to `capacity` nodes at once, node i's from
 // lo[a][i], hi[a][i] and corner[k][i] into centroid[a][i]: each the bits of
-// edge_root_centroid, two nodes at a time in SSE2's lanes (a render point's
-// twelve divisions were most of its cost). Where n is odd, node n is set to
-// a copy of node n - 1.
+// edge_root_centroid, as many nodes at a time as the target's vectors hold
+// (a render point's twelve divisions were most of its cost). Nodes from n
+// to the next multiple of that number are set to copies of node n - 1.
 struct CentroidColumns {
   static constexpr std::size_t capacity = 64;
   using Column = std::array<double, capacity>;
@@ -170,65 +171,47 @@ inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const 
 inline constexpr std::array<std::array<int, 2>, 12> node_edges = {
     {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
 
-// Two nodes' values, one in each lane, and the masks (all ones or zeros)
-// that comparing them gives. GCC's vector extensions, as SSE2 runs them.
-using NodePair = double __attribute__((vector_size(16)));
-using PairMask = std::int64_t __attribute__((vector_size(16)));
-
-inline NodePair pair_at(const CentroidColumns::Column& column, std::size_t i) {
-  NodePair v;
-  std::memcpy(&v, &column[i], sizeof v);
-  return v;
-}
-
-// Lane by lane, a where `first` is set, else b; on the bits.
-inline NodePair choose(PairMask first, NodePair a, NodePair b) {
-  return reinterpret_cast<NodePair>((reinterpret_cast<PairMask>(a) & first) | (reinterpret_cast<PairMask>(b) & ~first));
-}
-
-inline PairMask finite(NodePair v) {
-  const NodePair magnitude = reinterpret_cast<NodePair>(reinterpret_cast<PairMask>(v) & std::numeric_limits<std::int64_t>::max());
-  return magnitude <= std::numeric_limits<double>::max();
-}
+using NodeLanes = lanes::Native;
+static_assert(CentroidColumns::capacity % lanes::native == 0);
 
 // Without branches on the corner signs, which a plotting node's corners make
 // unpredictable: every edge's root is computed, and an edge without one adds
 // +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
 inline void edge_root_centroids(std::size_t n, CentroidColumns& c) {
-  if (n % 2 == 1) {
+  for (std::size_t pad = n; n > 0 && pad % lanes::native != 0; ++pad) {
     for (auto* column : {&c.lo, &c.hi}) {
-      for (auto& axis : *column) axis[n] = axis[n - 1];
+      for (auto& axis : *column) axis[pad] = axis[n - 1];
     }
-    for (auto& corner : c.corner) corner[n] = corner[n - 1];
+    for (auto& corner : c.corner) corner[pad] = corner[n - 1];
   }
-  for (std::size_t i = 0; i < n; i += 2) {
-    std::array<NodePair, 3> sum{}, lo{}, hi{};
+  for (std::size_t i = 0; i < n; i += lanes::native) {
+    std::array<NodeLanes, 3> sum{}, lo{}, hi{};
     for (std::size_t k = 0; k < 3; ++k) {
-      lo[k] = pair_at(c.lo[k], i);
-      hi[k] = pair_at(c.hi[k], i);
+      lo[k] = lanes::load<NodeLanes>(&c.lo[k][i]);
+      hi[k] = lanes::load<NodeLanes>(&c.hi[k][i]);
     }
-    NodePair roots{};
+    NodeLanes roots{};
     // Unrolled, so that each edge's corners and axis are constants.
 #pragma GCC unroll 12
     for (const auto& [a, axis] : node_edges) {
-      const NodePair fa = pair_at(c.corner[static_cast<std::size_t>(a)], i);
-      const NodePair fb = pair_at(c.corner[static_cast<std::size_t>(a | (1 << axis))], i);
-      const NodePair t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
+      const NodeLanes fa = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a)][i]);
+      const NodeLanes fb = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a | (1 << axis))][i]);
+      const NodeLanes t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
       // A root where the values are finite, of opposite signs (or one zero)
       // and differ, and t is finite (not both halves underflowed to 0).
-      const PairMask opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
-      const PairMask root = opposite & (fa != fb) & finite(fa) & finite(fb) & finite(t);
+      const auto opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
+      const auto root = opposite & (fa != fb) & lanes::finite(fa) & lanes::finite(fb) & lanes::finite(t);
       for (std::size_t k = 0; k < 3; ++k) {
-        const NodePair from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
-        const NodePair at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
-        sum[k] += choose(root, at, NodePair{});
+        const NodeLanes from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
+        const NodeLanes at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
+        sum[k] += lanes::choose(root, at, NodeLanes{});
       }
-      roots += choose(root, NodePair{1.0, 1.0}, NodePair{});
+      roots += lanes::choose(root, NodeLanes{} + 1.0, NodeLanes{});
     }
-    const PairMask none = roots == 0;
+    const auto none = roots == 0;
     for (std::size_t k = 0; k < 3; ++k) {
-      const NodePair centre = 0.5 * (lo[k] + hi[k]), mean = sum[k] / roots;
-      const NodePair chosen = choose(none, centre, mean);
+      const NodeLanes centre = 0.5 * (lo[k] + hi[k]), mean = sum[k] / roots;
+      const NodeLanes chosen = lanes::choose(none, centre, mean);
       std::memcpy(&c.centroid[k][i], &chosen, sizeof chosen);
     }
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "isocloud/runtime/lanes.h"
+
 namespace isocloud::runtime {
 
 namespace {
@@ -94,16 +96,24 @@ void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
   evaluations_ += n;
 }
 
+// The eight corners in the lanes of one vector (the bits of a loop over
+// them: the same operations in the same order, and the largest of the
+// non-negative ratios is the same whatever the order).
 bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
                                    const NodeCorners& node) const {
+  using lanes::Eight;
+  // Lane k takes the upper side on axis a where bit a of k is set.
+  static constexpr std::array<lanes::MaskOf<Eight>, 3> upper = {{{0, -1, 0, -1, 0, -1, 0, -1},
+                                                                 {0, 0, -1, -1, 0, 0, -1, -1},
+                                                                 {0, 0, 0, 0, -1, -1, -1, -1}}};
+  std::array<Eight, 3> d{};
+  for (std::size_t a = 0; a < 3; ++a) d[a] = lanes::choose(upper[a], Eight{} + (node.hi[a] - p[a]), Eight{} + (node.lo[a] - p[a]));
+  const Eight squared = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const Eight departure =
+      lanes::load<Eight>(node.value.data()) - value - (gradient[0] * d[0] + gradient[1] * d[1] + gradient[2] * d[2]);
+  const Eight ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Eight{});
   double curvature = 0;
-  for (std::size_t k = 0; k < 8; ++k) {
-    Vec d{};
-    for (std::size_t a = 0; a < 3; ++a) d[a] = (((k >> a) & 1) != 0 ? node.hi[a] : node.lo[a]) - p[a];
-    const double squared = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const double departure = node.value[k] - value - (gradient[0] * d[0] + gradient[1] * d[1] + gradient[2] * d[2]);
-    if (squared > 0 && std::isfinite(departure)) curvature = std::max(curvature, 2 * std::fabs(departure) / squared);
-  }
+  for (std::size_t k = 0; k < 8; ++k) curvature = std::max(curvature, ratio[k]);
   return !(norm(gradient) > corner_screen * reach_ * curvature);
 }
 
