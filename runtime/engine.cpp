@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "cloud_assembly.h"
 #include "octree_worker.h"
 
 namespace isocloud::runtime {
@@ -61,23 +62,12 @@ std::vector<Cell> first_phase(OctreeWorker& worker, std::vector<Cell> level, int
   return level;
 }
 
-// The tasks' points, in task order (Morton order), copied in parallel from
-// the workers' arenas; the nodes they kept become the kept octree.
-void gather(const std::vector<TaskResult>& results, PointCloud& cloud, tbb::task_arena& arena) {
-  std::vector<std::size_t> offset(results.size() + 1, 0);
-  for (std::size_t t = 0; t < results.size(); ++t) {
-    offset[t + 1] = offset[t];
-    for (const auto& span : results[t].points) offset[t + 1] += span.size();
-    merge(cloud.stats, results[t].stats);
-    cloud.octree.cells.insert(cloud.octree.cells.end(), results[t].kept.begin(), results[t].kept.end());
+// The tasks' statistics, and the nodes they kept as the kept octree, in task order.
+void gather(const std::vector<TaskResult>& results, PointCloud& cloud) {
+  for (const TaskResult& result : results) {
+    merge(cloud.stats, result.stats);
+    cloud.octree.cells.insert(cloud.octree.cells.end(), result.kept.begin(), result.kept.end());
   }
-  cloud.points.resize(offset.back());
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, results.size(), [&](std::size_t t) {
-      auto to = cloud.points.begin() + static_cast<std::ptrdiff_t>(offset[t]);
-      for (const auto& span : results[t].points) to = std::copy(span.begin(), span.end(), to);
-    });
-  });
 }
 
 std::string number(double v) {
@@ -129,19 +119,33 @@ int thread_count(const EngineOptions& options) {
 // Enough tasks for the threads to share the work evenly.
 std::size_t tasks_wanted(const EngineOptions& o) { return 64 * static_cast<std::size_t>(thread_count(o)); }
 
+// A thread's worker, and its tasks whose points wait in its arena for the cloud.
+struct TaskRunner {
+  explicit TaskRunner(SharedRun& shared) : worker(shared) {}
+  OctreeWorker worker;
+  std::vector<std::size_t> waiting;
+};
+
 // Phase two: the depth-first subdivision of each task (nodes at `depth`) on
-// the threads, then the cloud in task order.
+// the threads, taken in task order so that they finish nearly in it, and
+// their points put together into the cloud as they do (cloud_assembly.h).
 void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, PointCloud& cloud) {
   const EngineOptions& options = shared.options;
   std::vector<TaskResult> results(tasks.size());
-  tbb::enumerable_thread_specific<OctreeWorker> workers([&] { return OctreeWorker(shared); });
-  std::atomic<std::size_t> done{0};
-  tbb::task_arena arena(thread_count(options));
+  CloudAssembly assembly(results, cloud.points, options.max_points);
+  tbb::enumerable_thread_specific<TaskRunner> runners([&] { return TaskRunner(shared); });
+  std::atomic<std::size_t> next{0}, done{0};
+  const int threads = thread_count(options);
+  tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      OctreeWorker& worker = workers.local();
-      for (std::size_t t = r.begin(); t != r.end(); ++t) {
-        worker.run_task(tasks[t], depth, results[t]);
+    tbb::parallel_for(0, threads, [&](int) {
+      TaskRunner& runner = runners.local();
+      for (std::size_t t = next++; t < tasks.size() && !tbb::is_current_task_group_canceling(); t = next++) {
+        std::erase_if(runner.waiting, [&](std::size_t w) { return assembly.placed(w); });
+        if (runner.waiting.empty()) runner.worker.reuse_arena();
+        runner.worker.run_task(tasks[t], depth, results[t]);
+        runner.waiting.push_back(t);
+        assembly.finish(t);
         const std::size_t finished = done.fetch_add(1) + 1;
         if (options.progress) {
           std::lock_guard lock(shared.mutex);
@@ -152,7 +156,7 @@ void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, Poi
   });
   cloud.octree.box = options.box;
   cloud.octree.depth = shared.kept_depth;
-  gather(results, cloud, arena);
+  gather(results, cloud);
   if (cloud.stats.depths.size() < static_cast<std::size_t>(options.depth) + 1)
     cloud.stats.depths.resize(static_cast<std::size_t>(options.depth) + 1);
   cloud.stats.stopped = shared.stopped;

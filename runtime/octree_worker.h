@@ -62,6 +62,10 @@ class OctreeWorker {
   // Whether the node meets the run's region (true without one).
   bool in_region(const Cell& cell, int depth) const;
 
+  // Writes the next task's points over the earlier tasks': the caller's
+  // word that those are no longer read.
+  void reuse_arena() { arena_.reuse(); }
+
  private:
   void subdivide(const Cell& cell, int depth, TaskResult& out);
   void emit_pending(TaskResult& out);

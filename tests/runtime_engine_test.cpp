@@ -260,6 +260,19 @@ TEST_CASE("the same point set with 1 and 2 threads") {
   CHECK(one.stats.plotting_nodes == two.stats.plotting_nodes);
 }
 
+// Two threads finish their tasks out of order, and a task's points wait in
+// its worker's arena until those before it are in the cloud; the arenas are
+// then written again. The cloud is in task order all the same.
+TEST_CASE("the same points in the same order with 1 and 2 threads, in a cloud of millions") {
+  Surface s("(x^2 + y^2 + z^2 - 0.7)^2 * (x^2 + y^2 + z^2 - 0.3) - 0.0001");
+  const runtime::PointCloud one = run(s, 9, 1.0, true, runtime::ExclusionTest::Interval, 1);
+  const runtime::PointCloud two = run(s, 9, 1.0, true, runtime::ExclusionTest::Interval, 2);
+  REQUIRE(one.points.size() > 2'000'000);
+  REQUIRE(two.points.size() == one.points.size());
+  CHECK(std::memcmp(one.points.data(), two.points.data(), one.points.size() * sizeof(runtime::CloudPoint)) == 0);
+  CHECK(two.octree.cells == one.octree.cells);
+}
+
 TEST_CASE("a point budget stops the run with a partial result and says so") {
   Surface s("x^2 + y^2 + z^2 - 0.64");
   runtime::EngineOptions options;
