@@ -25,6 +25,13 @@ include(cmake/isocloud_layer.cmake)
 add_compile_options(-ffp-contract=off)
 if(ISOCLOUD_NATIVE)
   add_compile_options(-march=native)
+  # ccache hashes "-march=native" as written, not the CPU it stands for: the
+  # target it resolves to goes into every compile line, so that a cache shared
+  # between machines never hands one CPU's objects to another.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target
+    OUTPUT_VARIABLE native_target ERROR_QUIET)
+  string(MD5 native_target "${native_target}")
+  add_compile_definitions(ISOCLOUD_NATIVE_TARGET=${native_target})
 endif()
 
 if(ISOCLOUD_SANITIZE)

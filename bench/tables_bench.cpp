@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -75,15 +76,25 @@ double compile_seconds(const scene::Scene& surface) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// f at all (2^depth + 1)^3 corners of the grid, batch by batch, on 2 threads.
+// A thread's x, y, z and f of one plane of the grid.
+struct GridPlane {
+  explicit GridPlane(std::size_t size) : x(size), y(size), z(size), out(size) {}
+  std::vector<double> x, y, z, out;
+};
+
+// f at all (2^depth + 1)^3 corners of the grid, batch by batch (a plane
+// each), on 2 threads. Each thread reuses its planes' memory from run to
+// run, as a brute force written for speed would: fresh pages for each plane
+// cost more than evaluating it on this machine.
 double brute_force(ir::Graph& g, ir::NodeId f, const parser::Box& box) {
   const auto compiled = codegen::compile(g, f, {.gradient = false, .interval = false, .mean_value = false});
   const int n = (1 << depth) + 1;
+  tbb::enumerable_thread_specific<GridPlane> planes(static_cast<std::size_t>(n) * n);
   tbb::task_arena arena(2);
   return median_seconds(3, [&] {
     arena.execute([&] {
       tbb::parallel_for(0, n, [&](int k) {
-        std::vector<double> x(static_cast<std::size_t>(n) * n), y(x.size()), z(x.size()), out(x.size());
+        auto& [x, y, z, out] = planes.local();
         for (int j = 0; j < n; ++j) {
           for (int i = 0; i < n; ++i) {
             const std::size_t at = static_cast<std::size_t>(j) * n + i;

@@ -9,10 +9,10 @@ CloudAssembly::CloudAssembly(const std::vector<TaskResult>& results, PointList& 
     : results_(results), points_(points), finished_(results.size(), false),
       placed_(std::make_unique<std::atomic<bool>[]>(results.size())) {
   try {
-    points_.reserve(budget);
+    points_.reserve(std::min(budget, points_.max_size()));
   } catch (const std::bad_alloc&) {
-    // No address space for the whole budget (a limit on it, or strict
-    // overcommit): the cloud grows as it fills, copied as it does.
+    // The system would not map that much (a budget beyond its memory, or a
+    // limit on address space): the cloud grows as it fills, copied as it does.
   }
 }
 

@@ -21,8 +21,9 @@ namespace isocloud::runtime {
 
 class CloudAssembly {
  public:
-  // Room for `budget` points is reserved in `points` (address space only,
-  // where the system allows it) so that the cloud is never moved.
+  // Room for `budget` points is reserved in `points`, where the system
+  // allows it, so that the cloud is never moved; only the pages its points
+  // are written to become memory.
   CloudAssembly(const std::vector<TaskResult>& results, PointList& points, std::size_t budget);
 
   // Task t has finished: its points, and those of the finished tasks after

@@ -1,6 +1,7 @@
 // Doubles in vector lanes (GCC's vector extensions), for loops whose lanes
 // must give the bits of the scalar code: a choice made on the bits, and the
-// finiteness test, for any vector type of doubles.
+// finiteness test. Internal: its vectors are as wide as the library's build
+// target, which a program including the public headers need not share.
 #pragma once
 
 #include <cstdint>
@@ -18,8 +19,6 @@ inline constexpr std::size_t native = 4;
 inline constexpr std::size_t native = 2;
 #endif
 using Native = double __attribute__((vector_size(8 * native)));
-// Eight doubles: a node's corners. Where vectors are narrower, GCC splits them.
-using Eight = double __attribute__((vector_size(64)));
 
 // The mask (all ones or zeros per lane) that comparing two V gives.
 template <class V>

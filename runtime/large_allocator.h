@@ -1,6 +1,5 @@
 // An allocator for the engine's point arrays, which reach hundreds of
-// megabytes: large blocks are address space, backed only where written, by
-// transparent huge pages (one page
+// megabytes: large blocks are backed by transparent huge pages (one page
 // fault per 2 MiB instead of per 4 KiB, which halves the engine's time on
 // surfaces with millions of points), and elements are default-initialised,
 // so that resizing before a copy does not write the memory twice.

@@ -37,7 +37,7 @@ struct SharedRun {
 
 // The output of one depth-first task.
 struct TaskResult {
-  std::vector<std::span<const CloudPoint>> points;  // in its worker's arena, in order
+  std::vector<std::span<const CloudPoint>> points;  // in its worker's arena, in order, until copied into the cloud
   EngineStats stats;
   std::vector<Cell> kept;  // the nodes at the kept depth it subdivided, in Morton order
 };

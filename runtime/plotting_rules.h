@@ -9,11 +9,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <limits>
 #include <span>
 
-#include "isocloud/runtime/lanes.h"
 #include "isocloud/runtime/surface_functions.h"
 
 namespace isocloud::runtime {
@@ -87,7 +84,7 @@ struct CentroidColumns {
   std::array<Column, 3> lo, hi, centroid;
   std::array<Column, 8> corner;
 };
-inline void edge_root_centroids(std::size_t n, CentroidColumns& c);
+void edge_root_centroids(std::size_t n, CentroidColumns& c);
 
 // Whether a point's gradient of length `gradient_length` predicts much less
 // change across a node of size h than its corners show (`spread`), or is not
@@ -164,57 +161,6 @@ inline double lattice_coordinate(double lo, double hi, std::int64_t i, int depth
 
 inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   return {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-}
-
-// The twelve edges as (lower corner, axis), each once from its lower corner,
-// in the order of the centroid's sums.
-inline constexpr std::array<std::array<int, 2>, 12> node_edges = {
-    {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
-
-using NodeLanes = lanes::Native;
-static_assert(CentroidColumns::capacity % lanes::native == 0);
-
-// Without branches on the corner signs, which a plotting node's corners make
-// unpredictable: every edge's root is computed, and an edge without one adds
-// +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
-inline void edge_root_centroids(std::size_t n, CentroidColumns& c) {
-  for (std::size_t pad = n; n > 0 && pad % lanes::native != 0; ++pad) {
-    for (auto* column : {&c.lo, &c.hi}) {
-      for (auto& axis : *column) axis[pad] = axis[n - 1];
-    }
-    for (auto& corner : c.corner) corner[pad] = corner[n - 1];
-  }
-  for (std::size_t i = 0; i < n; i += lanes::native) {
-    std::array<NodeLanes, 3> sum{}, lo{}, hi{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      lo[k] = lanes::load<NodeLanes>(&c.lo[k][i]);
-      hi[k] = lanes::load<NodeLanes>(&c.hi[k][i]);
-    }
-    NodeLanes roots{};
-    // Unrolled, so that each edge's corners and axis are constants.
-#pragma GCC unroll 12
-    for (const auto& [a, axis] : node_edges) {
-      const NodeLanes fa = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a)][i]);
-      const NodeLanes fb = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a | (1 << axis))][i]);
-      const NodeLanes t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
-      // A root where the values are finite, of opposite signs (or one zero)
-      // and differ, and t is finite (not both halves underflowed to 0).
-      const auto opposite = ((fa <= 0) & (fb >= 0)) | ((fa >= 0) & (fb <= 0));
-      const auto root = opposite & (fa != fb) & lanes::finite(fa) & lanes::finite(fb) & lanes::finite(t);
-      for (std::size_t k = 0; k < 3; ++k) {
-        const NodeLanes from = ((a >> k) & 1) != 0 ? hi[k] : lo[k];
-        const NodeLanes at = static_cast<int>(k) == axis ? from + t * (hi[k] - from) : from;
-        sum[k] += lanes::choose(root, at, NodeLanes{});
-      }
-      roots += lanes::choose(root, NodeLanes{} + 1.0, NodeLanes{});
-    }
-    const auto none = roots == 0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const NodeLanes centre = 0.5 * (lo[k] + hi[k]), mean = sum[k] / roots;
-      const NodeLanes chosen = lanes::choose(none, centre, mean);
-      std::memcpy(&c.centroid[k][i], &chosen, sizeof chosen);
-    }
-  }
 }
 
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,

@@ -17,8 +17,8 @@ class PointArena {
   // Points per block: 14 MiB, backed by huge pages (LargeAllocator).
   static constexpr std::size_t block_points = std::size_t{1} << 19;
 
-  // Room for n <= block_points points, contiguous; valid until the arena is
-  // destroyed. The caller writes them, then records them with `keep`.
+  // Room for n <= block_points points, contiguous; valid until reuse() or
+  // the arena's end. The caller writes them, then records them with `keep`.
   CloudPoint* room(std::size_t n);
   // Appends the first n points of the last room() to `spans` (merged with
   // the last span when they adjoin).

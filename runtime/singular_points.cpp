@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "isocloud/runtime/lanes.h"
+#include "lanes.h"
 
 namespace isocloud::runtime {
 
@@ -96,24 +96,24 @@ void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
   evaluations_ += n;
 }
 
-// The eight corners in the lanes of one vector (the bits of a loop over
-// them: the same operations in the same order, and the largest of the
-// non-negative ratios is the same whatever the order).
+// The corners' offsets from p as before, the rest in vector lanes: the same
+// operations in the same order in each lane, and the largest of the
+// non-negative ratios is the same in any order.
 bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
                                    const NodeCorners& node) const {
-  using lanes::Eight;
-  // Lane k takes the upper side on axis a where bit a of k is set.
-  static constexpr std::array<lanes::MaskOf<Eight>, 3> upper = {{{0, -1, 0, -1, 0, -1, 0, -1},
-                                                                 {0, 0, -1, -1, 0, 0, -1, -1},
-                                                                 {0, 0, 0, 0, -1, -1, -1, -1}}};
-  std::array<Eight, 3> d{};
-  for (std::size_t a = 0; a < 3; ++a) d[a] = lanes::choose(upper[a], Eight{} + (node.hi[a] - p[a]), Eight{} + (node.lo[a] - p[a]));
-  const Eight squared = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-  const Eight departure =
-      lanes::load<Eight>(node.value.data()) - value - (gradient[0] * d[0] + gradient[1] * d[1] + gradient[2] * d[2]);
-  const Eight ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Eight{});
+  using lanes::Native;
+  std::array<std::array<double, 8>, 3> d{};
+  for (std::size_t k = 0; k < 8; ++k) {
+    for (std::size_t a = 0; a < 3; ++a) d[a][k] = (((k >> a) & 1) != 0 ? node.hi[a] : node.lo[a]) - p[a];
+  }
   double curvature = 0;
-  for (std::size_t k = 0; k < 8; ++k) curvature = std::max(curvature, ratio[k]);
+  for (std::size_t k = 0; k < 8; k += lanes::native) {
+    const Native x = lanes::load<Native>(&d[0][k]), y = lanes::load<Native>(&d[1][k]), z = lanes::load<Native>(&d[2][k]);
+    const Native squared = x * x + y * y + z * z;
+    const Native departure = lanes::load<Native>(&node.value[k]) - value - (gradient[0] * x + gradient[1] * y + gradient[2] * z);
+    const Native ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Native{});
+    for (std::size_t lane = 0; lane < lanes::native; ++lane) curvature = std::max(curvature, ratio[lane]);
+  }
   return !(norm(gradient) > corner_screen * reach_ * curvature);
 }
 
