@@ -18,7 +18,7 @@ set(ISOCLOUD_MODULE_DIR ${CMAKE_BINARY_DIR}/lib/isocloud)
 include(cmake/isocloud_layer.cmake)
 
 # The engine's loops use the widest vectors of the CPU that builds it, as
-# the JIT's kernels do (issue 13: 10-30% off the engine's time). No
+# the JIT's kernels do (issue 13: 2-40% off the engine's time). No
 # contraction into fused multiply-adds, which -march=native would allow:
 # the C++ code rounds every operation as the JIT and the emitted C do, and
 # the points stay the same bits as a portable build's (docs/backends.md).

@@ -4,8 +4,9 @@
 // tasks still waiting for an earlier one, and starts again from its first
 // block when none is waiting: the points are written once to memory fresh
 // from the kernel (the cloud's) rather than twice (arenas, then the cloud).
-// Fresh pages cost 0.4-0.7 GB/s on this project's machines, which made the
-// copy at the end a fifth of Chmutov 14th's engine time (issue 13).
+// Pages the host has not backed yet cost 0.35-0.7 GB/s on this project's
+// virtual machines, which made the copy at the end a fifth of Chmutov 14th's
+// engine time (issue 13).
 #pragma once
 
 #include <atomic>
