@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <stdexcept>
 
@@ -119,11 +120,12 @@ int thread_count(const EngineOptions& options) {
 // Enough tasks for the threads to share the work evenly.
 std::size_t tasks_wanted(const EngineOptions& o) { return 64 * static_cast<std::size_t>(thread_count(o)); }
 
-// A thread's worker, and its tasks whose points wait in its arena for the cloud.
+// A thread's worker, and the last task it ran. The cloud takes the tasks in
+// order, so once that one is in, so are all of the worker's points.
 struct TaskRunner {
   explicit TaskRunner(SharedRun& shared) : worker(shared) {}
   OctreeWorker worker;
-  std::vector<std::size_t> waiting;
+  std::optional<std::size_t> last;
 };
 
 // Phase two: the depth-first subdivision of each task (nodes at `depth`) on
@@ -141,10 +143,9 @@ void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, Poi
     tbb::parallel_for(0, threads, [&](int) {
       TaskRunner& runner = runners.local();
       for (std::size_t t = next++; t < tasks.size() && !tbb::is_current_task_group_canceling(); t = next++) {
-        std::erase_if(runner.waiting, [&](std::size_t w) { return assembly.placed(w); });
-        if (runner.waiting.empty()) runner.worker.reuse_arena();
+        if (!runner.last || assembly.placed(*runner.last)) runner.worker.reuse_arena();
         runner.worker.run_task(tasks[t], depth, results[t]);
-        runner.waiting.push_back(t);
+        runner.last = t;
         assembly.finish(t);
         const std::size_t finished = done.fetch_add(1) + 1;
         if (options.progress) {
