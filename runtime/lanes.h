@@ -4,6 +4,7 @@
 // target, which a program including the public headers need not share.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
