@@ -35,7 +35,7 @@ const std::string emitted_c_flags = "-std=c99 -O3 -march=native -ffp-contract=of
 
 struct Samples {
   std::vector<double> x, y, z, out;
-  std::vector<isocloud_interval> bx, by, bz, bout;
+  std::vector<isocloud_interval> bx, by, bz, bout, parts;
 };
 
 // Points in the box, and boxes of 1/512 of it (depth 9) around them.
@@ -54,6 +54,7 @@ Samples samples(const parser::Box& box) {
     s.bz.push_back(side(2));
   }
   s.out.resize(points);
+  s.parts.resize(5 * points);
   s.bout.resize(points);
   return s;
 }
@@ -105,7 +106,8 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library, con
   ir::Differentiator d(g);
   const ir::NodeId k = ir::gaussian_curvature(d, f);
   const double curvature_ms = 1e3 * median_seconds(3, [&] { codegen::compile(g, k, scalar_only); });
-  const codegen::KernelSet vectorized{.gradient = true, .interval = true, .mean_value = true, .vectorized_intervals = true};
+  const codegen::KernelSet vectorized{.gradient = true, .interval = true, .mean_value = true, .vectorized_intervals = true,
+                                      .mean_value_parts = true};
   const double vectorized_ms = 1e3 * median_seconds(3, [&] { codegen::compile(g, f, vectorized); });
   const auto wide = codegen::compile(g, f, vectorized);
   const auto jit = codegen::compile(g, f);
@@ -129,10 +131,12 @@ void measure(const std::string& name, const parser::SurfaceLibrary& library, con
   const double mvf_boxes = run_intervals(kernels.mean_value_batch());
   const double wide_boxes = run_intervals(wide->kernels().interval_batch());
   const double wide_mvf = run_intervals(wide->kernels().mean_value_batch());
-  std::printf("%-18s %7.1f %8.1f %7.1f %9.1f %8.1f %7.2f %8.2f %8.2f %9.2f %8.2f | %7.1f %8.2f %8.2f\n", name.c_str(),
+  const double wide_parts =
+      throughput([&] { wide->kernels().mean_value_parts()(points, s.bx.data(), s.by.data(), s.bz.data(), s.parts.data()); });
+  std::printf("%-18s %7.1f %8.1f %7.1f %9.1f %8.1f %7.2f %8.2f %8.2f %9.2f %8.2f | %7.1f %8.2f %8.2f %9.2f\n", name.c_str(),
               compile_ms, all_ms, compile_ms + curvature_ms, jit_points / 1e6, aot_points / 1e6, aot_points / jit_points, jit_boxes / 1e6,
               aot_boxes / 1e6, unsound_boxes / 1e6, mvf_boxes / 1e6, vectorized_ms, wide_boxes / 1e6,
-              wide_mvf / 1e6);
+              wide_mvf / 1e6, wide_parts / 1e6);
 }
 
 // T_8 + T_8 + T_8 written by hand in Horner form in x^2: the target of issue 13.
@@ -200,17 +204,18 @@ int run_eval_bench(const parser::SurfaceLibrary& library) {
   const fs::path scratch = fs::temp_directory_path() / ("isocloud-bench-" + std::to_string(getpid()));
   fs::create_directories(scratch);
   std::printf("Compiled evaluators, one thread; M = millions per second; JIT/AOT = JIT batch time over cc -O3 batch time\n");
-  std::printf("%-18s %7s %8s %7s %9s %8s %7s %8s %8s %9s %8s | %7s %8s %8s\n", "surface", "JIT ms", "+MVF ms",
+  std::printf("%-18s %7s %8s %7s %9s %8s %7s %8s %8s %9s %8s | %7s %8s %8s %9s\n", "surface", "JIT ms", "+MVF ms",
               "+K ms", "JIT Mpt/s", "AOT Mpt", "JIT/AOT", "JIT Mbox", "AOT Mbox", "unsound", "MVF Mbox", "vec ms",
-              "vec Mbox", "vec MVF");
+              "vec Mbox", "vec MVF", "vec parts");
   for (const std::string& name : comparison_surfaces()) measure(name, library, scratch);
   std::printf("JIT ms: compile f's point, batch, gradient and interval kernels; +MVF ms: all of them and the\n"
               "mean-value kernels; +K ms: the first and the point and batch kernels of the Gaussian curvature K.\n"
               "Mpt/s, Mbox: millions of points or boxes per second; boxes are 1/512 of the surface's box.\n"
               "JIT/AOT: JIT batch time over cc -O3 -march=native batch time. 'unsound': the AOT interval kernel\n"
               "without outward widening, to show what soundness costs. vec: the batch interval and mean-value\n"
-              "kernels vectorised across boxes (KernelSet::vectorized_intervals, what the engine uses): compile\n"
-              "time of all kernels, and throughput.\n");
+              "kernels vectorised across boxes (KernelSet::vectorized_intervals): compile time of all kernels\n"
+              "(the mean-value pair and the parts kernel both; the engine builds only the parts), and throughput;\n"
+              "parts: the mean-value form with what it is built from (KernelSet::mean_value_parts).\n");
   measure_polynomials(library, scratch);
   fs::remove_all(scratch);
   return 0;

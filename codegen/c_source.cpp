@@ -105,6 +105,23 @@ std::string ray_body(const std::string& p, bool use_ray_form) {
              "    slope[i] = s;\n  }\n";
 }
 
+// The mean-value parts kernel's loop (KernelSet::mean_value_parts), as
+// interpret_mean_value_parts computes them.
+std::string mean_value_parts_body(const std::string& p, bool use_mean_value) {
+  if (!use_mean_value)
+    return "  for (size_t i = 0; i < n; ++i) {\n    " + p + "_interval_value_(x[i], y[i], z[i], parts + i);\n"
+           "    for (size_t k = 1; k < 5; ++k) parts[k * n + i] = isocloud_iv_entire();\n  }\n";
+  return "  for (size_t i = 0; i < n; ++i) {\n    isocloud_interval g[4];\n    " + p +
+         "_interval_gradient_(x[i], y[i], z[i], g);\n    " + p +
+         "_interval_value_(isocloud_iv_const(isocloud_iv_mid(x[i])), isocloud_iv_const(isocloud_iv_mid(y[i])), "
+         "isocloud_iv_const(isocloud_iv_mid(z[i])), parts + n + i);\n"
+         "    isocloud_interval form = isocloud_iv_mean_value_term(parts[n + i], g[1], x[i]);\n"
+         "    form = isocloud_iv_mean_value_term(form, g[2], y[i]);\n"
+         "    form = isocloud_iv_mean_value_term(form, g[3], z[i]);\n"
+         "    parts[i] = isocloud_iv_mean_value_finish(form, g[0]);\n"
+         "    for (size_t k = 0; k < 3; ++k) parts[(2 + k) * n + i] = g[k + 1];\n  }\n";
+}
+
 // The definition of one kernel, through the static functions above.
 std::string kernel_body(Kernel kernel, const std::string& p, const KernelSources& sources) {
   const bool use_mean_value = sources.use_mean_value;
@@ -131,6 +148,7 @@ std::string kernel_body(Kernel kernel, const std::string& p, const KernelSources
              "  form = isocloud_iv_mean_value_term(form, g[3], z);\n"
              "  return isocloud_iv_mean_value_finish(form, g[0]);\n";
     case Kernel::MeanValueBatch: return "  for (size_t i = 0; i < n; ++i) out[i] = " + p + "_mvf(x[i], y[i], z[i]);\n";
+    case Kernel::MeanValueParts: return mean_value_parts_body(p, use_mean_value);
     case Kernel::RayBatch: return ray_body(p, sources.use_ray_form);
   }
   return {};

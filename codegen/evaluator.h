@@ -43,6 +43,9 @@ class Evaluator {
   virtual isocloud_interval mean_value(isocloud_interval x, isocloud_interval y, isocloud_interval z) const = 0;
   virtual void mean_value_batch(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
                                 const isocloud_interval* z, isocloud_interval* out) const = 0;
+  // What the mean-value form is built from, in 5 n intervals (kernels.h, KernelSet::mean_value_parts).
+  virtual void mean_value_parts(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                const isocloud_interval* z, isocloud_interval* parts) const = 0;
   // The ray kernel (kernels.h, KernelSet::ray): for each i < n, value[i]
   // encloses f(o + s d) over s in t[i] and slope[i] its derivative in s
   // ([-inf, inf] where unknown), with ray = {ox, oy, oz, dx, dy, dz}.

@@ -73,6 +73,17 @@ class InterpreterEvaluator final : public Evaluator {
     std::vector<isocloud_interval> slots = interval_slots();
     for (std::size_t i = 0; i < n; ++i) out[i] = interpret_mean_value(s_, x[i], y[i], z[i], slots);
   }
+  void mean_value_parts(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                        const isocloud_interval* z, isocloud_interval* parts) const override {
+    require(Kernel::MeanValueParts);
+    std::vector<isocloud_interval> slots = interval_slots();
+    for (std::size_t i = 0; i < n; ++i) {
+      const MeanValueParts p = interpret_mean_value_parts(s_, x[i], y[i], z[i], slots);
+      parts[i] = p.form;
+      parts[n + i] = p.centre_value;
+      for (std::size_t k = 0; k < 3; ++k) parts[(2 + k) * n + i] = p.gradient[k];
+    }
+  }
   void ray_batch(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
                  isocloud_interval* slope) const override {
     require(Kernel::RayBatch);

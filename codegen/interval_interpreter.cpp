@@ -53,12 +53,13 @@ void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_int
   for (std::size_t k = 0; k < outputs.size(); ++k) out[k] = slots[outputs[k]];
 }
 
-isocloud_interval interpret_mean_value(const KernelSources& s, isocloud_interval x, isocloud_interval y,
-                                       isocloud_interval z, std::span<isocloud_interval> slots) {
+MeanValueParts interpret_mean_value_parts(const KernelSources& s, isocloud_interval x, isocloud_interval y,
+                                          isocloud_interval z, std::span<isocloud_interval> slots) {
+  const isocloud_interval entire = isocloud_iv_entire();
   isocloud_interval g[4], c[1];
   if (!s.use_mean_value) {
     interpret_intervals(s.value, x, y, z, slots, c);
-    return c[0];
+    return {c[0], entire, {entire, entire, entire}};
   }
   interpret_intervals(s.with_gradient, x, y, z, slots, g);
   interpret_intervals(s.value, isocloud_iv_const(isocloud_iv_mid(x)), isocloud_iv_const(isocloud_iv_mid(y)),
@@ -66,7 +67,12 @@ isocloud_interval interpret_mean_value(const KernelSources& s, isocloud_interval
   isocloud_interval form = isocloud_iv_mean_value_term(c[0], g[1], x);
   form = isocloud_iv_mean_value_term(form, g[2], y);
   form = isocloud_iv_mean_value_term(form, g[3], z);
-  return isocloud_iv_mean_value_finish(form, g[0]);
+  return {isocloud_iv_mean_value_finish(form, g[0]), c[0], {g[1], g[2], g[3]}};
+}
+
+isocloud_interval interpret_mean_value(const KernelSources& s, isocloud_interval x, isocloud_interval y,
+                                       isocloud_interval z, std::span<isocloud_interval> slots) {
+  return interpret_mean_value_parts(s, x, y, z, slots).form;
 }
 
 RaySegment interpret_ray_segment(const KernelSources& s, const double ray[6], isocloud_interval t,

@@ -21,6 +21,15 @@ isocloud_interval interval_operation(const ir::Instruction& in, isocloud_interva
 void interpret_intervals(const ir::Tape& tape, isocloud_interval x, isocloud_interval y, isocloud_interval z,
                          std::span<isocloud_interval> slots, std::span<isocloud_interval> out);
 
+// The mean-value form over a box X with centre c, and what it is built
+// from, F(c) and the G_k(X) (kernels.h, KernelSet::mean_value_parts).
+struct MeanValueParts {
+  isocloud_interval form, centre_value;
+  isocloud_interval gradient[3];
+};
+MeanValueParts interpret_mean_value_parts(const KernelSources& sources, isocloud_interval x, isocloud_interval y,
+                                          isocloud_interval z, std::span<isocloud_interval> slots);
+
 // The mean-value form of sources.value over the box, as the mean-value
 // kernels compute it (the natural enclosure where !sources.use_mean_value).
 // `slots` as above, for sources.with_gradient.

@@ -29,6 +29,7 @@ template <> struct SignatureFunction<Signature::Gradient> { using type = Gradien
 template <> struct SignatureFunction<Signature::GradientBatch> { using type = GradientBatchFn; };
 template <> struct SignatureFunction<Signature::Box> { using type = IntervalFn; };
 template <> struct SignatureFunction<Signature::BoxBatch> { using type = IntervalBatchFn; };
+template <> struct SignatureFunction<Signature::BoxPartsBatch> { using type = IntervalBatchFn; };
 template <> struct SignatureFunction<Signature::RayBatch> { using type = RayBatchFn; };
 
 template <Kernel K>
@@ -59,6 +60,7 @@ struct Kernels {
   IntervalBatchFn interval_batch() const { return get<Kernel::IntervalBatch>(); }
   IntervalFn mean_value() const { return get<Kernel::MeanValue>(); }
   IntervalBatchFn mean_value_batch() const { return get<Kernel::MeanValueBatch>(); }
+  IntervalBatchFn mean_value_parts() const { return get<Kernel::MeanValueParts>(); }
   RayBatchFn ray_batch() const { return get<Kernel::RayBatch>(); }
 };
 

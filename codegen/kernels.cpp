@@ -49,6 +49,9 @@ std::string kernel_prototype(std::string_view prefix, Kernel kernel) {
     case Signature::BoxBatch:
       return "void " + name + "(size_t n, const isocloud_interval *x, const isocloud_interval *y, "
                               "const isocloud_interval *z, isocloud_interval *out)";
+    case Signature::BoxPartsBatch:
+      return "void " + name + "(size_t n, const isocloud_interval *x, const isocloud_interval *y, "
+                              "const isocloud_interval *z, isocloud_interval *parts)";
     case Signature::RayBatch:
       return "void " + name + "(size_t n, const double ray[6], const isocloud_interval *t, "
                               "isocloud_interval *value, isocloud_interval *slope)";
@@ -233,7 +236,8 @@ bool mean_value_form_applies(ir::Graph& graph, ir::NodeId f) {
 
 KernelSources kernel_sources(ir::Graph& graph, ir::NodeId f, const KernelSet& kernels) {
   std::vector<ir::NodeId> roots = {f};
-  if (kernels.contains(Kernel::Gradient) || kernels.contains(Kernel::MeanValue) || kernels.contains(Kernel::RayBatch)) {
+  if (kernels.contains(Kernel::Gradient) || kernels.contains(Kernel::MeanValue) ||
+      kernels.contains(Kernel::MeanValueParts) || kernels.contains(Kernel::RayBatch)) {
     const ir::Gradient g = ir::gradient(graph, f);
     roots.insert(roots.end(), g.begin(), g.end());
   }

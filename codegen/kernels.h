@@ -11,9 +11,12 @@
 //                           const isocloud_interval* z, isocloud_interval* out);
 //   isocloud_interval P_mvf(...);        // the mean-value form, as P_interval
 //   void   P_mvf_batch(...);             // as P_interval_batch
+//   void   P_mvf_parts_batch(size_t n, const isocloud_interval* x, const isocloud_interval* y,
+//                            const isocloud_interval* z, isocloud_interval* parts);
 //   void   P_ray_batch(size_t n, const double ray[6], const isocloud_interval* t,
 //                      isocloud_interval* value, isocloud_interval* slope);
 //
+// P_mvf_parts_batch gives what P_mvf_batch builds its form from (KernelSet::mean_value_parts).
 // P_ray_batch encloses f(o + s d) for s in each t[i], ray = {ox, oy, oz, dx, dy, dz}
 // (KernelSet::ray says how).
 //
@@ -34,11 +37,11 @@ namespace isocloud::codegen {
 
 // The kernels, in the order of kernel_table.
 enum class Kernel : std::uint8_t {
-  Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch, RayBatch
+  Point, Batch, Gradient, GradientBatch, Interval, IntervalBatch, MeanValue, MeanValueBatch, MeanValueParts, RayBatch
 };
 
 // The C signature of a kernel (the shapes listed above).
-enum class Signature : std::uint8_t { Point, PointBatch, Gradient, GradientBatch, Box, BoxBatch, RayBatch };
+enum class Signature : std::uint8_t { Point, PointBatch, Gradient, GradientBatch, Box, BoxBatch, BoxPartsBatch, RayBatch };
 
 // Which kernels to build; the point and batch kernels always are. Leaving out
 // what a caller does not need (the mean-value form, above all, which
@@ -52,6 +55,14 @@ struct KernelSet {
   // for the octree engine's long runs, not for a quick evaluation. It
   // changes how the JIT builds the code, not what it computes.
   bool vectorized_intervals = false;
+  // P_mvf_parts_batch: for each box i < n, with c_i its centre (the
+  // midpoints, isocloud_iv_mid), parts[i] = what P_mvf_batch gives;
+  // parts[n + i] = F(c_i), the form's start; parts[(2 + k) n + i] = G_k(X_i),
+  // enclosing df/dx_k over the box. F(c_i) + sum_k G_k(X_i) (B_k - c_i,k)
+  // also encloses f over any box B inside X_i: so the engine tests a node's
+  // children by its form. Where the form does not apply
+  // (KernelSources::use_mean_value), F(c_i) and the G_k are [-inf, inf].
+  bool mean_value_parts = false;
   // P_ray_batch, for a ray caster that isolates the first root of f along a
   // ray by subdividing its parameter: for each i < n, with B_i the box
   // o + t[i] d and m_i the midpoint of t[i] (both in outward-rounded
@@ -72,7 +83,7 @@ struct KernelSet {
 
 // Every kernel, scalar interval loops: what `isocloud compile` emits, so that
 // the code defines every function the header declares.
-inline constexpr KernelSet every_kernel{.ray = true};
+inline constexpr KernelSet every_kernel{.mean_value_parts = true, .ray = true};
 
 struct KernelInfo {
   Kernel kernel;
@@ -92,6 +103,7 @@ inline constexpr KernelInfo kernel_table[] = {
     {Kernel::IntervalBatch, "_interval_batch", Signature::BoxBatch, &KernelSet::interval},
     {Kernel::MeanValue, "_mvf", Signature::Box, &KernelSet::mean_value},
     {Kernel::MeanValueBatch, "_mvf_batch", Signature::BoxBatch, &KernelSet::mean_value},
+    {Kernel::MeanValueParts, "_mvf_parts_batch", Signature::BoxPartsBatch, &KernelSet::mean_value_parts},
     {Kernel::RayBatch, "_ray_batch", Signature::RayBatch, &KernelSet::ray},
 };
 inline constexpr std::size_t kernel_count = std::size(kernel_table);

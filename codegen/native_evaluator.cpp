@@ -35,6 +35,10 @@ class NativeEvaluator final : public Evaluator {
                         const isocloud_interval* z, isocloud_interval* out) const override {
     at<Kernel::MeanValueBatch>()(n, x, y, z, out);
   }
+  void mean_value_parts(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                        const isocloud_interval* z, isocloud_interval* parts) const override {
+    at<Kernel::MeanValueParts>()(n, x, y, z, parts);
+  }
   void ray_batch(std::size_t n, const double ray[6], const isocloud_interval* t, isocloud_interval* value,
                  isocloud_interval* slope) const override {
     at<Kernel::RayBatch>()(n, ray, t, value, slope);

@@ -56,6 +56,12 @@ bool close(double v, double reference) {
          std::fabs(v - reference) <= 0x1p10 * codegen::value_tolerance * std::max(1.0, std::fabs(reference));
 }
 
+// Whether r holds a point value, within close()'s tolerance for its rounding.
+bool holds(isocloud_interval r, double v) {
+  const double tolerance = 0x1p10 * codegen::value_tolerance * std::max(1.0, std::fabs(v));
+  return testing::encloses(isocloud_iv_make(r.lo - tolerance, r.hi + tolerance), v);
+}
+
 std::vector<Point> random_points(std::mt19937& rng, double spread, int n) {
   std::uniform_real_distribution<double> t(-spread, spread);
   std::vector<Point> points(static_cast<std::size_t>(n));
@@ -152,7 +158,7 @@ TEST_CASE_TEMPLATE("batch kernels give the single kernels' results to the bit", 
   std::vector<Case> cases = random_cases(g, 12, 12);
   for (Case& c : long_cases(g, 13)) cases.push_back(std::move(c));
   for (const Case& c : cases) {
-    const auto e = make(T::backend, g, c.f);
+    const auto e = make(T::backend, g, c.f, {.mean_value_parts = true});
     const std::vector<Point> points = random_points(rng, c.spread, 100);
     const Columns p(points);
     const std::size_t n = points.size();
@@ -162,9 +168,10 @@ TEST_CASE_TEMPLATE("batch kernels give the single kernels' results to the bit", 
     std::vector<Box> boxes;
     for (int i = 0; i < 64; ++i) boxes.push_back(testing::random_box(rng, c.spread));
     const BoxColumns b(boxes);
-    std::vector<isocloud_interval> natural(boxes.size()), form(boxes.size());
+    std::vector<isocloud_interval> natural(boxes.size()), form(boxes.size()), parts(5 * boxes.size());
     e->interval_batch(boxes.size(), b.x.data(), b.y.data(), b.z.data(), natural.data());
     e->mean_value_batch(boxes.size(), b.x.data(), b.y.data(), b.z.data(), form.data());
+    e->mean_value_parts(boxes.size(), b.x.data(), b.y.data(), b.z.data(), parts.data());
     int wrong = 0;
     for (std::size_t i = 0; i < n; ++i) {
       double grad[3];
@@ -174,10 +181,51 @@ TEST_CASE_TEMPLATE("batch kernels give the single kernels' results to the bit", 
     }
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       wrong += !same(natural[i], e->interval(b.x[i], b.y[i], b.z[i])) ||
-               !same(form[i], e->mean_value(b.x[i], b.y[i], b.z[i]));
+               !same(form[i], e->mean_value(b.x[i], b.y[i], b.z[i])) || !same(parts[i], form[i]);
+      const isocloud_interval centre[3] = {isocloud_iv_const(isocloud_iv_mid(b.x[i])), isocloud_iv_const(isocloud_iv_mid(b.y[i])),
+                                           isocloud_iv_const(isocloud_iv_mid(b.z[i]))};
+      const isocloud_interval start = parts[boxes.size() + i];
+      wrong += e->mean_value_is_natural() ? !same(start, isocloud_iv_entire())
+                                          : !same(start, e->interval(centre[0], centre[1], centre[2]));
     }
     CHECK_MESSAGE(wrong == 0, c.name);
   }
+}
+
+// What the engine tests a node's children by (runtime/set_exclusion.h) must
+// enclose: the gradient anywhere in the box, and f at the centre.
+TEST_CASE_TEMPLATE("the mean-value parts enclose the gradient at points of the box and f at its centre", T, EVERY_BACKEND) {
+  ir::Graph g;
+  std::mt19937 rng(17);
+  std::vector<Case> cases = random_cases(g, 18, 16);
+  for (Case& c : library_cases(g)) cases.push_back(std::move(c));
+  long long checked = 0;
+  for (const Case& c : cases) {
+    const auto e = make(T::backend, g, c.f, {.interval = false, .mean_value = false, .mean_value_parts = true});
+    std::vector<Box> boxes;
+    for (int i = 0; i < 32; ++i) boxes.push_back(testing::random_box(rng, c.spread));
+    const BoxColumns b(boxes);
+    const std::size_t n = boxes.size();
+    std::vector<isocloud_interval> parts(5 * n);
+    e->mean_value_parts(n, b.x.data(), b.y.data(), b.z.data(), parts.data());
+    int wrong = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double centre[3] = {isocloud_iv_mid(b.x[i]), isocloud_iv_mid(b.y[i]), isocloud_iv_mid(b.z[i])};
+      double grad[3];
+      const double at_centre = e->gradient(centre[0], centre[1], centre[2], grad);
+      wrong += std::isfinite(at_centre) && !holds(parts[n + i], at_centre);
+      for (const Point& p : testing::points_in(boxes[i], rng, 8)) {
+        e->gradient(p[0], p[1], p[2], grad);
+        for (std::size_t a = 0; a < 3; ++a) {
+          if (!std::isfinite(grad[a])) continue;
+          ++checked;
+          wrong += !holds(parts[(2 + a) * n + i], grad[a]);
+        }
+      }
+    }
+    CHECK_MESSAGE(wrong == 0, c.name);
+  }
+  CHECK(checked > 10000);
 }
 
 TEST_CASE_TEMPLATE("point values are the interpreter's within the stated tolerance, and gradients match finite differences", T, EVERY_BACKEND) {
@@ -380,16 +428,18 @@ Disagreements compare(const codegen::Evaluator& e, const codegen::Evaluator& ref
     boxes.back().side[i % 3] = {NAN, NAN};
   }
   const BoxColumns b(boxes);
-  std::vector<isocloud_interval> natural[2], form[2];
+  std::vector<isocloud_interval> natural[2], form[2], parts[2];
   const codegen::Evaluator* both[2] = {&e, &reference};
   for (int k = 0; k < 2; ++k) {
     v[k].resize(n), gx[k].resize(n), gy[k].resize(n), gz[k].resize(n);
     both[k]->gradient_batch(n, p.x.data(), p.y.data(), p.z.data(), v[k].data(), gx[k].data(), gy[k].data(),
                             gz[k].data());
-    natural[k].resize(boxes.size()), form[k].resize(boxes.size());
+    natural[k].resize(boxes.size()), form[k].resize(boxes.size()), parts[k].resize(5 * boxes.size());
     both[k]->interval_batch(boxes.size(), b.x.data(), b.y.data(), b.z.data(), natural[k].data());
     both[k]->mean_value_batch(boxes.size(), b.x.data(), b.y.data(), b.z.data(), form[k].data());
+    both[k]->mean_value_parts(boxes.size(), b.x.data(), b.y.data(), b.z.data(), parts[k].data());
   }
+  for (std::size_t i = 0; i < parts[0].size(); ++i) d.mean_values += !same(parts[0][i], parts[1][i]);
   for (std::size_t i = 0; i < n; ++i) {
     d.values += !same(v[0][i], v[1][i]);
     d.gradients += !same(gx[0][i], gx[1][i]) || !same(gy[0][i], gy[1][i]) || !same(gz[0][i], gz[1][i]);
@@ -419,21 +469,21 @@ void check_agreement(Backend backend, ir::Graph& g, const std::vector<Case>& cas
 TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on library surfaces", T,
                    EVERY_BACKEND) {
   ir::Graph g;
-  check_agreement(T::backend, g, library_cases(g), {.vectorized_intervals = true, .ray = true});
+  check_agreement(T::backend, g, library_cases(g), {.vectorized_intervals = true, .mean_value_parts = true, .ray = true});
 }
 
 TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on random expressions", T,
                    EVERY_BACKEND) {
   ir::Graph g;
-  check_agreement(T::backend, g, random_cases(g, 52, 60), {.ray = true});
+  check_agreement(T::backend, g, random_cases(g, 52, 60), {.mean_value_parts = true, .ray = true});
 }
 
 TEST_CASE_TEMPLATE("every back end computes the reference's results to the bit on long expressions", T,
                    EVERY_BACKEND) {
   ir::Graph g;
   const std::vector<Case> cases = long_cases(g, 53);
-  check_agreement(T::backend, g, cases, {.vectorized_intervals = true, .ray = true});
-  check_agreement(T::backend, g, cases, {.ray = true});
+  check_agreement(T::backend, g, cases, {.vectorized_intervals = true, .mean_value_parts = true, .ray = true});
+  check_agreement(T::backend, g, cases, {.mean_value_parts = true, .ray = true});
 }
 
 TEST_CASE("emitted C without a C compiler fails with a clear error") {

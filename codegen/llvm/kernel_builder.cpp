@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -84,6 +85,7 @@ class KernelBuilder {
       case KernelGroup::Gradient: return gradient(s.gradient_program), gradient_batch(s.gradient_program);
       case KernelGroup::Interval: return interval_kernels(Kernel::Interval, Kernel::IntervalBatch, s, set, false);
       case KernelGroup::MeanValue: return interval_kernels(Kernel::MeanValue, Kernel::MeanValueBatch, s, set, true);
+      case KernelGroup::MeanValueParts: return mean_value_parts(s, set);
       case KernelGroup::MeanValueCentres: return batch_loop(centres_function(), [&](const std::vector<IntervalValue>& box) {
         return value_at_centre(s, box);
       }, true);
@@ -102,7 +104,8 @@ class KernelBuilder {
   // compiled 7% slower with theirs; Boy's has 70).
   static constexpr std::size_t min_centres_apart_instructions = 64;
   static bool centres_apart(const KernelSources& s, const KernelSet& set) {
-    return set.vectorized_intervals && set.contains(Kernel::MeanValue) && s.use_mean_value &&
+    return set.vectorized_intervals && (set.contains(Kernel::MeanValue) || set.contains(Kernel::MeanValueParts)) &&
+           s.use_mean_value &&
            s.value.instructions().size() >= min_centres_apart_instructions;
   }
 
@@ -110,7 +113,8 @@ class KernelBuilder {
   static void refuse_past_limit(const KernelSources& s, const KernelSet& set) {
     std::size_t n = s.value_program.instructions.size();
     if (set.contains(Kernel::Gradient)) n += s.gradient_program.instructions.size();
-    const bool intervals = set.contains(Kernel::Interval) || set.contains(Kernel::MeanValue) || set.contains(Kernel::RayBatch);
+    const bool intervals = set.contains(Kernel::Interval) || set.contains(Kernel::MeanValue) ||
+                           set.contains(Kernel::MeanValueParts) || set.contains(Kernel::RayBatch);
     if (intervals) n += s.use_mean_value || s.use_ray_form ? s.with_gradient.instructions().size() : s.value.instructions().size();
     if (n > max_compiled_instructions)
       throw std::runtime_error("the formula is too long to compile: its kernels have " + std::to_string(n) +
@@ -396,8 +400,11 @@ class KernelBuilder {
   IntervalValue mean_value(const KernelSources& s, const std::vector<IntervalValue>& box,
                            const IntervalValue* at_centre = nullptr) {
     if (!s.use_mean_value) return interval_tape(s.value, box)[0];
-    const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
-    IntervalValue form = at_centre != nullptr ? *at_centre : value_at_centre(s, box);
+    return form_from(interval_tape(s.with_gradient, box), at_centre != nullptr ? *at_centre : value_at_centre(s, box), box);
+  }
+
+  // The form from with_gradient's enclosures g and F(c).
+  IntervalValue form_from(const std::vector<IntervalValue>& g, IntervalValue form, const std::vector<IntervalValue>& box) {
     for (std::size_t i = 0; i < 3; ++i)
       form = call_interval("isocloud_iv_mean_value_term", {form.lo, form.hi, g[i + 1].lo, g[i + 1].hi, box[i].lo, box[i].hi});
     return call_interval("isocloud_iv_mean_value_finish", {form.lo, form.hi, g[0].lo, g[0].hi});
@@ -426,34 +433,55 @@ class KernelBuilder {
   // of vector instructions.
   // With `read_out`, the body also takes out[i], as a fourth interval.
   void batch_loop(llvm::Function* f, const IntervalBody& body, bool vectorized, bool read_out = false) {
+    batch_loop_into(f, [&](const std::vector<IntervalValue>& box) { return std::vector<IntervalValue>{body(box)}; },
+                    {0}, vectorized, read_out ? std::optional<std::uint64_t>(0) : std::nullopt);
+  }
+
+  // As batch_loop, for a body with several results: result r of box i goes
+  // to out[slots[r] n + i]; with `read_slot`, the body also takes
+  // out[read_slot n + i], as a fourth interval (vectorised loops only).
+  using IntervalsBody = std::function<std::vector<IntervalValue>(const std::vector<IntervalValue>&)>;
+  void batch_loop_into(llvm::Function* f, const IntervalsBody& body, const std::vector<std::uint64_t>& slots, bool vectorized,
+                       std::optional<std::uint64_t> read_slot = std::nullopt) {
+    llvm::Value* n = f->getArg(0);
+    const auto out_at = [&](std::uint64_t slot, llvm::Value* i) {
+      return b_.CreateAdd(b_.CreateMul(llvm::ConstantInt::get(i64_, slot), n), i);
+    };
+    const bool read_out = read_slot.has_value();
+    if (read_out && !vectorized) throw std::logic_error("a scalar batch loop reads no output slot");
     if (!vectorized) {
       loop(f, [&](llvm::Value* i) {
         std::vector<IntervalValue> box;
         for (unsigned a = 1; a <= 3; ++a) box.push_back(load_interval(f->getArg(a), i));
-        store_interval(body(box), f->getArg(4), i);
+        const std::vector<IntervalValue> results = body(box);
+        for (std::size_t r = 0; r < slots.size(); ++r) store_interval(results[r], f->getArg(4), out_at(slots[r], i));
       }, false);
       return;
     }
     llvm::Value* const width = llvm::ConstantInt::get(i64_, vector_width);
     std::array<llvm::Value*, 4> block{};  // x, y, z, out
     for (llvm::Value*& a : block) a = b_.CreateAlloca(interval_, width);
-    llvm::Value* n = f->getArg(0);
+    std::vector<llvm::Value*> results{block[3]};
+    while (results.size() < slots.size()) results.push_back(b_.CreateAlloca(interval_, width));
     llvm::Value* last = b_.CreateSub(n, llvm::ConstantInt::get(i64_, 1));
     llvm::Value* blocks = b_.CreateUDiv(b_.CreateAdd(n, llvm::ConstantInt::get(i64_, vector_width - 1)), width);
     counted_loop(b_, blocks, [&](llvm::Value* k) {
       llvm::Value* first = b_.CreateMul(k, width);
       counted_loop(b_, width, [&](llvm::Value* j) {
         llvm::Value* from = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, b_.CreateAdd(first, j), last);
-        for (unsigned a = 0; a < (read_out ? 4U : 3U); ++a) store_interval(load_interval(f->getArg(a + 1), from), block[a], j);
+        for (unsigned a = 0; a < 3; ++a) store_interval(load_interval(f->getArg(a + 1), from), block[a], j);
+        if (read_out) store_interval(load_interval(f->getArg(4), out_at(*read_slot, from)), block[3], j);
       }, no_vectorization(context_));
       counted_loop(b_, width, [&](llvm::Value* j) {
         std::vector<IntervalValue> box;
         for (unsigned a = 0; a < (read_out ? 4U : 3U); ++a) box.push_back(load_interval(block[a], j));
-        store_interval(body(box), block[3], j);
+        const std::vector<IntervalValue> values = body(box);
+        for (std::size_t r = 0; r < slots.size(); ++r) store_interval(values[r], results[r], j);
       }, vectorize_with_masked_tail(context_));
       llvm::Value* count = b_.CreateBinaryIntrinsic(llvm::Intrinsic::umin, width, b_.CreateSub(n, first));
       counted_loop(b_, count, [&](llvm::Value* j) {
-        store_interval(load_interval(block[3], j), f->getArg(4), b_.CreateAdd(first, j));
+        for (std::size_t r = 0; r < slots.size(); ++r)
+          store_interval(load_interval(results[r], j), f->getArg(4), out_at(slots[r], b_.CreateAdd(first, j)));
       }, no_vectorization(context_));
     }, no_vectorization(context_));
     b_.CreateRetVoid();
@@ -474,6 +502,32 @@ class KernelBuilder {
     batch_loop(f, [&](const std::vector<IntervalValue>& box) {
       return mean_value(s, {box[0], box[1], box[2]}, &box[3]);
     }, true, true);
+  }
+
+  // P_mvf_parts_batch (KernelSet::mean_value_parts): F(c) by the centres
+  // function where it has a module of its own, else in the loop.
+  void mean_value_parts(const KernelSources& s, const KernelSet& set) {
+    llvm::Function* f = define(Kernel::MeanValueParts, llvm::Type::getVoidTy(context_), box_batch_params());
+    if (!s.use_mean_value) {
+      const IntervalValue entire{constant(-INFINITY), constant(INFINITY)};
+      return batch_loop_into(f, [&](const std::vector<IntervalValue>& box) {
+        return std::vector<IntervalValue>{interval_tape(s.value, box)[0], entire, entire, entire, entire};
+      }, {0, 1, 2, 3, 4}, false);
+    }
+    const bool apart = centres_apart(s, set);
+    if (apart) {
+      const llvm::FunctionCallee centres = module_.getOrInsertFunction(prefix_ + centres_suffix, f->getFunctionType());
+      llvm::Value* second = b_.CreateGEP(interval_, f->getArg(4), f->getArg(0));
+      b_.CreateCall(centres, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), second});
+    }
+    batch_loop_into(f, [&](const std::vector<IntervalValue>& box) {
+      const std::vector<IntervalValue> g = interval_tape(s.with_gradient, box);
+      const IntervalValue centre = apart ? box[3] : value_at_centre(s, box);
+      std::vector<IntervalValue> parts{form_from(g, centre, box), centre, g[1], g[2], g[3]};
+      if (apart) parts.erase(parts.begin() + 1);
+      return parts;
+    }, apart ? std::vector<std::uint64_t>{0, 2, 3, 4} : std::vector<std::uint64_t>{0, 1, 2, 3, 4}, set.vectorized_intervals,
+       apart ? std::optional<std::uint64_t>(1) : std::nullopt);
   }
 
   // The natural enclosure's batch kernel for a long tape.
@@ -548,6 +602,7 @@ std::vector<KernelGroup> kernel_groups(const KernelSources& sources, const Kerne
   if (KernelBuilder::centres_apart(sources, set)) groups.push_back(KernelGroup::MeanValueCentres);
   if (set.contains(Kernel::Interval)) groups.push_back(KernelGroup::Interval);
   if (set.contains(Kernel::MeanValue)) groups.push_back(KernelGroup::MeanValue);
+  if (set.contains(Kernel::MeanValueParts)) groups.push_back(KernelGroup::MeanValueParts);
   if (set.contains(Kernel::RayBatch)) groups.push_back(KernelGroup::Ray);
   return groups;
 }

@@ -18,7 +18,7 @@ namespace isocloud::codegen::llvm_backend {
 // function of a group of its own for F(c) at the boxes' centres: a quarter of
 // the form's code, and the form alone took as long to compile as all the
 // other groups together (Boy's surface).
-enum class KernelGroup { Values, Gradient, Interval, MeanValue, Ray, MeanValueCentres };
+enum class KernelGroup { Values, Gradient, Interval, MeanValue, MeanValueParts, Ray, MeanValueCentres };
 
 // The groups that build `set`'s kernels of `sources`, in the order of the
 // kernel table, with the centres (not in it) before the interval groups:

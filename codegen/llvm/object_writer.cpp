@@ -40,7 +40,8 @@ std::string object_bytes(llvm::Module& module, llvm::TargetMachine& machine) {
 // kernel a seventh slower), and they compile in a few milliseconds.
 Pipeline pipeline_for(const KernelSet& set, const std::vector<KernelGroup>& groups) {
   const bool boxes = std::all_of(groups.begin(), groups.end(), [](KernelGroup g) {
-    return g == KernelGroup::Interval || g == KernelGroup::MeanValue || g == KernelGroup::MeanValueCentres;
+    return g == KernelGroup::Interval || g == KernelGroup::MeanValue || g == KernelGroup::MeanValueParts ||
+           g == KernelGroup::MeanValueCentres;
   });
   return set.vectorized_intervals && boxes ? Pipeline::BoxBlocks : Pipeline::Standard;
 }
