@@ -48,13 +48,16 @@ int kept_depth(const EngineOptions& options) { return std::max(options.depth - 4
 // Phase one: breadth-first from `level`, the nodes at `depth` (the root, or
 // a resumed octree's cells), until there are enough nodes to share among
 // the threads, or the level of the plotting blocks (two above the plot depth) is reached.
-std::vector<Cell> first_phase(OctreeWorker& worker, std::vector<Cell> level, int& depth, std::size_t wanted, EngineStats& stats,
-                              const EngineOptions& o, int kept_level, std::vector<Cell>& kept) {
+std::vector<TestedNode> first_phase(OctreeWorker& worker, std::vector<TestedNode> level, int& depth, std::size_t wanted,
+                                    EngineStats& stats, const EngineOptions& o, int kept_level, std::vector<Cell>& kept) {
   while (depth + 2 < o.depth && !level.empty() && level.size() < wanted) {
-    if (depth == kept_level) kept = level;  // the tasks start below the kept level
-    std::vector<Cell> next;
-    for (const Cell& cell : level) {
-      const std::vector<Cell> children = worker.surviving_children(cell, depth, stats);
+    if (depth == kept_level) {  // the tasks start below the kept level
+      kept.clear();
+      for (const TestedNode& node : level) kept.push_back(node.cell);
+    }
+    std::vector<TestedNode> next;
+    for (const TestedNode& node : level) {
+      const std::vector<TestedNode> children = worker.surviving_children(node, depth, stats);
       next.insert(next.end(), children.begin(), children.end());
     }
     level = std::move(next);
@@ -131,7 +134,7 @@ struct TaskRunner {
 // Phase two: the depth-first subdivision of each task (nodes at `depth`) on
 // the threads, taken in task order so that they finish nearly in it, and
 // their points put together into the cloud as they do (cloud_assembly.h).
-void run_tasks(SharedRun& shared, const std::vector<Cell>& tasks, int depth, PointCloud& cloud) {
+void run_tasks(SharedRun& shared, const std::vector<TestedNode>& tasks, int depth, PointCloud& cloud) {
   const EngineOptions& options = shared.options;
   std::vector<TaskResult> results(tasks.size());
   CloudAssembly assembly(results, cloud.points, options.max_points);
@@ -188,19 +191,21 @@ PointCloud generate(const ImplicitSet& set, const EngineOptions& options) {
   // The root is tested like any child: by its own enclosure.
   OctreeWorker root_worker(shared);
   int first_depth = 0;
-  std::vector<Cell> tasks;
+  std::vector<TestedNode> tasks;
   {
+    // The root's box on the lattice, as every node's: lo + (hi - lo) need not
+    // be hi, and its children must lie inside the box its form was made on.
     SetExclusion exclusion(set);
-    const isocloud_interval x = isocloud_iv_make(options.box.lo[0], options.box.hi[0]);
-    const isocloud_interval y = isocloud_iv_make(options.box.lo[1], options.box.hi[1]);
-    const isocloud_interval z = isocloud_iv_make(options.box.lo[2], options.box.hi[2]);
+    const isocloud_interval x = rules::lattice_side(options.box, 0, 0, 0), y = rules::lattice_side(options.box, 1, 0, 0),
+                            z = rules::lattice_side(options.box, 2, 0, 0);
     bool holds = false;
-    exclusion.test(1, &x, &y, &z, &holds);
+    TestedNode root{{0, 0, 0}, {}};
+    exclusion.test(1, &x, &y, &z, &holds, nullptr, &root.form);
     cloud.stats.depths.resize(1);
     cloud.stats.depths[0].interval_evaluations = 1;
-    if (holds && root_worker.in_region({0, 0, 0}, 0))
-      tasks = first_phase(root_worker, {{0, 0, 0}}, first_depth, tasks_wanted(options), cloud.stats, options,
-                          shared.kept_depth, cloud.octree.cells);
+    if (holds && root_worker.in_region(root.cell, 0))
+      tasks = first_phase(root_worker, {root}, first_depth, tasks_wanted(options), cloud.stats, options, shared.kept_depth,
+                          cloud.octree.cells);
   }
   run_tasks(shared, tasks, first_depth, cloud);
   cloud.stats.seconds = seconds_since(start);
@@ -222,15 +227,16 @@ PointCloud resume(const ImplicitSet& set, const KeptOctree& octree, const Engine
   shared.kept_depth = kept_depth(deeper);
   PointCloud cloud;
   int first_depth = octree.depth;
-  std::vector<Cell> tasks;
+  std::vector<TestedNode> tasks;
   {
     OctreeWorker worker(shared);
+    std::vector<Cell> cells;
     for (const Cell& cell : octree.cells) {
-      if (worker.in_region(cell, octree.depth)) tasks.push_back(cell);
+      if (worker.in_region(cell, octree.depth)) cells.push_back(cell);
     }
     // A small region meets few kept cells: split them as a run from the root does, so that the threads share the work.
-    tasks = first_phase(worker, std::move(tasks), first_depth, tasks_wanted(deeper), cloud.stats, deeper, shared.kept_depth,
-                        cloud.octree.cells);
+    tasks = first_phase(worker, worker.tested(cells, octree.depth, cloud.stats), first_depth, tasks_wanted(deeper), cloud.stats, deeper,
+                        shared.kept_depth, cloud.octree.cells);
   }
   run_tasks(shared, tasks, first_depth, cloud);
   cloud.stats.seconds = seconds_since(start);

@@ -32,38 +32,109 @@ OctreeWorker::OctreeWorker(SharedRun& run)
              std::ldexp(options_.box.hi[2] - options_.box.lo[2], -options_.depth)},
       cell_size_(std::max({sides_[0], sides_[1], sides_[2]})), singular_points_(sides_) {}
 
-void OctreeWorker::run_task(const Cell& cell, int depth, TaskResult& out) {
+void OctreeWorker::run_task(const TestedNode& node, int depth, TaskResult& out) {
   pending_.clear();
-  subdivide(cell, depth, out);
+  subdivide(node, depth, out);
   emit_pending(out);
 }
 
-void OctreeWorker::subdivide(const Cell& cell, int depth, TaskResult& out) {
+void OctreeWorker::subdivide(const TestedNode& node, int depth, TaskResult& out) {
   if (run_.stopping()) return;
-  if (depth == run_.kept_depth) out.kept.push_back(cell);
-  if (depth + 2 == options_.depth) {
-    plotter_.plot(cell, pending_, out.stats);
-    if (set_.functions.size() == 2 || pending_.size() + 64 > normal_batch) emit_pending(out);
-    return;
-  }
-  for (const Cell& child : surviving_children(cell, depth, out.stats)) subdivide(child, depth + 1, out);
+  if (depth + 2 + levels_at_a_time >= options_.depth) return subdivide_by_levels({node}, depth, out);
+  if (depth == run_.kept_depth) out.kept.push_back(node.cell);
+  for (const TestedNode& child : surviving_children(node, depth, out.stats)) subdivide(child, depth + 1, out);
 }
 
-std::vector<Cell> OctreeWorker::surviving_children(const Cell& cell, int depth, EngineStats& stats) {
-  if (stats.depths.size() <= static_cast<std::size_t>(depth) + 1) stats.depths.resize(static_cast<std::size_t>(depth) + 2);
-  ++stats.depths[static_cast<std::size_t>(depth)].nodes;
-  stats.depths[static_cast<std::size_t>(depth) + 1].interval_evaluations += 8;
-  for (int c = 0; c < 8; ++c) {
-    const Cell child = child_of(cell, c);
-    for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = rules::lattice_side(options_.box, a, child[a], depth + 1);
+// Breadth-first from `level` (nodes at `depth`) to the plotting blocks, in
+// Morton order as depth-first would go; then each block is plotted, the
+// children of all of them tested first.
+void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth, TaskResult& out) {
+  for (;; ++depth) {
+    if (run_.stopping()) return;
+    if (depth == run_.kept_depth) {
+      for (const TestedNode& node : level) out.kept.push_back(node.cell);
+    }
+    test_children_of(level, depth, out.stats);
+    if (depth + 2 == options_.depth) break;
+    std::vector<TestedNode> next;
+    for (std::size_t i = 0; i < 8 * level.size(); ++i) {
+      const Cell child = child_of(level[i / 8].cell, static_cast<int>(i % 8));
+      if (child_holds_[i] && in_region(child, depth + 1)) next.push_back({child, child_forms_[i]});
+    }
+    level = std::move(next);
   }
-  exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data());
-  std::vector<Cell> kept;
+  for (std::size_t i = 0; i < level.size(); ++i) {
+    if (run_.stopping()) return;
+    std::array<bool, 8> parents{};
+    for (std::size_t c = 0; c < 8; ++c) parents[c] = child_holds_[8 * i + c];
+    plotter_.plot(level[i].cell, parents, child_forms_.data() + 8 * i, pending_, out.stats);
+    if (set_.functions.size() == 2 || pending_.size() + 64 > normal_batch) emit_pending(out);
+  }
+}
+
+std::vector<TestedNode> OctreeWorker::surviving_children(const TestedNode& node, int depth, EngineStats& stats) {
+  test_children_of({node}, depth, stats);
+  std::vector<TestedNode> kept;
   for (int c = 0; c < 8; ++c) {
-    const Cell child = child_of(cell, c);
-    if (holds_[static_cast<std::size_t>(c)] && in_region(child, depth + 1)) kept.push_back(child);
+    const Cell child = child_of(node.cell, c);
+    if (child_holds_[static_cast<std::size_t>(c)] && in_region(child, depth + 1))
+      kept.push_back({child, child_forms_[static_cast<std::size_t>(c)]});
   }
   return kept;
+}
+
+// Each node's eight children, after the node's form (SetExclusion::
+// children_excluded), in batches of the exclusion test gathered across the
+// nodes: into child_holds_ and child_forms_.
+void OctreeWorker::test_children_of(const std::vector<TestedNode>& level, int depth, EngineStats& stats) {
+  if (stats.depths.size() <= static_cast<std::size_t>(depth) + 1) stats.depths.resize(static_cast<std::size_t>(depth) + 2);
+  stats.depths[static_cast<std::size_t>(depth)].nodes += level.size();
+  child_holds_.assign(8 * level.size(), false);
+  child_forms_.resize(8 * level.size());
+  std::size_t gathered = 0;
+  for (std::size_t i = 0; i < level.size(); ++i) {
+    SetExclusion::Halves halves{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      for (std::size_t h = 0; h < 2; ++h) halves[a][h] = rules::lattice_side(options_.box, a, 2 * level[i].cell[a] + static_cast<std::int64_t>(h), depth + 1);
+    }
+    const unsigned excluded = SetExclusion::children_excluded(level[i].form, set_.functions.size(), halves);
+    for (std::size_t c = 0; c < 8; ++c) {
+      child_forms_[8 * i + c].known = false;
+      if (((excluded >> c) & 1U) != 0) continue;
+      for (std::size_t a = 0; a < 3; ++a) boxes_[a][gathered] = halves[a][(c >> a) & 1];
+      slot_[gathered++] = 8 * i + c;
+      if (gathered < SetExclusion::batch) continue;
+      test_gathered(gathered, stats, depth);
+      gathered = 0;
+    }
+  }
+  test_gathered(gathered, stats, depth);
+}
+
+// The exclusion test on the n gathered children (at depth + 1).
+void OctreeWorker::test_gathered(std::size_t n, EngineStats& stats, int depth) {
+  if (n == 0) return;
+  stats.depths[static_cast<std::size_t>(depth) + 1].interval_evaluations += n;
+  exclusion_.test(n, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), nullptr, forms_.data());
+  for (std::size_t k = 0; k < n; ++k) {
+    child_holds_[slot_[k]] = holds_[k];
+    if (forms_[k].known) child_forms_[slot_[k]] = forms_[k];
+  }
+}
+
+std::vector<TestedNode> OctreeWorker::tested(const std::vector<Cell>& cells, int depth, EngineStats& stats) {
+  if (stats.depths.size() <= static_cast<std::size_t>(depth)) stats.depths.resize(static_cast<std::size_t>(depth) + 1);
+  stats.depths[static_cast<std::size_t>(depth)].interval_evaluations += cells.size();
+  std::vector<TestedNode> nodes;
+  for (std::size_t first = 0; first < cells.size(); first += SetExclusion::batch) {
+    const std::size_t n = std::min(SetExclusion::batch, cells.size() - first);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t a = 0; a < 3; ++a) boxes_[a][i] = rules::lattice_side(options_.box, a, cells[first + i][a], depth);
+    }
+    exclusion_.test(n, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), nullptr, forms_.data());
+    for (std::size_t i = 0; i < n; ++i) nodes.push_back({cells[first + i], forms_[i]});
+  }
+  return nodes;
 }
 
 bool OctreeWorker::in_region(const Cell& cell, int depth) const {

@@ -35,7 +35,13 @@ struct SharedRun {
   void halt(StopReason why);
 };
 
-// The output of one depth-first task.
+// A node that may hold the set, with what its test left for its children.
+struct TestedNode {
+  Cell cell;
+  BoxForm form;
+};
+
+// The output of one task.
 struct TaskResult {
   std::vector<std::span<const CloudPoint>> points;  // in its worker's arena, in order, until copied into the cloud
   EngineStats stats;
@@ -50,14 +56,19 @@ class OctreeWorker {
   OctreeWorker(const OctreeWorker&) = delete;
   OctreeWorker& operator=(const OctreeWorker&) = delete;
 
-  // One depth-first task from a node at `depth` (at most two above the plot
-  // depth) that may hold the set and meets the region.
-  void run_task(const Cell& cell, int depth, TaskResult& out);
+  // One task: the subdivision below a node at `depth` (at most two above
+  // the plot depth) that may hold the set and meets the region, depth-first
+  // but for its last levels (levels_at_a_time).
+  void run_task(const TestedNode& node, int depth, TaskResult& out);
 
   // The children of a node (at least three levels above the plot depth)
-  // that the exclusion test cannot exclude and that meet the region, in
-  // Morton order.
-  std::vector<Cell> surviving_children(const Cell& cell, int depth, EngineStats& stats);
+  // that neither the node's form nor their own test excludes and that meet
+  // the region, in Morton order.
+  std::vector<TestedNode> surviving_children(const TestedNode& node, int depth, EngineStats& stats);
+
+  // Nodes at `depth` with what their tests leave for their children (none
+  // is dropped), as from surviving_children: for a run resumed from them.
+  std::vector<TestedNode> tested(const std::vector<Cell>& cells, int depth, EngineStats& stats);
 
   // Whether the node meets the run's region (true without one).
   bool in_region(const Cell& cell, int depth) const;
@@ -67,7 +78,10 @@ class OctreeWorker {
   void reuse_arena() { arena_.reuse(); }
 
  private:
-  void subdivide(const Cell& cell, int depth, TaskResult& out);
+  void subdivide(const TestedNode& node, int depth, TaskResult& out);
+  void subdivide_by_levels(std::vector<TestedNode> level, int depth, TaskResult& out);
+  void test_children_of(const std::vector<TestedNode>& level, int depth, EngineStats& stats);
+  void test_gathered(std::size_t n, EngineStats& stats, int depth);
   void emit_pending(TaskResult& out);
   std::size_t project_onto_curve(EngineStats& stats);
   std::size_t reserve_points(std::size_t n);
@@ -92,8 +106,21 @@ class OctreeWorker {
   using Column = std::array<double, normal_batch>;
   std::vector<PendingPoint> pending_;
   PointArena arena_;
-  std::array<std::array<isocloud_interval, 8>, 3> boxes_{};
-  std::array<bool, 8> holds_{};
+  // The last levels above the plotting blocks are subdivided a level at a
+  // time, from a node this many levels above them (so at most 512 blocks),
+  // so that each batch of the exclusion test holds the children of many
+  // nodes: those of one node that their parent's form leaves are a few, and
+  // a batch of a few boxes costs a vectorised kernel as much as one of its
+  // lanes' width.
+  static constexpr int levels_at_a_time = 3;
+  // test_children_of's verdicts and forms, 8 i + c for child c of node i,
+  // and the boxes gathered for a batch, with their slots in those.
+  std::vector<bool> child_holds_;
+  std::vector<BoxForm> child_forms_;
+  std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
+  std::array<std::size_t, SetExclusion::batch> slot_{};
+  std::array<bool, SetExclusion::batch> holds_{};
+  std::array<BoxForm, SetExclusion::batch> forms_{};
   std::array<Column, 3> points_{};
   // Each function's value and gradient at points_ (one for a surface).
   std::array<std::array<Column, 4>, 2> values_{};

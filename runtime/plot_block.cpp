@@ -22,7 +22,8 @@ BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, cons
       may_have_poles_(std::any_of(set.functions.begin(), set.functions.end(),
                                   [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
-void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, EngineStats& stats) {
+void BlockPlotter::plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
+                        std::vector<PendingPoint>& out, EngineStats& stats) {
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
   block_ = block;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -30,10 +31,13 @@ void BlockPlotter::plot(const Cell& block, std::vector<PendingPoint>& out, Engin
       axis_[a][static_cast<std::size_t>(i + 1)] =
           rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], 4 * block[a] + i, depth_);
   }
-  if (surviving_parents(stats) == 0) return;
+  parent_holds_ = parents_hold;
+  const auto survivors = static_cast<std::size_t>(std::count(parent_holds_.begin(), parent_holds_.end(), true));
+  stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
+  if (survivors == 0) return;
   evaluate_lattice(stats);
   sample_corners();
-  settle_plotting_nodes(stats);
+  settle_plotting_nodes(parent_forms, stats);
   search_quandaries(stats);
   centroid_count_ = 0;
   for (int p = 0; p < 8; ++p) {
@@ -56,17 +60,6 @@ void BlockPlotter::place_at_centroids(std::vector<PendingPoint>& out) {
   for (std::size_t i = 0; i < centroid_count_; ++i) {
     for (std::size_t a = 0; a < 3; ++a) out[centroid_of_[i]].position[a] = centroids_.centroid[a][i];
   }
-}
-
-// The exclusion test on the block's eight children.
-std::size_t BlockPlotter::surviving_parents(EngineStats& stats) {
-  ++stats.depths[static_cast<std::size_t>(depth_) - 2].nodes;
-  stats.depths[static_cast<std::size_t>(depth_) - 1].interval_evaluations += 8;
-  for (int p = 0; p < 8; ++p) set_box(static_cast<std::size_t>(p), 2 * (p & 1), 2 * ((p >> 1) & 1), 2 * (p >> 2), 2);
-  exclusion_.test(8, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), parent_holds_.data());
-  const auto survivors = static_cast<std::size_t>(std::count(parent_holds_.begin(), parent_holds_.end(), true));
-  stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
-  return survivors;
 }
 
 // Each f_i at the corners of the block's plotting nodes whose parents
@@ -132,13 +125,17 @@ rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) 
 
 // Whether each plotting node holds the set: a sign change of every function
 // at its corners says yes (where f may have poles, unless the exclusion test
-// finds one), an excluded parent says no, and the exclusion test decides the
-// rest, all in one batch. The shell around the block stays unknown.
-void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
+// finds one), an excluded parent says no, and so does the parent's form where
+// it excludes the node (SetExclusion::children_excluded); the exclusion test
+// decides the rest, all in one batch. The shell around the block stays
+// unknown.
+void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats) {
   presence_.fill(Presence::Unknown);
   closeness_measured_ = false;
   cells_.clear();
   for (int p = 0; p < 8; ++p) {
+    const unsigned by_parent =
+        parent_holds_[static_cast<std::size_t>(p)] ? excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p) : 0;
     for (int c = 0; c < 8; ++c) {
       const auto [u, v, w] = plotting_node(p, c);
       Presence& here = presence_[at(u, v, w)];
@@ -146,12 +143,24 @@ void BlockPlotter::settle_plotting_nodes(EngineStats& stats) {
         here = Presence::Absent;
       } else if (rules::changes_sign(sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
         here = Presence::Present;
+      } else if (((by_parent >> c) & 1U) != 0) {
+        here = Presence::Absent;
       } else {
         cells_.push_back(at(u, v, w));
       }
     }
   }
   test_cells(cells_, stats);
+}
+
+// Which children of surviving parent p its form excludes, a bit each.
+unsigned BlockPlotter::excluded_by_parent(const BoxForm& parent, int p) const {
+  SetExclusion::Halves halves{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::size_t first = 2 * ((static_cast<std::size_t>(p) >> a) & 1);
+    for (std::size_t h = 0; h < 2; ++h) halves[a][h] = isocloud_iv_make(axis_[a][first + h + 1], axis_[a][first + h + 2]);
+  }
+  return SetExclusion::children_excluded(parent, set_.functions.size(), halves);
 }
 
 // Whether a plotting node of the block that may hold the set is a
@@ -368,7 +377,7 @@ void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, Eng
     const std::size_t count = std::min(SetExclusion::batch, cells_to_test.size() - first);
     for (std::size_t i = 0; i < count; ++i) {
       const std::size_t n = cells_to_test[first + i];
-      set_box(i, static_cast<int>(n % side) - 1, static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1, 1);
+      set_box(i, static_cast<int>(n % side) - 1, static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1);
     }
     exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), pole_.data());
     for (std::size_t i = 0; i < count; ++i) {
@@ -378,11 +387,11 @@ void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, Eng
   }
 }
 
-// The box of `width` plotting nodes a side from local node (u, v, w).
-void BlockPlotter::set_box(std::size_t slot, int u, int v, int w, int width) {
+// The box of local plotting node (u, v, w).
+void BlockPlotter::set_box(std::size_t slot, int u, int v, int w) {
   const int from[3] = {u, v, w};
   for (std::size_t a = 0; a < 3; ++a)
-    boxes_[a][slot] = isocloud_iv_make(axis_[a][static_cast<std::size_t>(from[a] + 1)], axis_[a][static_cast<std::size_t>(from[a] + 1 + width)]);
+    boxes_[a][slot] = isocloud_iv_make(axis_[a][static_cast<std::size_t>(from[a] + 1)], axis_[a][static_cast<std::size_t>(from[a] + 2)]);
 }
 
 }  // namespace isocloud::runtime

@@ -32,8 +32,11 @@ class BlockPlotter {
   BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options);
 
   // Appends the render points of the plotting nodes of the block at depth
-  // options.depth - 2 that meet the region, in Morton order.
-  void plot(const Cell& block, std::vector<PendingPoint>& out, EngineStats& stats);
+  // options.depth - 2 that meet the region, in Morton order, given whether
+  // each of the block's children may hold the set and what its test left
+  // (SetExclusion::test; eight of each).
+  void plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
+            std::vector<PendingPoint>& out, EngineStats& stats);
 
  private:
   // What is known of a plotting node (or of one in the shell of the block's
@@ -43,11 +46,11 @@ class BlockPlotter {
   static constexpr std::size_t cells = side * side * side;
 
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
-  std::size_t surviving_parents(EngineStats& stats);
   void evaluate_lattice(EngineStats& stats);
   void sample_corners();
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
-  void settle_plotting_nodes(EngineStats& stats);
+  void settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats);
+  unsigned excluded_by_parent(const BoxForm& parent, int p) const;
   void search_quandaries(EngineStats& stats);
   bool quandary(int u, int v, int w) const;
   bool held_across_upper_face(int u, int v, int w) const;
@@ -60,7 +63,7 @@ class BlockPlotter {
   bool excluded_below(int u, int v, int w, EngineStats& stats);
   void measure_closeness(EngineStats& stats);
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
-  void set_box(std::size_t slot, int u, int v, int w, int width);
+  void set_box(std::size_t slot, int u, int v, int w);
   // The corners of local node (u, v, w) nearest to and farthest from the origin.
   std::array<double, 3> lo(int u, int v, int w) const {
     return {axis_[0][static_cast<std::size_t>(u + 1)], axis_[1][static_cast<std::size_t>(v + 1)], axis_[2][static_cast<std::size_t>(w + 1)]};

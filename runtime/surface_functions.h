@@ -11,10 +11,22 @@
 
 namespace isocloud::runtime {
 
+// The start of the mean-value form over a box X with centre c: F(c) and G,
+// enclosing grad f over X. They enclose f over any box B inside X as well,
+// F(c) + G.(B - c), so that a node's children are tested by its form for a
+// few products (docs/algorithm.md, "Children tested by their parent's form").
+struct FormStart {
+  isocloud_interval centre_value;
+  std::array<isocloud_interval, 3> gradient;
+};
+
 // An exclusion test over boxes: out[i] encloses f over box i (NaN bounds: f
-// is defined nowhere there). One per thread, since some tests keep state.
-using BoxEnclosure = std::function<void(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
-                                        const isocloud_interval* z, isocloud_interval* out)>;
+// is defined nowhere there). Where `starts` is given and the test is the
+// mean-value form, it writes starts[i] for each box that it cannot exclude,
+// and returns true; other tests return false. One per thread, since some
+// tests keep state.
+using BoxEnclosure = std::function<bool(std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                        const isocloud_interval* z, isocloud_interval* out, FormStart* starts)>;
 
 // Whether an enclosure leaves room for a zero: the exclusion test's verdict
 // (NaN bounds, f defined nowhere in the box, exclude it).

@@ -39,7 +39,7 @@ std::vector<FaceCell> kept(runtime::BoxEnclosure& enclose, const Face& face, con
     box[static_cast<std::size_t>(face.v)] = isocloud_iv_make(c.v0, c.v1);
     for (std::size_t a = 0; a < 3; ++a) side[a].push_back(box[a]);
   }
-  enclose(cells.size(), side[0].data(), side[1].data(), side[2].data(), out.data());
+  enclose(cells.size(), side[0].data(), side[1].data(), side[2].data(), out.data(), nullptr);
   std::vector<FaceCell> result;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (runtime::may_hold_surface(out[i])) result.push_back(cells[i]);

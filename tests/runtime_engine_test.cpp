@@ -445,3 +445,22 @@ TEST_CASE("resuming a kept octree on a sub-box two levels deeper gives a fresh r
     CHECK_THROWS_AS(runtime::resume(set, coarse.octree, deeper), std::invalid_argument);
   }
 }
+
+// lo + (hi - lo) is not 1.3: the root, kept at depth 4, has the lattice's box in
+// a fresh run and in a resumed one, and so the same form for its children.
+TEST_CASE("resuming from the root's level on a box whose lattice end is not its upper bound gives a fresh run's points") {
+  Surface steiner("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const runtime::SurfaceFunctions f = runtime::compile_surface(steiner.graph, steiner.root, runtime::ExclusionTest::MeanValue);
+  const runtime::ImplicitSet set{{std::cref(f)}, runtime::ObjectKind::Surface, 0};
+  runtime::EngineOptions options;
+  options.box = runtime::Box{{-1.1, -1.1, -1.1}, {1.3, 1.3, 1.3}};
+  options.depth = 4;
+  const runtime::PointCloud coarse = runtime::generate(set, options);
+  REQUIRE(coarse.octree.depth == 0);
+  runtime::EngineOptions deeper = options;
+  deeper.depth = 7;
+  deeper.region = runtime::Box{{-0.2, -0.9, -0.5}, {1.3, 0.4, 1.3}};
+  const runtime::PointCloud resumed = runtime::resume(set, coarse.octree, deeper);
+  CHECK(resumed.points.size() > 100);
+  CHECK(same_points(resumed, runtime::generate(set, deeper)));
+}
