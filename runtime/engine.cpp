@@ -55,12 +55,7 @@ std::vector<TestedNode> first_phase(OctreeWorker& worker, std::vector<TestedNode
       kept.clear();
       for (const TestedNode& node : level) kept.push_back(node.cell);
     }
-    std::vector<TestedNode> next;
-    for (const TestedNode& node : level) {
-      const std::vector<TestedNode> children = worker.surviving_children(node, depth, stats);
-      next.insert(next.end(), children.begin(), children.end());
-    }
-    level = std::move(next);
+    level = worker.surviving_children(level, depth, stats);
     ++depth;
   }
   return level;

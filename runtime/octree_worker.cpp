@@ -42,7 +42,7 @@ void OctreeWorker::subdivide(const TestedNode& node, int depth, TaskResult& out)
   if (run_.stopping()) return;
   if (depth + 2 + levels_at_a_time >= options_.depth) return subdivide_by_levels({node}, depth, out);
   if (depth == run_.kept_depth) out.kept.push_back(node.cell);
-  for (const TestedNode& child : surviving_children(node, depth, out.stats)) subdivide(child, depth + 1, out);
+  for (const TestedNode& child : surviving_children({node}, depth, out.stats)) subdivide(child, depth + 1, out);
 }
 
 // Breadth-first from `level` (nodes at `depth`) to the plotting blocks, in
@@ -54,15 +54,10 @@ void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth,
     if (depth == run_.kept_depth) {
       for (const TestedNode& node : level) out.kept.push_back(node.cell);
     }
-    test_children_of(level, depth, out.stats);
     if (depth + 2 == options_.depth) break;
-    std::vector<TestedNode> next;
-    for (std::size_t i = 0; i < 8 * level.size(); ++i) {
-      const Cell child = child_of(level[i / 8].cell, static_cast<int>(i % 8));
-      if (child_holds_[i] && in_region(child, depth + 1)) next.push_back({child, child_forms_[i]});
-    }
-    level = std::move(next);
+    level = surviving_children(level, depth, out.stats);
   }
+  test_children_of(level, depth, out.stats);
   for (std::size_t i = 0; i < level.size(); ++i) {
     if (run_.stopping()) return;
     std::array<bool, 8> parents{};
@@ -72,13 +67,12 @@ void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth,
   }
 }
 
-std::vector<TestedNode> OctreeWorker::surviving_children(const TestedNode& node, int depth, EngineStats& stats) {
-  test_children_of({node}, depth, stats);
+std::vector<TestedNode> OctreeWorker::surviving_children(const std::vector<TestedNode>& level, int depth, EngineStats& stats) {
+  test_children_of(level, depth, stats);
   std::vector<TestedNode> kept;
-  for (int c = 0; c < 8; ++c) {
-    const Cell child = child_of(node.cell, c);
-    if (child_holds_[static_cast<std::size_t>(c)] && in_region(child, depth + 1))
-      kept.push_back({child, child_forms_[static_cast<std::size_t>(c)]});
+  for (std::size_t i = 0; i < 8 * level.size(); ++i) {
+    const Cell child = child_of(level[i / 8].cell, static_cast<int>(i % 8));
+    if (child_holds_[i] && in_region(child, depth + 1)) kept.push_back({child, child_forms_[i]});
   }
   return kept;
 }

@@ -61,10 +61,10 @@ class OctreeWorker {
   // but for its last levels (levels_at_a_time).
   void run_task(const TestedNode& node, int depth, TaskResult& out);
 
-  // The children of a node (at least three levels above the plot depth)
-  // that neither the node's form nor their own test excludes and that meet
-  // the region, in Morton order.
-  std::vector<TestedNode> surviving_children(const TestedNode& node, int depth, EngineStats& stats);
+  // The children of the nodes of a level (at least three above the plot
+  // depth) that neither their parent's form nor their own test excludes and
+  // that meet the region, in Morton order.
+  std::vector<TestedNode> surviving_children(const std::vector<TestedNode>& level, int depth, EngineStats& stats);
 
   // Nodes at `depth` with what their tests leave for their children (none
   // is dropped), as from surviving_children: for a run resumed from them.

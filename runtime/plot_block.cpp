@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace isocloud::runtime {
 
@@ -134,8 +135,7 @@ void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStat
   closeness_measured_ = false;
   cells_.clear();
   for (int p = 0; p < 8; ++p) {
-    const unsigned by_parent =
-        parent_holds_[static_cast<std::size_t>(p)] ? excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p) : 0;
+    std::optional<unsigned> by_parent;  // found when a child needs it
     for (int c = 0; c < 8; ++c) {
       const auto [u, v, w] = plotting_node(p, c);
       Presence& here = presence_[at(u, v, w)];
@@ -143,10 +143,13 @@ void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStat
         here = Presence::Absent;
       } else if (rules::changes_sign(sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
         here = Presence::Present;
-      } else if (((by_parent >> c) & 1U) != 0) {
-        here = Presence::Absent;
       } else {
-        cells_.push_back(at(u, v, w));
+        if (!by_parent) by_parent = excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p);
+        if (((*by_parent >> c) & 1U) != 0) {
+          here = Presence::Absent;
+        } else {
+          cells_.push_back(at(u, v, w));
+        }
       }
     }
   }
@@ -344,10 +347,15 @@ bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
 void BlockPlotter::measure_closeness(EngineStats& stats) {
   if (closeness_measured_) return;
   closeness_measured_ = true;
+  // The centres' coordinates, rules::node_centre's, an axis at a time.
+  std::array<std::array<double, side>, 3> centre{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t i = 0; i < side; ++i) centre[a][i] = 0.5 * (axis_[a][i] + axis_[a][i + 1]);
+  }
   for (std::size_t n = 0; n < cells; ++n) {
-    const int u = static_cast<int>(n % side) - 1, v = static_cast<int>((n / side) % side) - 1, w = static_cast<int>(n / (side * side)) - 1;
-    const std::array<double, 3> c = rules::node_centre(lo(u, v, w), hi(u, v, w));
-    for (std::size_t a = 0; a < 3; ++a) points_[a][n] = c[a];
+    points_[0][n] = centre[0][n % side];
+    points_[1][n] = centre[1][(n / side) % side];
+    points_[2][n] = centre[2][n / (side * side)];
   }
   const std::size_t count = set_.functions.size();
   stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += cells * count;
