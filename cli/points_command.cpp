@@ -37,7 +37,7 @@ void write_stats(const runtime::PointCloud& cloud, const std::string& path) {
   for (std::size_t d = 0; d < cloud.stats.depths.size(); ++d) {
     const runtime::DepthStats& s = cloud.stats.depths[d];
     depths.push_back({{"depth", d}, {"nodes", s.nodes}, {"interval_evaluations", s.interval_evaluations},
-                      {"point_evaluations", s.point_evaluations}});
+                      {"excluded_by_parent", s.excluded_by_parent}, {"point_evaluations", s.point_evaluations}});
   }
   const nlohmann::json j = {{"points", cloud.points.size()},
                             {"seconds", cloud.stats.seconds},

@@ -215,7 +215,8 @@ void ReplSession::print_stats() {
        << (s.stopped == runtime::StopReason::Finished ? "" : "; stopped: " + stop_reason_text(s.stopped)) << "\n";
   for (std::size_t d = 0; d < s.depths.size(); ++d)
     out_ << "  depth " << d << ": " << s.depths[d].nodes << " nodes, " << s.depths[d].interval_evaluations
-         << " exclusion tests, " << s.depths[d].point_evaluations << " point evaluations\n";
+         << " exclusion tests, " << s.depths[d].excluded_by_parent << " excluded by their parent's form, "
+         << s.depths[d].point_evaluations << " point evaluations\n";
 }
 
 void ReplSession::evaluate(const std::string& text) {

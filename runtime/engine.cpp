@@ -29,6 +29,7 @@ void merge(EngineStats& into, const EngineStats& part) {
   for (std::size_t d = 0; d < part.depths.size(); ++d) {
     into.depths[d].nodes += part.depths[d].nodes;
     into.depths[d].interval_evaluations += part.depths[d].interval_evaluations;
+    into.depths[d].excluded_by_parent += part.depths[d].excluded_by_parent;
     into.depths[d].point_evaluations += part.depths[d].point_evaluations;
   }
   into.plotting_nodes += part.plotting_nodes;

@@ -74,6 +74,7 @@ using PointList = std::vector<CloudPoint, LargeAllocator<CloudPoint>>;
 struct DepthStats {
   std::uint64_t nodes = 0;               // nodes whose children were tested
   std::uint64_t interval_evaluations = 0;  // exclusion tests of boxes
+  std::uint64_t excluded_by_parent = 0;    // boxes their parent's form excluded, untested (docs/algorithm.md)
   std::uint64_t point_evaluations = 0;
 };
 

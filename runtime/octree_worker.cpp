@@ -1,6 +1,7 @@
 #include "octree_worker.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace isocloud::runtime {
@@ -92,6 +93,7 @@ void OctreeWorker::test_children_of(const std::vector<TestedNode>& level, int de
       for (std::size_t h = 0; h < 2; ++h) halves[a][h] = rules::lattice_side(options_.box, a, 2 * level[i].cell[a] + static_cast<std::int64_t>(h), depth + 1);
     }
     const unsigned excluded = SetExclusion::children_excluded(level[i].form, set_.functions.size(), halves);
+    stats.depths[static_cast<std::size_t>(depth) + 1].excluded_by_parent += static_cast<std::uint64_t>(std::popcount(excluded));
     for (std::size_t c = 0; c < 8; ++c) {
       child_forms_[8 * i + c].known = false;
       if (((excluded >> c) & 1U) != 0) continue;

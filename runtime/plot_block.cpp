@@ -147,6 +147,7 @@ void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStat
         if (!by_parent) by_parent = excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p);
         if (((*by_parent >> c) & 1U) != 0) {
           here = Presence::Absent;
+          ++stats.depths[static_cast<std::size_t>(depth_)].excluded_by_parent;
         } else {
           cells_.push_back(at(u, v, w));
         }

@@ -33,7 +33,7 @@ TEST_CASE("points writes a binary PLY cloud and JSON statistics") {
   CHECK(ply[body + 25] == 6);  // the first point's depth
   const std::string stats = read_file(file(dir, "s.json"));
   for (const char* key : {"\"points\"", "\"seconds\"", "\"depths\"", "\"nodes\"", "\"interval_evaluations\"",
-                          "\"point_evaluations\""})
+                          "\"excluded_by_parent\"", "\"point_evaluations\""})
     CHECK(stats.find(key) != std::string::npos);
 }
 

@@ -251,6 +251,27 @@ TEST_CASE("property: the sign-change points are exactly the grid's sign-change c
   }
 }
 
+// docs/algorithm.md, "Children tested by their parent's form".
+TEST_CASE("above the plot depth every child is tested or excluded by its parent's form, which only the mean-value test has") {
+  Surface steiner("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
+  const int depth = 8;
+  for (auto test : {runtime::ExclusionTest::MeanValue, runtime::ExclusionTest::Interval}) {
+    const runtime::PointCloud cloud = run(steiner, depth, 1.0, true, test);
+    std::uint64_t by_parent = 0;
+    for (int d = 1; d < depth; ++d) {
+      const runtime::DepthStats& s = cloud.stats.depths[static_cast<std::size_t>(d)];
+      CHECK(s.interval_evaluations + s.excluded_by_parent == 8 * cloud.stats.depths[static_cast<std::size_t>(d) - 1].nodes);
+      by_parent += s.excluded_by_parent;
+    }
+    by_parent += cloud.stats.depths[depth].excluded_by_parent;
+    if (test == runtime::ExclusionTest::MeanValue) {
+      CHECK(by_parent > 10000);
+    } else {
+      CHECK(by_parent == 0);
+    }
+  }
+}
+
 TEST_CASE("the same point set with 1 and 2 threads") {
   Surface s("x^2 y^2 + y^2 z^2 + z^2 x^2 - x y z");
   const runtime::PointCloud one = run(s, 7, 1.0, true, runtime::ExclusionTest::Interval, 1);
