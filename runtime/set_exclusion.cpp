@@ -14,16 +14,21 @@ void SetExclusion::test(std::size_t n, const isocloud_interval* x, const isoclou
                         bool* holds, bool* pole, BoxForm* forms) {
   for (std::size_t i = 0; i < n; ++i) holds[i] = true;
   if (pole != nullptr) std::fill(pole, pole + n, false);
-  bool known = forms != nullptr;
+  // A function whose test has no form gets unbounded starts, from which
+  // children_excluded concludes nothing: a curve's other function still may.
+  const isocloud_interval entire = isocloud_iv_entire();
+  const FormStart none{entire, {entire, entire, entire}};
+  bool known = false;
   for (std::size_t k = 0; k < enclosures_.size(); ++k) {
-    known = enclosures_[k](n, x, y, z, out_.data(), forms != nullptr ? starts_.data() : nullptr) && known;
+    const bool wrote = enclosures_[k](n, x, y, z, out_.data(), forms != nullptr ? starts_.data() : nullptr);
     for (std::size_t i = 0; i < n; ++i) holds[i] = holds[i] && may_hold_surface(out_[i]);
     if (pole != nullptr) {
       for (std::size_t i = 0; i < n; ++i) pole[i] = pole[i] || may_hold_pole(out_[i]);
     }
-    if (!known) continue;
+    if (forms == nullptr) continue;
+    known = known || wrote;
     for (std::size_t i = 0; i < n; ++i) {
-      if (holds[i]) forms[i].functions[k] = starts_[i];
+      if (holds[i]) forms[i].functions[k] = wrote ? starts_[i] : none;
     }
   }
   if (forms == nullptr) return;

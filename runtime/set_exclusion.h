@@ -12,7 +12,8 @@
 namespace isocloud::runtime {
 
 // What a box's test leaves for the boxes inside it: its centre and each
-// function's FormStart, where every function's test is the mean-value form.
+// function's FormStart, where some function's test is the mean-value form
+// (the others' starts are unbounded).
 struct BoxForm {
   std::array<double, 3> centre{};
   std::array<FormStart, max_set_functions> functions{};
