@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "isocloud/runtime/surface_functions.h"
@@ -112,10 +113,11 @@ inline double set_closeness(std::span<const double> per_function);
 inline bool meets(const Box& region, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 // The definitions, inline: they run for every plotting node.
+// Without branches, so that a loop over many values is vectorised.
 inline std::uint8_t sample_bits(double v) {
-  const bool finite = std::isfinite(v);
-  return static_cast<std::uint8_t>((finite && v <= 0 ? AtMostZero : 0) | (finite && v >= 0 ? AtLeastZero : 0) |
-                                   (finite ? Finite : 0) | (v == 0 ? Zero : 0));
+  const bool finite = std::fabs(v) <= std::numeric_limits<double>::max();
+  return static_cast<std::uint8_t>((finite & (v <= 0)) * AtMostZero | (finite & (v >= 0)) * AtLeastZero |
+                                   finite * Finite | (v == 0) * Zero);
 }
 
 inline std::uint8_t sample_bits(const Corners& corner) {
