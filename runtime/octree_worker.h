@@ -104,7 +104,7 @@ class OctreeWorker {
   // batch runs long; a curve's are projected block by block.
   static constexpr std::size_t normal_batch = 1024;
   using Column = std::array<double, normal_batch>;
-  std::vector<PendingPoint> pending_;
+  PendingPoints pending_;
   PointArena arena_;
   // The last levels above the plotting blocks are subdivided a level at a
   // time, from a node this many levels above them (so at most 512 blocks),

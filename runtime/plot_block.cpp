@@ -24,7 +24,7 @@ BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, cons
                                   [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
 void BlockPlotter::plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
-                        std::vector<PendingPoint>& out, EngineStats& stats) {
+                        PendingPoints& out, EngineStats& stats) {
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
   block_ = block;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -55,7 +55,7 @@ void BlockPlotter::plot(const Cell& block, const std::array<bool, 8>& parents_ho
 
 // The render points that emit left at their nodes' centres for the
 // centroid, all of the block's in one batch.
-void BlockPlotter::place_at_centroids(std::vector<PendingPoint>& out) {
+void BlockPlotter::place_at_centroids(PendingPoints& out) {
   if (centroid_count_ == 0) return;
   rules::edge_root_centroids(centroid_count_, centroids_);
   for (std::size_t i = 0; i < centroid_count_; ++i) {
@@ -215,18 +215,25 @@ bool BlockPlotter::held_across_upper_face(int u, int v, int w) const {
   return false;
 }
 
-void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats) {
+// The point is written in place: one built on the stack and copied in was
+// read back by wide loads from the narrow stores that wrote it (a
+// store-forwarding stall, half of this function's time).
+void BlockPlotter::emit(int u, int v, int w, PendingPoints& out, EngineStats& stats) {
   ++stats.plotting_nodes;
+  PendingPoint& point = out.emplace_back();
+  if (!make_point(u, v, w, out.size() - 1, point, stats)) out.pop_back();
+}
+
+// Sets every field of the point of plotting node (u, v, w), out[index], or
+// says that the node holds none.
+bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats) {
   const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
-  // Not value-initialised: zeroing all of it (a rep stos) cost an eighth of
-  // emit. Each way below sets every field.
-  PendingPoint point;
   point.corner_spread = {};
   const bool surface = set_.functions.size() == 1;
   if (rules::changes_sign(sampled)) {
     if (surface && (sampled & rules::Zero) != 0 && held_across_upper_face(u, v, w)) {
       ++stats.shared;
-      return;
+      return false;
     }
     const rules::Corners first = corners(0, u, v, w);
     // A curve's singular rule reads its functions' corner spreads.
@@ -234,19 +241,19 @@ void BlockPlotter::emit(int u, int v, int w, std::vector<PendingPoint>& out, Eng
     // A curve's render point starts at the centre, to be projected onto
     // it; a surface's moves to the centroid in place_at_centroids.
     point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
-    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(out.size(), u, v, w, first);
+    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(index, u, v, w, first);
     point.flags = SignChange;
     point.corners_known = surface;
     point.node = surface ? NodeCorners{lo(u, v, w), hi(u, v, w), first} : NodeCorners{};
-  } else if ((sampled & rules::Finite) == 0) {
+    return true;
+  }
+  if ((sampled & rules::Finite) == 0) {
     // No finite value at any corner (f overflows there, or has a pole):
     // nothing says where in the node a zero would be, so it holds no point.
     ++stats.pruned;
-    return;
-  } else if (!keep_quandary(u, v, w, point, stats)) {
-    return;
+    return false;
   }
-  out.push_back(point);
+  return keep_quandary(u, v, w, point, stats);
 }
 
 void BlockPlotter::to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner) {

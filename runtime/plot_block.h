@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "isocloud/runtime/engine.h"
+#include "isocloud/runtime/large_allocator.h"
 #include "isocloud/runtime/plotting_rules.h"
 #include "quandary_search.h"
 #include "set_exclusion.h"
@@ -27,6 +28,10 @@ struct PendingPoint {
   NodeCorners node;
 };
 
+// Default-initialised (LargeAllocator), so that a point is written once, in
+// place (BlockPlotter::emit).
+using PendingPoints = std::vector<PendingPoint, LargeAllocator<PendingPoint>>;
+
 class BlockPlotter {
  public:
   BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options);
@@ -36,7 +41,7 @@ class BlockPlotter {
   // each of the block's children may hold the set and what its test left
   // (SetExclusion::test; eight of each).
   void plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
-            std::vector<PendingPoint>& out, EngineStats& stats);
+            PendingPoints& out, EngineStats& stats);
 
  private:
   // What is known of a plotting node (or of one in the shell of the block's
@@ -54,10 +59,11 @@ class BlockPlotter {
   void search_quandaries(EngineStats& stats);
   bool quandary(int u, int v, int w) const;
   bool held_across_upper_face(int u, int v, int w) const;
-  void emit(int u, int v, int w, std::vector<PendingPoint>& out, EngineStats& stats);
+  void emit(int u, int v, int w, PendingPoints& out, EngineStats& stats);
+  bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats);
   // Queues out[point] for the centroid of node (u, v, w)'s edge roots.
   void to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner);
-  void place_at_centroids(std::vector<PendingPoint>& out);
+  void place_at_centroids(PendingPoints& out);
   bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
   bool excluded_below(int u, int v, int w, EngineStats& stats);
