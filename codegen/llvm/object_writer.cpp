@@ -46,12 +46,42 @@ Pipeline pipeline_for(const KernelSet& set, const std::vector<KernelGroup>& grou
   return set.vectorized_intervals && boxes ? Pipeline::BoxBlocks : Pipeline::Standard;
 }
 
+// The length of the program that an interval group's kernels evaluate on
+// boxes; 0 for the point and gradient groups.
+std::size_t box_program_instructions(const KernelSources& s, KernelGroup group) {
+  switch (group) {
+    case KernelGroup::Values:
+    case KernelGroup::Gradient: return 0;
+    case KernelGroup::Interval:
+    case KernelGroup::MeanValueCentres: return s.value.instructions().size();
+    case KernelGroup::MeanValue:
+    case KernelGroup::MeanValueParts:
+    case KernelGroup::Ray: return s.with_gradient.instructions().size();
+  }
+  return 0;
+}
+
+// The interval kernels of long programs get LLVM's Less code generation,
+// not Aggressive: Boy's engine set (interval programs of 70 and 163
+// instructions) then compiled in 0.193 s rather than 0.203, its kernels as
+// fast to within the noise (the parts kernel 2% slower). Short programs
+// compile in a tenth of a second either way, and Less made Mitre's parts
+// kernel 13% slower; point and gradient kernels compile in milliseconds.
+constexpr std::size_t min_less_codegen_instructions = 64;
+
+llvm::CodeGenOptLevel codegen_level(const KernelSources& sources, const std::vector<KernelGroup>& groups) {
+  const bool long_program = std::any_of(groups.begin(), groups.end(), [&](KernelGroup g) {
+    return box_program_instructions(sources, g) >= min_less_codegen_instructions;
+  });
+  return long_program ? llvm::CodeGenOptLevel::Less : llvm::CodeGenOptLevel::Aggressive;
+}
+
 // The kernels of `groups`, optimised, as an object file or IR text; in a
 // context and with a target machine of its own, so that groups can be
 // compiled on threads at once.
 std::string compile_groups(const KernelSources& sources, const KernelSet& set, std::string_view name,
                            const std::vector<KernelGroup>& groups, std::string_view tag, bool as_text) {
-  auto machine = host_target_machine(true);
+  auto machine = host_target_machine(true, codegen_level(sources, groups));
   llvm::LLVMContext context;
   llvm::Module module(std::string(name), context);
   prepare_module(module, *machine);

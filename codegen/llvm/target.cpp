@@ -23,7 +23,7 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic) {
+std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic, llvm::CodeGenOptLevel level) {
   static std::once_flag initialised;
   std::call_once(initialised, [] {
     llvm::InitializeNativeTarget();
@@ -32,7 +32,7 @@ std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic) {
   });
   auto builder = llvm::orc::JITTargetMachineBuilder::detectHost();
   if (!builder) throw std::runtime_error("LLVM cannot describe the host: " + llvm::toString(builder.takeError()));
-  builder->setCodeGenOptLevel(llvm::CodeGenOptLevel::Aggressive);
+  builder->setCodeGenOptLevel(level);
   if (pic) builder->setRelocationModel(llvm::Reloc::PIC_);
   auto machine = builder->createTargetMachine();
   if (!machine) throw std::runtime_error("LLVM has no target machine for the host: " + llvm::toString(machine.takeError()));

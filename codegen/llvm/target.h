@@ -10,10 +10,11 @@
 
 namespace isocloud::codegen::llvm_backend {
 
-// A TargetMachine for the host CPU and all its features, at the highest
-// optimisation level; position-independent code when `pic` (for emitted
-// objects and shared libraries). Initialises LLVM's native target once.
-std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic);
+// A TargetMachine for the host CPU and all its features, generating code at
+// `level`; position-independent code when `pic` (for emitted objects and
+// shared libraries). Initialises LLVM's native target once.
+std::unique_ptr<llvm::TargetMachine> host_target_machine(bool pic,
+                                                         llvm::CodeGenOptLevel level = llvm::CodeGenOptLevel::Aggressive);
 
 // Gives the module the machine's data layout and triple, and its context a
 // diagnostic handler that keeps the optimisers' remarks to itself.
