@@ -59,12 +59,20 @@ void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth,
     level = surviving_children(level, depth, out.stats);
   }
   test_children_of(level, depth, out.stats);
-  for (std::size_t i = 0; i < level.size(); ++i) {
+  // A curve's points are projected block by block (CurveProjector::capacity).
+  const bool curve = set_.functions.size() == 2;
+  const std::size_t at_a_time = curve ? 1 : BlockPlotter::blocks_at_a_time;
+  for (std::size_t first = 0; first < level.size(); first += at_a_time) {
     if (run_.stopping()) return;
-    std::array<bool, 8> parents{};
-    for (std::size_t c = 0; c < 8; ++c) parents[c] = child_holds_[8 * i + c];
-    plotter_.plot(level[i].cell, parents, child_forms_.data() + 8 * i, pending_, out.stats);
-    if (set_.functions.size() == 2 || pending_.size() + 64 > normal_batch) emit_pending(out);
+    const std::size_t count = std::min(at_a_time, level.size() - first);
+    std::array<Cell, BlockPlotter::blocks_at_a_time> blocks{};
+    std::array<bool, 8 * BlockPlotter::blocks_at_a_time> parents{};
+    for (std::size_t i = 0; i < count; ++i) {
+      blocks[i] = level[first + i].cell;
+      for (std::size_t c = 0; c < 8; ++c) parents[8 * i + c] = child_holds_[8 * (first + i) + c];
+    }
+    plotter_.plot(blocks.data(), count, parents.data(), child_forms_.data() + 8 * first, pending_, out.stats);
+    if (curve || pending_.size() + 64 * at_a_time > normal_batch) emit_pending(out);
   }
 }
 

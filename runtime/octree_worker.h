@@ -100,8 +100,8 @@ class OctreeWorker {
   std::array<double, 3> sides_{};  // of a plotting node
   double cell_size_;               // of a plotting node: its largest side
   // A surface's pending points wait for their normals until this many
-  // (less a block's worth) have gathered, across blocks, so that the gradient
-  // batch runs long; a curve's are projected block by block.
+  // (less a plotter call's worth) have gathered, across blocks, so that the
+  // gradient batch runs long; a curve's are projected block by block.
   static constexpr std::size_t normal_batch = 1024;
   using Column = std::array<double, normal_batch>;
   PendingPoints pending_;

@@ -23,29 +23,47 @@ BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, cons
       may_have_poles_(std::any_of(set.functions.begin(), set.functions.end(),
                                   [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
-void BlockPlotter::plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
+void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
                         PendingPoints& out, EngineStats& stats) {
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
-  block_ = block;
+  cells_.clear();
+  for (std::size_t j = 0; j < count; ++j) {
+    b_ = &blocks_[j];
+    start_block(blocks[j], parents_hold + 8 * j);
+    const auto survivors = static_cast<std::size_t>(std::count(b_->parent_holds.begin(), b_->parent_holds.end(), true));
+    stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
+    if (survivors == 0) continue;
+    evaluate_lattice(stats);
+    sample_corners();
+    settle_plotting_nodes(parent_forms + 8 * j, stats);
+  }
+  test_cells(cells_, stats);
+  for (std::size_t j = 0; j < count; ++j) {
+    b_ = &blocks_[j];
+    if (std::find(b_->parent_holds.begin(), b_->parent_holds.end(), true) != b_->parent_holds.end()) plot_settled(out, stats);
+  }
+}
+
+void BlockPlotter::start_block(const Cell& cell, const bool* parents_hold) {
+  b_->cell = cell;
   for (std::size_t a = 0; a < 3; ++a) {
     for (int i = -1; i <= side - 1; ++i)
-      axis_[a][static_cast<std::size_t>(i + 1)] =
-          rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], 4 * block[a] + i, depth_);
+      b_->axis[a][static_cast<std::size_t>(i + 1)] =
+          rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], 4 * cell[a] + i, depth_);
   }
-  parent_holds_ = parents_hold;
-  const auto survivors = static_cast<std::size_t>(std::count(parent_holds_.begin(), parent_holds_.end(), true));
-  stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
-  if (survivors == 0) return;
-  evaluate_lattice(stats);
-  sample_corners();
-  settle_plotting_nodes(parent_forms, stats);
+  std::copy(parents_hold, parents_hold + 8, b_->parent_holds.begin());
+}
+
+// The points of the current block, whose plotting nodes are settled.
+void BlockPlotter::plot_settled(PendingPoints& out, EngineStats& stats) {
+  closeness_measured_ = false;
   search_quandaries(stats);
   centroid_count_ = 0;
   for (int p = 0; p < 8; ++p) {
-    if (!parent_holds_[static_cast<std::size_t>(p)]) continue;
+    if (!b_->parent_holds[static_cast<std::size_t>(p)]) continue;
     for (int c = 0; c < 8; ++c) {
       const auto [u, v, w] = plotting_node(p, c);
-      if (presence_[at(u, v, w)] != Presence::Present) continue;
+      if (b_->presence[at(u, v, w)] != Presence::Present) continue;
       if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
       emit(u, v, w, out, stats);
     }
@@ -70,7 +88,7 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
   // of three on each of three planes.
   std::array<std::array<std::uint8_t, 5>, 5> needed{};
   for (std::size_t p = 0; p < 8; ++p) {
-    if (!parent_holds_[p]) continue;
+    if (!b_->parent_holds[p]) continue;
     const std::size_t u = 2 * (p & 1), v = 2 * ((p >> 1) & 1), w = 2 * (p >> 2);
     for (std::size_t dw = 0; dw < 3; ++dw) {
       for (std::size_t dv = 0; dv < 3; ++dv) needed[w + dw][v + dv] = static_cast<std::uint8_t>(needed[w + dw][v + dv] | (7U << u));
@@ -82,16 +100,16 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
       for (std::size_t u = 0; u < 5; ++u) {
         if (((needed[w][v] >> u) & 1) == 0) continue;
         lattice_index_[n] = u + 5 * v + 25 * w;
-        points_[0][n] = axis_[0][u + 1];
-        points_[1][n] = axis_[1][v + 1];
-        points_[2][n] = axis_[2][w + 1];
+        points_[0][n] = b_->axis[0][u + 1];
+        points_[1][n] = b_->axis[1][v + 1];
+        points_[2][n] = b_->axis[2][w + 1];
         ++n;
       }
     }
   }
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
     set_.functions[k].get().batch(n, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data());
-    for (std::size_t j = 0; j < n; ++j) lattice_[k][lattice_index_[j]] = values_[0][j];
+    for (std::size_t j = 0; j < n; ++j) b_->lattice[k][lattice_index_[j]] = values_[0][j];
   }
   stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += n * set_.functions.size();
 }
@@ -99,17 +117,17 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
 // Point sampling for all 64 plotting nodes at once: each corner's bits are
 // found once, and a node's are its eight corners' or'ed.
 void BlockPlotter::sample_corners() {
-  sampled_.fill(0xff);
+  b_->sampled.fill(0xff);
   std::array<std::uint8_t, 125> bits{};
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
-    for (std::size_t n = 0; n < 125; ++n) bits[n] = rules::sample_bits(lattice_[k][n]);
+    for (std::size_t n = 0; n < 125; ++n) bits[n] = rules::sample_bits(b_->lattice[k][n]);
     for (std::size_t w = 0; w < 4; ++w) {
       for (std::size_t v = 0; v < 4; ++v) {
         for (std::size_t u = 0; u < 4; ++u) {
           const std::size_t c = u + 5 * v + 25 * w;
           const auto node = static_cast<std::uint8_t>(bits[c] | bits[c + 1] | bits[c + 5] | bits[c + 6] | bits[c + 25] |
                                                       bits[c + 26] | bits[c + 30] | bits[c + 31]);
-          sampled_[u + 4 * v + 16 * w] &= node;
+          b_->sampled[u + 4 * v + 16 * w] &= node;
         }
       }
     }
@@ -120,7 +138,7 @@ rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) 
   rules::Corners corner{};
   for (int k = 0; k < 8; ++k)
     corner[static_cast<std::size_t>(k)] =
-        lattice_[function][static_cast<std::size_t>((u + (k & 1)) + 5 * (v + ((k >> 1) & 1)) + 25 * (w + (k >> 2)))];
+        b_->lattice[function][static_cast<std::size_t>((u + (k & 1)) + 5 * (v + ((k >> 1) & 1)) + 25 * (w + (k >> 2)))];
   return corner;
 }
 
@@ -128,20 +146,18 @@ rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) 
 // at its corners says yes (where f may have poles, unless the exclusion test
 // finds one), an excluded parent says no, and so does the parent's form where
 // it excludes the node (SetExclusion::children_excluded); the exclusion test
-// decides the rest, all in one batch. The shell around the block stays
-// unknown.
+// decides the rest, gathered into cells_ for one batch over the call's
+// blocks. The shell around the block stays unknown.
 void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats) {
-  presence_.fill(Presence::Unknown);
-  closeness_measured_ = false;
-  cells_.clear();
+  b_->presence.fill(Presence::Unknown);
   for (int p = 0; p < 8; ++p) {
     std::optional<unsigned> by_parent;  // found when a child needs it
     for (int c = 0; c < 8; ++c) {
       const auto [u, v, w] = plotting_node(p, c);
-      Presence& here = presence_[at(u, v, w)];
-      if (!parent_holds_[static_cast<std::size_t>(p)]) {
+      Presence& here = b_->presence[at(u, v, w)];
+      if (!b_->parent_holds[static_cast<std::size_t>(p)]) {
         here = Presence::Absent;
-      } else if (rules::changes_sign(sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
+      } else if (rules::changes_sign(b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
         here = Presence::Present;
       } else {
         if (!by_parent) by_parent = excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p);
@@ -149,12 +165,11 @@ void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStat
           here = Presence::Absent;
           ++stats.depths[static_cast<std::size_t>(depth_)].excluded_by_parent;
         } else {
-          cells_.push_back(at(u, v, w));
+          cells_.push_back(cell_of(current(), at(u, v, w)));
         }
       }
     }
   }
-  test_cells(cells_, stats);
 }
 
 // Which children of surviving parent p its form excludes, a bit each.
@@ -162,7 +177,7 @@ unsigned BlockPlotter::excluded_by_parent(const BoxForm& parent, int p) const {
   SetExclusion::Halves halves{};
   for (std::size_t a = 0; a < 3; ++a) {
     const std::size_t first = 2 * ((static_cast<std::size_t>(p) >> a) & 1);
-    for (std::size_t h = 0; h < 2; ++h) halves[a][h] = isocloud_iv_make(axis_[a][first + h + 1], axis_[a][first + h + 2]);
+    for (std::size_t h = 0; h < 2; ++h) halves[a][h] = isocloud_iv_make(b_->axis[a][first + h + 1], b_->axis[a][first + h + 2]);
   }
   return SetExclusion::children_excluded(parent, set_.functions.size(), halves);
 }
@@ -170,7 +185,7 @@ unsigned BlockPlotter::excluded_by_parent(const BoxForm& parent, int p) const {
 // Whether a plotting node of the block that may hold the set is a
 // quandary: no sign change of every function, though some corner is finite.
 bool BlockPlotter::quandary(int u, int v, int w) const {
-  const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   return !rules::changes_sign(sampled) && (sampled & rules::Finite) != 0;
 }
 
@@ -184,13 +199,13 @@ void BlockPlotter::search_quandaries(EngineStats& stats) {
   std::size_t n = 0;
   for (int node = 0; node < 64; ++node) {
     const int u = node & 3, v = (node >> 2) & 3, w = node >> 4;
-    if (presence_[at(u, v, w)] != Presence::Present || !quandary(u, v, w)) continue;
+    if (b_->presence[at(u, v, w)] != Presence::Present || !quandary(u, v, w)) continue;
     if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
     const rules::Corners corner = corners(0, u, v, w);
     QuandarySearch::Node& q = quandaries_[n];
     q.lo = lo(u, v, w);
     q.hi = hi(u, v, w);
-    q.sign = (sampled_[static_cast<std::size_t>(node)] & rules::AtLeastZero) != 0 ? 1.0 : -1.0;
+    q.sign = (b_->sampled[static_cast<std::size_t>(node)] & rules::AtLeastZero) != 0 ? 1.0 : -1.0;
     q.nearest_value = INFINITY;
     for (std::size_t k = 0; k < 8; ++k) {
       if (!(std::fabs(corner[k]) < std::fabs(q.nearest_value))) continue;
@@ -210,7 +225,7 @@ bool BlockPlotter::held_across_upper_face(int u, int v, int w) const {
   const int local[3] = {u, v, w};
   const std::int64_t last = (std::int64_t{1} << depth_) - 1;
   for (std::size_t a = 0; a < 3; ++a) {
-    if (((axes >> a) & 1) != 0 && 4 * block_[a] + local[a] < last) return true;
+    if (((axes >> a) & 1) != 0 && 4 * b_->cell[a] + local[a] < last) return true;
   }
   return false;
 }
@@ -227,7 +242,7 @@ void BlockPlotter::emit(int u, int v, int w, PendingPoints& out, EngineStats& st
 // Sets every field of the point of plotting node (u, v, w), out[index], or
 // says that the node holds none.
 bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats) {
-  const std::uint8_t sampled = sampled_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   point.corner_spread = {};
   const bool surface = set_.functions.size() == 1;
   if (rules::changes_sign(sampled)) {
@@ -312,12 +327,12 @@ bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
   for (int n = 0; n < 27; ++n) {
     const std::size_t other = at(u + n % 3 - 1, v + (n / 3) % 3 - 1, w + n / 9 - 1);
     if (n == 13 || !(closeness_[other] < own)) continue;  // NaN is not closer
-    if (presence_[other] == Presence::Unknown) cells_.push_back(other);
-    present += presence_[other] == Presence::Present;
+    if (b_->presence[other] == Presence::Unknown) cells_.push_back(cell_of(current(), other));
+    present += b_->presence[other] == Presence::Present;
   }
   if (!rules::false_positive(present) && rules::false_positive(present + static_cast<int>(cells_.size()))) {
     test_cells(cells_, stats);
-    for (std::size_t other : cells_) present += presence_[other] == Presence::Present;
+    for (std::size_t other : cells_) present += b_->presence[other % cells] == Presence::Present;
   }
   return rules::false_positive(present);
 }
@@ -330,7 +345,7 @@ bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
 bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
   const int local[3] = {u, v, w};
   std::array<std::int64_t, 3> node{};
-  for (std::size_t a = 0; a < 3; ++a) node[a] = 4 * block_[a] + local[a];
+  for (std::size_t a = 0; a < 3; ++a) node[a] = 4 * b_->cell[a] + local[a];
   for (int c = 0; c < 8; ++c) {
     for (std::size_t a = 0; a < 3; ++a) boxes_[a][static_cast<std::size_t>(c)] = rules::lattice_side(options_.box, a, 2 * node[a] + ((c >> a) & 1), depth_ + 1);
   }
@@ -358,7 +373,7 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
   // The centres' coordinates, rules::node_centre's, an axis at a time.
   std::array<std::array<double, side>, 3> centre{};
   for (std::size_t a = 0; a < 3; ++a) {
-    for (std::size_t i = 0; i < side; ++i) centre[a][i] = 0.5 * (axis_[a][i] + axis_[a][i + 1]);
+    for (std::size_t i = 0; i < side; ++i) centre[a][i] = 0.5 * (b_->axis[a][i] + b_->axis[a][i + 1]);
   }
   for (std::size_t n = 0; n < cells; ++n) {
     points_[0][n] = centre[0][n % side];
@@ -384,30 +399,32 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
   }
 }
 
-// The exclusion test on the given cells (indices from at()), batched. Where f
-// may have poles, an enclosure unbounded both ways may be one: a sign change
+// The exclusion test on the given cells (cell_of), batched. Where f may
+// have poles, an enclosure unbounded both ways may be one: a sign change
 // there may be a jump through infinity, not a zero, and the node is dropped.
 void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, EngineStats& stats) {
   stats.depths[static_cast<std::size_t>(depth_)].interval_evaluations += cells_to_test.size();
   for (std::size_t first = 0; first < cells_to_test.size(); first += SetExclusion::batch) {
     const std::size_t count = std::min(SetExclusion::batch, cells_to_test.size() - first);
     for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t n = cells_to_test[first + i];
-      set_box(i, static_cast<int>(n % side) - 1, static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1);
+      const std::size_t n = cells_to_test[first + i] % cells;
+      set_box(i, blocks_[cells_to_test[first + i] / cells], static_cast<int>(n % side) - 1,
+              static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1);
     }
     exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), pole_.data());
     for (std::size_t i = 0; i < count; ++i) {
       const bool holds = holds_[i] && !(may_have_poles_ && pole_[i]);
-      presence_[cells_to_test[first + i]] = holds ? Presence::Present : Presence::Absent;
+      const std::size_t c = cells_to_test[first + i];
+      blocks_[c / cells].presence[c % cells] = holds ? Presence::Present : Presence::Absent;
     }
   }
 }
 
-// The box of local plotting node (u, v, w).
-void BlockPlotter::set_box(std::size_t slot, int u, int v, int w) {
+// The box of local plotting node (u, v, w) of `block`.
+void BlockPlotter::set_box(std::size_t slot, const Block& block, int u, int v, int w) {
   const int from[3] = {u, v, w};
   for (std::size_t a = 0; a < 3; ++a)
-    boxes_[a][slot] = isocloud_iv_make(axis_[a][static_cast<std::size_t>(from[a] + 1)], axis_[a][static_cast<std::size_t>(from[a] + 2)]);
+    boxes_[a][slot] = isocloud_iv_make(block.axis[a][static_cast<std::size_t>(from[a] + 1)], block.axis[a][static_cast<std::size_t>(from[a] + 2)]);
 }
 
 }  // namespace isocloud::runtime

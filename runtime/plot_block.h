@@ -34,13 +34,19 @@ using PendingPoints = std::vector<PendingPoint, LargeAllocator<PendingPoint>>;
 
 class BlockPlotter {
  public:
+  // The most blocks of one call: their nodes' exclusion tests are gathered
+  // into one batch, some sixty boxes rather than a block's eight or so, which
+  // a vectorised kernel (a lane width of 8) ran at half its speed.
+  static constexpr std::size_t blocks_at_a_time = 8;
+
   BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options);
 
-  // Appends the render points of the plotting nodes of the block at depth
-  // options.depth - 2 that meet the region, in Morton order, given whether
-  // each of the block's children may hold the set and what its test left
-  // (SetExclusion::test; eight of each).
-  void plot(const Cell& block, const std::array<bool, 8>& parents_hold, const BoxForm* parent_forms,
+  // Appends the render points of the plotting nodes that meet the region of
+  // `count` blocks at depth options.depth - 2, block by block and each in
+  // Morton order, given whether each block's children may hold the set and
+  // what their tests left (SetExclusion::test; eight of each per block, in
+  // the blocks' order).
+  void plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
             PendingPoints& out, EngineStats& stats);
 
  private:
@@ -50,11 +56,29 @@ class BlockPlotter {
   static constexpr int side = 6;  // the block's 4 cells a side and a shell of one
   static constexpr std::size_t cells = side * side * side;
 
+  // What the plotter knows of one block of a call.
+  struct Block {
+    Cell cell;
+    // axis[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
+    std::array<std::array<double, side + 1>, 3> axis;
+    std::array<bool, 8> parent_holds;
+    std::array<std::array<double, 125>, max_set_functions> lattice;  // f_i at the 5x5x5 corners
+    // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
+    // and'ed over the functions, so that changes_sign says every function does.
+    std::array<std::uint8_t, 64> sampled;
+    std::array<Presence, cells> presence;
+  };
+
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
+  // A cell of block j of the call, for test_cells.
+  static std::size_t cell_of(std::size_t j, std::size_t cell) { return j * cells + cell; }
+  std::size_t current() const { return static_cast<std::size_t>(b_ - blocks_.data()); }
+  void start_block(const Cell& cell, const bool* parents_hold);
   void evaluate_lattice(EngineStats& stats);
   void sample_corners();
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
   void settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats);
+  void plot_settled(PendingPoints& out, EngineStats& stats);
   unsigned excluded_by_parent(const BoxForm& parent, int p) const;
   void search_quandaries(EngineStats& stats);
   bool quandary(int u, int v, int w) const;
@@ -69,33 +93,28 @@ class BlockPlotter {
   bool excluded_below(int u, int v, int w, EngineStats& stats);
   void measure_closeness(EngineStats& stats);
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
-  void set_box(std::size_t slot, int u, int v, int w);
+  void set_box(std::size_t slot, const Block& block, int u, int v, int w);
   // The corners of local node (u, v, w) nearest to and farthest from the origin.
   std::array<double, 3> lo(int u, int v, int w) const {
-    return {axis_[0][static_cast<std::size_t>(u + 1)], axis_[1][static_cast<std::size_t>(v + 1)], axis_[2][static_cast<std::size_t>(w + 1)]};
+    const auto& axis = b_->axis;
+    return {axis[0][static_cast<std::size_t>(u + 1)], axis[1][static_cast<std::size_t>(v + 1)], axis[2][static_cast<std::size_t>(w + 1)]};
   }
   std::array<double, 3> hi(int u, int v, int w) const {
-    return {axis_[0][static_cast<std::size_t>(u + 2)], axis_[1][static_cast<std::size_t>(v + 2)], axis_[2][static_cast<std::size_t>(w + 2)]};
+    const auto& axis = b_->axis;
+    return {axis[0][static_cast<std::size_t>(u + 2)], axis[1][static_cast<std::size_t>(v + 2)], axis[2][static_cast<std::size_t>(w + 2)]};
   }
 
   const ImplicitSet& set_;
   SetExclusion& exclusion_;
   const EngineOptions& options_;
   int depth_;  // the plot depth
-  Cell block_{};
   double half_diagonal_;  // of a plotting node
-  // axis_[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
-  std::array<std::array<double, side + 1>, 3> axis_{};
-  std::array<bool, 8> parent_holds_{};
-  std::array<std::array<double, 125>, max_set_functions> lattice_{};  // f_i at the 5x5x5 corners
+  std::array<Block, blocks_at_a_time> blocks_{};
+  Block* b_ = blocks_.data();  // the block being worked on
   std::array<std::size_t, 125> lattice_index_{};  // scratch: the corners evaluated
-  // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
-  // and'ed over the functions, so that changes_sign says every function does.
-  std::array<std::uint8_t, 64> sampled_{};
-  std::array<Presence, cells> presence_{};
-  std::array<double, cells> closeness_{};
+  std::array<double, cells> closeness_{};  // of the block being plotted
   bool closeness_measured_ = false;
-  std::vector<std::size_t> cells_;  // scratch: cells to test
+  std::vector<std::size_t> cells_;  // scratch: cells to test (cell_of)
   std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
   std::array<bool, SetExclusion::batch> holds_{}, pole_{};
   // Whether some function may have a pole: then every plotting node is

@@ -37,14 +37,14 @@ class MeanValueAfterNatural {
 
   bool operator()(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by, const isocloud_interval* bz,
                   isocloud_interval* result, FormStart* starts) {
-    const bool explore = calls_++ % 16 == 0;
-    const bool natural_first = explore ? (calls_ / 16) % 2 == 0 : seconds_per_box_[0] <= seconds_per_box_[1];
+    const std::size_t call = calls_++;
+    const bool explore = call % 16 == 0;
+    const bool natural_first = explore ? (call / 16) % 2 == 0 : seconds_per_box_[0] <= seconds_per_box_[1];
+    // One call in four is timed: reading the clock twice cost 1% of the
+    // engine on this kind of machine, where most calls test a dozen boxes.
+    if (!explore && call % 4 != 0) return run(natural_first, n, bx, by, bz, result, starts);
     const auto start = std::chrono::steady_clock::now();
-    if (natural_first) {
-      natural_then_form(n, bx, by, bz, result, starts);
-    } else {
-      form(n, bx, by, bz, result, starts, nullptr);
-    }
+    run(natural_first, n, bx, by, bz, result, starts);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     double& average = seconds_per_box_[natural_first ? 0 : 1];
     average = 0.9 * average + 0.1 * seconds / static_cast<double>(std::max<std::size_t>(n, 1));
@@ -52,6 +52,16 @@ class MeanValueAfterNatural {
   }
 
  private:
+  bool run(bool natural_first, std::size_t n, const isocloud_interval* bx, const isocloud_interval* by,
+           const isocloud_interval* bz, isocloud_interval* result, FormStart* starts) {
+    if (natural_first) {
+      natural_then_form(n, bx, by, bz, result, starts);
+    } else {
+      form(n, bx, by, bz, result, starts, nullptr);
+    }
+    return true;
+  }
+
   // The form over n boxes into result[at[k]] (result[k] where at is null),
   // and the starts of those it cannot exclude into starts[at[k]].
   void form(std::size_t n, const isocloud_interval* bx, const isocloud_interval* by, const isocloud_interval* bz,
