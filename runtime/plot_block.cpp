@@ -8,6 +8,18 @@ namespace isocloud::runtime {
 
 namespace {
 
+// The offsets of a cell's 26 neighbours in a cube of cells `side` a side
+// (x fastest), in the order of n = du + 3 dv + 9 dw (each from 0 to 2), the
+// cell itself left out.
+constexpr std::array<std::ptrdiff_t, 26> neighbour_offsets(std::ptrdiff_t side) {
+  std::array<std::ptrdiff_t, 26> offsets{};
+  std::size_t k = 0;
+  for (std::ptrdiff_t n = 0; n < 27; ++n) {
+    if (n != 13) offsets[k++] = (n % 3 - 1) + side * ((n / 3) % 3 - 1) + side * side * (n / 9 - 1);
+  }
+  return offsets;
+}
+
 // The local coordinates of child c of parent p, both in Morton order.
 std::array<int, 3> plotting_node(int p, int c) {
   return {2 * (p & 1) + (c & 1), 2 * ((p >> 1) & 1) + ((c >> 1) & 1), 2 * (p >> 2) + (c >> 2)};
@@ -321,14 +333,16 @@ bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, Engin
 // neighbours are closer to the set than it is and may hold the set.
 bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
   measure_closeness(stats);
-  const double own = closeness_[at(u, v, w)];
+  const std::size_t here = at(u, v, w);
+  const double own = closeness_[here];
   int present = 0;
   cells_.clear();
-  for (int n = 0; n < 27; ++n) {
-    const std::size_t other = at(u + n % 3 - 1, v + (n / 3) % 3 - 1, w + n / 9 - 1);
-    if (n == 13 || !(closeness_[other] < own)) continue;  // NaN is not closer
-    if (b_->presence[other] == Presence::Unknown) cells_.push_back(cell_of(current(), other));
-    present += b_->presence[other] == Presence::Present;
+  static constexpr std::array<std::ptrdiff_t, 26> offsets = neighbour_offsets(side);
+  for (std::ptrdiff_t offset : offsets) {
+    const std::size_t other = here + static_cast<std::size_t>(offset);
+    const bool closer = closeness_[other] < own;  // NaN is not closer
+    present += closer && b_->presence[other] == Presence::Present;
+    if (closer && b_->presence[other] == Presence::Unknown) cells_.push_back(cell_of(current(), other));
   }
   if (!rules::false_positive(present) && rules::false_positive(present + static_cast<int>(cells_.size()))) {
     test_cells(cells_, stats);
