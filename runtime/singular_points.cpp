@@ -10,7 +10,6 @@ namespace isocloud::runtime {
 namespace {
 
 using Vec = std::array<double, 3>;
-using Mat = std::array<Vec, 3>;
 
 // The corners' screen: a point passes when |grad f| <= corner_screen reach k,
 // k the largest second-order change 2 |r| / |d|^2 the corners show (r a
@@ -45,7 +44,20 @@ double norm(const Vec& v) {
   return std::isfinite(squares) ? std::sqrt(squares) : std::hypot(v[0], v[1], v[2]);
 }
 
-double determinant(const Mat& a) {
+// The Newton step's figures for lanes::native walks at once, each lane's
+// operations those of one walk in the scalar code's order (no contraction
+// into fused multiply-adds: -ffp-contract=off), so that a walk ends where it
+// would alone; its divisions, two dozen a step, run eight at a time.
+using lanes::Native;
+using Lanes3 = std::array<Native, 3>;
+using Lanes33 = std::array<Lanes3, 3>;
+
+Native root(Native v) {
+  for (std::size_t lane = 0; lane < lanes::native; ++lane) v[lane] = std::sqrt(v[lane]);
+  return v;
+}
+
+Native determinant(const Lanes33& a) {
   return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
          a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
 }
@@ -57,30 +69,29 @@ double determinant(const Mat& a) {
 // full step would be wild). By Cramer's rule on H and g scaled by 1 / |H|
 // (the step is the same, and the determinant, of degree six in H, neither
 // underflows nor overflows); zero where H vanishes.
-Vec critical_step(const Mat& unscaled, const Vec& gradient) {
-  double frobenius = 0;
-  for (const Vec& row : unscaled) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
-  const double scale = std::sqrt(frobenius);
-  if (!(scale > 0) || !std::isfinite(scale)) return {0, 0, 0};
-  Mat h{};
-  Vec g{};
+Lanes3 critical_step(const Lanes33& unscaled, const Lanes3& gradient) {
+  Native frobenius{};
+  for (const Lanes3& row : unscaled) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
+  const Native scale = root(frobenius);
+  Lanes33 h{};
+  Lanes3 g{};
   for (std::size_t i = 0; i < 3; ++i) {
     g[i] = gradient[i] / scale;
     for (std::size_t j = 0; j < 3; ++j) h[i][j] = unscaled[i][j] / scale;
   }
-  Mat a{};
-  Vec b{};
+  Lanes33 a{};
+  Lanes3 b{};
   for (std::size_t i = 0; i < 3; ++i) {
     b[i] = -(h[i][0] * g[0] + h[i][1] * g[1] + h[i][2] * g[2]);
-    for (std::size_t j = 0; j < 3; ++j) a[i][j] = h[i][0] * h[0][j] + h[i][1] * h[1][j] + h[i][2] * h[2][j] + (i == j ? damping : 0);
+    for (std::size_t j = 0; j < 3; ++j) a[i][j] = h[i][0] * h[0][j] + h[i][1] * h[1][j] + h[i][2] * h[2][j] + (i == j ? damping : 0.0);
   }
-  const double det = determinant(a);
-  if (!(det > 0) || !std::isfinite(det)) return {0, 0, 0};
-  Vec d{};
+  const Native det = determinant(a);
+  const auto solvable = (scale > 0) & lanes::finite(scale) & (det > 0) & lanes::finite(det);
+  Lanes3 d{};
   for (std::size_t c = 0; c < 3; ++c) {
-    Mat replaced = a;
+    Lanes33 replaced = a;
     for (std::size_t r = 0; r < 3; ++r) replaced[r][c] = b[r];
-    d[c] = determinant(replaced) / det;
+    d[c] = lanes::choose(solvable, determinant(replaced) / det, Native{});
   }
   return d;
 }
@@ -181,23 +192,11 @@ void SingularPoints::newton(const SurfaceFunctions& f, std::vector<Candidate>& w
     }
     if (m == 0) return;
     evaluate(f, m);
-    m = 0;
+    stepping_.clear();
     for (Candidate& w : walks) {
-      if (!w.alive) continue;
-      Mat h{};
-      for (std::size_t a = 0; a < 3; ++a, ++m) {
-        for (std::size_t b = 0; b < 3; ++b) h[b][a] = (out_[1 + b][m] - w.gradient[b]) / eps;
-      }
-      for (std::size_t a = 0; a < 3; ++a) {
-        for (std::size_t b = 0; b < a; ++b) h[a][b] = h[b][a] = 0.5 * (h[a][b] + h[b][a]);
-      }
-      w.hessian = std::sqrt(h[0][0] * h[0][0] + h[1][1] * h[1][1] + h[2][2] * h[2][2] +
-                            2 * (h[0][1] * h[0][1] + h[0][2] * h[0][2] + h[1][2] * h[1][2]));
-      const Vec d = critical_step(h, w.gradient);
-      for (std::size_t a = 0; a < 3; ++a) w.at[a] += d[a];
-      const Vec moved{w.at[0] - w.start[0], w.at[1] - w.start[1], w.at[2] - w.start[2]};
-      w.alive = std::isfinite(w.hessian) && norm(moved) <= 2 * reach_;
+      if (w.alive) stepping_.push_back(&w);
     }
+    for (std::size_t first = 0; first < stepping_.size(); first += lanes::native) step(first, eps);
     std::size_t k = 0;
     for (const Candidate& w : walks) {
       if (!w.alive) continue;
@@ -213,6 +212,37 @@ void SingularPoints::newton(const SurfaceFunctions& f, std::vector<Candidate>& w
       w.alive = std::isfinite(w.value) && std::isfinite(norm(w.gradient));
       ++k;
     }
+  }
+}
+
+// The Newton step of the walks stepping_[first ...] (lanes::native of them,
+// or the rest), from their gradients' differences at out_ (three rows each).
+void SingularPoints::step(std::size_t first, double eps) {
+  const std::size_t count = std::min(lanes::native, stepping_.size() - first);
+  Lanes33 h{};
+  Lanes3 g{};
+  for (std::size_t lane = 0; lane < lanes::native; ++lane) {
+    const std::size_t k = first + std::min(lane, count - 1);  // a short chunk repeats its last walk
+    for (std::size_t b = 0; b < 3; ++b) {
+      g[b][lane] = stepping_[k]->gradient[b];
+      for (std::size_t a = 0; a < 3; ++a) h[b][a][lane] = out_[1 + b][3 * k + a];
+    }
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t b = 0; b < 3; ++b) h[b][a] = (h[b][a] - g[b]) / eps;
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t b = 0; b < a; ++b) h[a][b] = h[b][a] = 0.5 * (h[a][b] + h[b][a]);
+  }
+  const Native hessian = root(h[0][0] * h[0][0] + h[1][1] * h[1][1] + h[2][2] * h[2][2] +
+                              2 * (h[0][1] * h[0][1] + h[0][2] * h[0][2] + h[1][2] * h[1][2]));
+  const Lanes3 d = critical_step(h, g);
+  for (std::size_t lane = 0; lane < count; ++lane) {
+    Candidate& w = *stepping_[first + lane];
+    w.hessian = hessian[lane];
+    for (std::size_t a = 0; a < 3; ++a) w.at[a] += d[a][lane];
+    const Vec moved{w.at[0] - w.start[0], w.at[1] - w.start[1], w.at[2] - w.start[2]};
+    w.alive = std::isfinite(w.hessian) && norm(moved) <= 2 * reach_;
   }
 }
 

@@ -58,12 +58,14 @@ class SingularPoints {
   void probe(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,
              const std::array<const double*, 4>& value, const bool* screen, bool* singular);
   void newton(const SurfaceFunctions& f, std::vector<Candidate>& candidates);
+  void step(std::size_t first, double eps);
   void evaluate(const SurfaceFunctions& f, std::size_t n);
 
   double h_;      // the node's largest side
   double reach_;  // its diagonal
   std::vector<std::size_t> candidates_, probed_;
   std::vector<Candidate> walks_;
+  std::vector<Candidate*> stepping_;  // the walks still alive, for step()
   std::array<std::vector<double>, 3> at_;
   std::array<std::vector<double>, 4> out_;
   std::uint64_t evaluations_ = 0;
