@@ -15,10 +15,11 @@ constexpr std::size_t large = 4 * huge_page;  // smaller blocks come from operat
 
 // Freed large blocks, kept mapped for the next block of the same size: a
 // session that plots again (the REPL, the viewer, a benchmark's runs) then
-// writes to pages the host has already backed, which on this project's
-// virtual machines cost as much as the engine on surfaces with many points
-// (cloud_assembly.h). Their pages are handed back lazily (MADV_FREE), so
-// the kernel reclaims them under memory pressure; the count is bounded.
+// writes to pages the host has already backed, where fresh ones cost 0.5-1
+// GB/s on this project's virtual machines (3% of a repeated Cyclide run).
+// Their pages are handed back lazily (MADV_FREE), so the kernel reclaims
+// them under memory pressure; a block whose pages cannot be is freed, and
+// all are when an allocation fails. The count is bounded.
 class FreedBlocks {
  public:
   FreedBlocks() { blocks_.reserve(max_blocks); }
@@ -35,13 +36,20 @@ class FreedBlocks {
   }
 
   void keep(void* block, std::size_t bytes) noexcept {
-    madvise(block, bytes, MADV_FREE);  // advice only: its failure changes nothing
+    if (madvise(block, bytes, MADV_FREE) != 0) return std::free(block);
     std::lock_guard lock(mutex_);
     if (blocks_.size() == max_blocks) {
       std::free(blocks_.front().block);
       blocks_.erase(blocks_.begin());
     }
     blocks_.push_back({block, bytes});
+  }
+
+  // Gives every kept block back to the system.
+  void release() noexcept {
+    std::lock_guard lock(mutex_);
+    for (const Block& b : blocks_) std::free(b.block);
+    blocks_.clear();
   }
 
  private:
@@ -68,6 +76,10 @@ void* allocate_large(std::size_t bytes) {
   const std::size_t rounded = rounded_to_huge_pages(bytes);
   if (void* block = freed_blocks().take(rounded)) return block;
   void* block = std::aligned_alloc(huge_page, rounded);
+  if (block == nullptr) {
+    freed_blocks().release();  // the kept blocks' address space may be what is missing
+    block = std::aligned_alloc(huge_page, rounded);
+  }
   if (block == nullptr) throw std::bad_alloc();
   madvise(block, rounded, MADV_HUGEPAGE);  // advice only: its failure changes nothing
   return block;

@@ -2,7 +2,9 @@
 // megabytes: large blocks are backed by transparent huge pages (one page
 // fault per 2 MiB instead of per 4 KiB, which halves the engine's time on
 // surfaces with millions of points), and elements are default-initialised,
-// so that resizing before a copy does not write the memory twice.
+// so that resizing before a copy does not write the memory twice. A large
+// block may be one freed before, so its elements hold whatever they held
+// then, or zeros: each must be written before it is read.
 #pragma once
 
 #include <cstddef>

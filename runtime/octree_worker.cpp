@@ -72,7 +72,7 @@ void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth,
       for (std::size_t c = 0; c < 8; ++c) parents[8 * i + c] = child_holds_[8 * (first + i) + c];
     }
     plotter_.plot(blocks.data(), count, parents.data(), child_forms_.data() + 8 * first, pending_, out.stats);
-    if (curve || pending_.size() + 64 * at_a_time > normal_batch) emit_pending(out);
+    if (curve || pending_.size() + BlockPlotter::max_points_per_block * at_a_time > normal_batch) emit_pending(out);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 namespace isocloud::runtime {
 
@@ -37,6 +38,7 @@ BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, cons
 
 void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
                         PendingPoints& out, EngineStats& stats) {
+  if (count > blocks_at_a_time) throw std::logic_error("BlockPlotter::plot: more blocks than it holds");
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
   cells_.clear();
   for (std::size_t j = 0; j < count; ++j) {
@@ -44,6 +46,7 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
     start_block(blocks[j], parents_hold + 8 * j);
     const auto survivors = static_cast<std::size_t>(std::count(b_->parent_holds.begin(), b_->parent_holds.end(), true));
     stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
+    b_->some_parent_holds = survivors > 0;
     if (survivors == 0) continue;
     evaluate_lattice(stats);
     sample_corners();
@@ -52,7 +55,7 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
   test_cells(cells_, stats);
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
-    if (std::find(b_->parent_holds.begin(), b_->parent_holds.end(), true) != b_->parent_holds.end()) plot_settled(out, stats);
+    if (b_->some_parent_holds) plot_settled(out, stats);
   }
 }
 

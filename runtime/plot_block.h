@@ -38,11 +38,14 @@ class BlockPlotter {
   // into one batch, some sixty boxes rather than a block's eight or so, which
   // a vectorised kernel (a lane width of 8) ran at half its speed.
   static constexpr std::size_t blocks_at_a_time = 8;
+  // The most render points of one block: one a plotting node.
+  static constexpr std::size_t max_points_per_block = 64;
 
   BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, const EngineOptions& options);
 
   // Appends the render points of the plotting nodes that meet the region of
-  // `count` blocks at depth options.depth - 2, block by block and each in
+  // `count` (at most blocks_at_a_time) blocks at depth options.depth - 2,
+  // block by block and each in
   // Morton order, given whether each block's children may hold the set and
   // what their tests left (SetExclusion::test; eight of each per block, in
   // the blocks' order).
@@ -62,6 +65,7 @@ class BlockPlotter {
     // axis[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
     std::array<std::array<double, side + 1>, 3> axis;
     std::array<bool, 8> parent_holds;
+    bool some_parent_holds;
     std::array<std::array<double, 125>, max_set_functions> lattice;  // f_i at the 5x5x5 corners
     // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
     // and'ed over the functions, so that changes_sign says every function does.
@@ -110,7 +114,7 @@ class BlockPlotter {
   int depth_;  // the plot depth
   double half_diagonal_;  // of a plotting node
   std::array<Block, blocks_at_a_time> blocks_{};
-  Block* b_ = blocks_.data();  // the block being worked on
+  Block* b_ = nullptr;  // the block being worked on, set by plot()
   std::array<std::size_t, 125> lattice_index_{};  // scratch: the corners evaluated
   std::array<double, cells> closeness_{};  // of the block being plotted
   bool closeness_measured_ = false;

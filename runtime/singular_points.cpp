@@ -47,7 +47,7 @@ double norm(const Vec& v) {
 // The Newton step's figures for lanes::native walks at once, each lane's
 // operations those of one walk in the scalar code's order (no contraction
 // into fused multiply-adds: -ffp-contract=off), so that a walk ends where it
-// would alone; its divisions, two dozen a step, run eight at a time.
+// would alone; its divisions, two dozen a step, run a vector's width at a time.
 using lanes::Native;
 using Lanes3 = std::array<Native, 3>;
 using Lanes33 = std::array<Lanes3, 3>;
@@ -98,7 +98,6 @@ Lanes3 critical_step(const Lanes33& unscaled, const Lanes3& gradient) {
 
 }  // namespace
 
-
 SingularPoints::SingularPoints(const std::array<double, 3>& node)
     : h_(std::max({node[0], node[1], node[2]})), reach_(std::hypot(node[0], node[1], node[2])) {}
 
@@ -112,7 +111,6 @@ void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
 // non-negative ratios is the same in any order.
 bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
                                    const NodeCorners& node) const {
-  using lanes::Native;
   std::array<std::array<double, 8>, 3> d{};
   for (std::size_t k = 0; k < 8; ++k) {
     for (std::size_t a = 0; a < 3; ++a) d[a][k] = (((k >> a) & 1) != 0 ? node.hi[a] : node.lo[a]) - p[a];

@@ -29,8 +29,9 @@ namespace {
 // their FormStart for their children. Where the natural enclosure excludes
 // few boxes, the form alone may cost less (Cyclide, Steiner), or not (Boy,
 // whose form is 4 times the natural enclosure's work): each thread keeps the
-// time per box of both ways and takes the cheaper, but for one call in 16,
-// which takes each way in turn so that both times stay current.
+// time per box of both ways (timing one call in four) and takes the cheaper,
+// but for one call in 16, which takes each way in turn so that both times
+// stay current.
 class MeanValueAfterNatural {
  public:
   explicit MeanValueAfterNatural(std::shared_ptr<const codegen::Evaluator> e) : evaluator_(std::move(e)) {}
@@ -40,9 +41,12 @@ class MeanValueAfterNatural {
     const std::size_t call = calls_++;
     const bool explore = call % 16 == 0;
     const bool natural_first = explore ? (call / 16) % 2 == 0 : seconds_per_box_[0] <= seconds_per_box_[1];
-    // One call in four is timed: reading the clock twice cost 1% of the
-    // engine on this kind of machine, where most calls test a dozen boxes.
-    if (!explore && call % 4 != 0) return run(natural_first, n, bx, by, bz, result, starts);
+    // One call in four is timed: reading the clock twice a call was 1% of
+    // the engine on this kind of machine.
+    if (!explore && call % 4 != 0) {
+      run(natural_first, n, bx, by, bz, result, starts);
+      return true;
+    }
     const auto start = std::chrono::steady_clock::now();
     run(natural_first, n, bx, by, bz, result, starts);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -52,14 +56,13 @@ class MeanValueAfterNatural {
   }
 
  private:
-  bool run(bool natural_first, std::size_t n, const isocloud_interval* bx, const isocloud_interval* by,
+  void run(bool natural_first, std::size_t n, const isocloud_interval* bx, const isocloud_interval* by,
            const isocloud_interval* bz, isocloud_interval* result, FormStart* starts) {
     if (natural_first) {
       natural_then_form(n, bx, by, bz, result, starts);
     } else {
       form(n, bx, by, bz, result, starts, nullptr);
     }
-    return true;
   }
 
   // The form over n boxes into result[at[k]] (result[k] where at is null),

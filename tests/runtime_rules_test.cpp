@@ -108,13 +108,25 @@ TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
   }
 }
 
-TEST_CASE("property: a value's sample bits: finite and <= 0, finite and >= 0, finite") {
-  const double values[] = {-2.0, -0.0, 0.0, 3.0, INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN()};
+TEST_CASE("property: a value's sample bits: finite and <= 0, finite and >= 0, finite, zero") {
+  const double values[] = {-2.0,
+                           -0.0,
+                           0.0,
+                           3.0,
+                           std::numeric_limits<double>::denorm_min(),
+                           -std::numeric_limits<double>::denorm_min(),
+                           std::numeric_limits<double>::max(),
+                           -std::numeric_limits<double>::max(),
+                           INFINITY,
+                           -INFINITY,
+                           std::numeric_limits<double>::quiet_NaN()};
   for (double v : values) {
+    CAPTURE(v);
     const std::uint8_t bits = rules::sample_bits(v);
     CHECK(((bits & rules::AtMostZero) != 0) == (std::isfinite(v) && v <= 0));
     CHECK(((bits & rules::AtLeastZero) != 0) == (std::isfinite(v) && v >= 0));
     CHECK(((bits & rules::Finite) != 0) == std::isfinite(v));
+    CHECK(((bits & rules::Zero) != 0) == (v == 0));
   }
 }
 

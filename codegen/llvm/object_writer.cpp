@@ -47,33 +47,35 @@ Pipeline pipeline_for(const KernelSet& set, const std::vector<KernelGroup>& grou
 }
 
 // The length of the program that an interval group's kernels evaluate on
-// boxes; 0 for the point and gradient groups.
+// boxes; 0 for the other groups (point, gradient, ray: not measured).
 std::size_t box_program_instructions(const KernelSources& s, KernelGroup group) {
   switch (group) {
     case KernelGroup::Values:
-    case KernelGroup::Gradient: return 0;
+    case KernelGroup::Gradient:
+    case KernelGroup::Ray: return 0;
     case KernelGroup::Interval:
     case KernelGroup::MeanValueCentres: return s.value.instructions().size();
     case KernelGroup::MeanValue:
-    case KernelGroup::MeanValueParts:
-    case KernelGroup::Ray: return s.with_gradient.instructions().size();
+    case KernelGroup::MeanValueParts: return s.with_gradient.instructions().size();
   }
   return 0;
 }
 
-// The interval kernels of long programs get LLVM's Less code generation,
-// not Aggressive: Boy's engine set (interval programs of 70 and 163
-// instructions) then compiled in 0.193 s rather than 0.203, its kernels as
-// fast to within the noise (the parts kernel 2% slower). Short programs
-// compile in a tenth of a second either way, and Less made Mitre's parts
-// kernel 13% slower; point and gradient kernels compile in milliseconds.
+// A module of interval groups alone, of programs this long or longer, gets
+// LLVM's Less code generation, not Aggressive: Boy's engine set (interval
+// programs of 70 and 163 instructions) then compiled in 0.198 s rather than
+// 0.205 (medians of 12 interleaved runs), its kernels as fast to within the
+// noise. Short programs compile in a tenth of a second either way, and Less
+// made Mitre's parts kernel 13% slower; point and gradient kernels compile
+// in milliseconds.
 constexpr std::size_t min_less_codegen_instructions = 64;
 
 llvm::CodeGenOptLevel codegen_level(const KernelSources& sources, const std::vector<KernelGroup>& groups) {
-  const bool long_program = std::any_of(groups.begin(), groups.end(), [&](KernelGroup g) {
+  const auto long_box_group = [&](KernelGroup g) {
     return box_program_instructions(sources, g) >= min_less_codegen_instructions;
-  });
-  return long_program ? llvm::CodeGenOptLevel::Less : llvm::CodeGenOptLevel::Aggressive;
+  };
+  return std::all_of(groups.begin(), groups.end(), long_box_group) ? llvm::CodeGenOptLevel::Less
+                                                                   : llvm::CodeGenOptLevel::Aggressive;
 }
 
 // The kernels of `groups`, optimised, as an object file or IR text; in a
