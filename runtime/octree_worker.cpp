@@ -93,7 +93,10 @@ void OctreeWorker::test_children_of(const std::vector<TestedNode>& level, int de
   if (stats.depths.size() <= static_cast<std::size_t>(depth) + 1) stats.depths.resize(static_cast<std::size_t>(depth) + 2);
   stats.depths[static_cast<std::size_t>(depth)].nodes += level.size();
   child_holds_.assign(8 * level.size(), false);
-  child_forms_.resize(8 * level.size());
+  // Grown, never shrunk: resizing value-initialised the forms (a memset of
+  // 160 bytes a child, 1.7% of Boy's engine), and each child's `known` is
+  // set below, which is all that is read of a form not known.
+  if (child_forms_.size() < 8 * level.size()) child_forms_.resize(8 * level.size());
   std::size_t gathered = 0;
   for (std::size_t i = 0; i < level.size(); ++i) {
     SetExclusion::Halves halves{};

@@ -392,10 +392,15 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
   for (std::size_t a = 0; a < 3; ++a) {
     for (std::size_t i = 0; i < side; ++i) centre[a][i] = 0.5 * (b_->axis[a][i] + b_->axis[a][i + 1]);
   }
-  for (std::size_t n = 0; n < cells; ++n) {
-    points_[0][n] = centre[0][n % side];
-    points_[1][n] = centre[1][(n / side) % side];
-    points_[2][n] = centre[2][n / (side * side)];
+  std::size_t filled = 0;
+  for (std::size_t w = 0; w < side; ++w) {
+    for (std::size_t v = 0; v < side; ++v) {
+      for (std::size_t u = 0; u < side; ++u, ++filled) {
+        points_[0][filled] = centre[0][u];
+        points_[1][filled] = centre[1][v];
+        points_[2][filled] = centre[2][w];
+      }
+    }
   }
   const std::size_t count = set_.functions.size();
   stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += cells * count;

@@ -79,7 +79,9 @@ std::uint8_t SetExclusion::children_excluded(const BoxForm& parent, std::size_t 
       for (unsigned y = 0; y < 2; ++y) {
         const double lo_y = lo_x + lo[1][y], hi_y = hi_x + hi[1][y];
         for (unsigned z = 0; z < 2; ++z) {
-          if (lo_y + lo[2][z] > allowance || hi_y + hi[2][z] < -allowance) excluded |= 1U << (x | y << 1 | z << 2);
+          // | rather than ||: the verdicts are data, and branching on them mispredicted.
+          const bool out = (lo_y + lo[2][z] > allowance) | (hi_y + hi[2][z] < -allowance);
+          excluded |= static_cast<unsigned>(out) << (x | y << 1 | z << 2);
         }
       }
     }
