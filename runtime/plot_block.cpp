@@ -1,8 +1,9 @@
 #include "plot_block.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <optional>
+#include <cstring>
 #include <stdexcept>
 
 namespace isocloud::runtime {
@@ -22,9 +23,46 @@ constexpr std::array<std::ptrdiff_t, 26> neighbour_offsets(std::ptrdiff_t side) 
 }
 
 // The local coordinates of child c of parent p, both in Morton order.
-std::array<int, 3> plotting_node(int p, int c) {
+constexpr std::array<int, 3> plotting_node(int p, int c) {
   return {2 * (p & 1) + (c & 1), 2 * ((p >> 1) & 1) + ((c >> 1) & 1), 2 * (p >> 2) + (c >> 2)};
 }
+
+// A mask of plotting nodes has bit u + 4 v + 16 w for node (u, v, w). The
+// children of parent p are the bits from first_child(p) at offsets 0, 1, 4,
+// 5, 16, 17, 20 and 21, children 0 to 7 in Morton order.
+constexpr int first_child(int p) { return 2 * (p & 1) + 8 * ((p >> 1) & 1) + 32 * (p >> 2); }
+constexpr std::uint64_t children_of(int p) { return std::uint64_t{0x330033} << first_child(p); }
+// Bit c: whether child c of parent p is in `nodes`.
+constexpr unsigned children_in(std::uint64_t nodes, int p) {
+  const std::uint64_t x = nodes >> first_child(p);
+  return static_cast<unsigned>((x & 0x3) | ((x >> 2) & 0xc) | ((x >> 12) & 0x30) | ((x >> 14) & 0xc0));
+}
+
+// Bit i: whether byte i of `word` has every bit of `bits`, eight bytes at
+// once. A byte of `missing` is zero exactly when none is missing; adding
+// 0x7f to its low bits sets its high bit unless it is zero, without a carry
+// into the next byte. The multiplication moves bit 8 i to bit 56 + i, and
+// no two of its partial products meet, so nothing carries.
+constexpr unsigned bytes_with(std::uint64_t word, std::uint8_t bits) {
+  constexpr std::uint64_t ones = 0x0101010101010101, low = 0x7f7f7f7f7f7f7f7f;
+  const std::uint64_t missing = ~word & (ones * bits);
+  const std::uint64_t none_missing = ~(((missing & low) + low) | missing | low);
+  return static_cast<unsigned>(((none_missing >> 7) * 0x0102040810204080) >> 56);
+}
+
+constexpr bool masks_agree() {
+  for (int p = 0; p < 8; ++p) {
+    if (children_in(children_of(p), p) != 0xff || children_in(~children_of(p), p) != 0) return false;
+    for (int c = 0; c < 8; ++c) {
+      const auto [u, v, w] = plotting_node(p, c);
+      if (children_in(std::uint64_t{1} << (u + 4 * v + 16 * w), p) != 1U << c) return false;
+    }
+  }
+  return bytes_with(0x0003020301ff0700, 3) == 0x56 && bytes_with(0x7f80, 0x80) == 0x01 && bytes_with(0, 0) == 0xff &&
+         bytes_with(~std::uint64_t{0}, 0x8c) == 0xff;
+}
+static_assert(masks_agree());
+static_assert(std::endian::native == std::endian::little, "node masks read the sampled bytes as little-endian words");
 
 }  // namespace
 
@@ -44,18 +82,21 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
     start_block(blocks[j], parents_hold + 8 * j);
-    const auto survivors = static_cast<std::size_t>(std::count(b_->parent_holds.begin(), b_->parent_holds.end(), true));
-    stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += survivors;
-    b_->some_parent_holds = survivors > 0;
-    if (survivors == 0) continue;
+    stats.depths[static_cast<std::size_t>(depth_) - 1].nodes += static_cast<std::size_t>(std::popcount(b_->parents));
+    if (b_->parents == 0) continue;
     evaluate_lattice(stats);
     sample_corners();
     settle_plotting_nodes(parent_forms + 8 * j, stats);
   }
   test_cells(cells_, stats);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const std::size_t n = cells_[i] % cells;
+    const int u = static_cast<int>(n % side) - 1, v = static_cast<int>((n / side) % side) - 1, w = static_cast<int>(n / (side * side)) - 1;
+    blocks_[cells_[i] / cells].present |= static_cast<std::uint64_t>(verdicts_[i]) << (u + 4 * v + 16 * w);
+  }
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
-    if (b_->some_parent_holds) plot_settled(out, stats);
+    if (b_->parents != 0) plot_settled(out, stats);
   }
 }
 
@@ -66,7 +107,8 @@ void BlockPlotter::start_block(const Cell& cell, const bool* parents_hold) {
       b_->axis[a][static_cast<std::size_t>(i + 1)] =
           rules::lattice_coordinate(options_.box.lo[a], options_.box.hi[a], 4 * cell[a] + i, depth_);
   }
-  std::copy(parents_hold, parents_hold + 8, b_->parent_holds.begin());
+  b_->parents = 0;
+  for (int p = 0; p < 8; ++p) b_->parents = static_cast<std::uint8_t>(b_->parents | parents_hold[p] << p);
 }
 
 // The points of the current block, whose plotting nodes are settled.
@@ -75,10 +117,8 @@ void BlockPlotter::plot_settled(PendingPoints& out, EngineStats& stats) {
   search_quandaries(stats);
   centroid_count_ = 0;
   for (int p = 0; p < 8; ++p) {
-    if (!b_->parent_holds[static_cast<std::size_t>(p)]) continue;
-    for (int c = 0; c < 8; ++c) {
-      const auto [u, v, w] = plotting_node(p, c);
-      if (b_->presence[at(u, v, w)] != Presence::Present) continue;
+    for (unsigned present = children_in(b_->present, p); present != 0; present &= present - 1) {
+      const auto [u, v, w] = plotting_node(p, std::countr_zero(present));
       if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
       emit(u, v, w, out, stats);
     }
@@ -103,7 +143,7 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
   // of three on each of three planes.
   std::array<std::array<std::uint8_t, 5>, 5> needed{};
   for (std::size_t p = 0; p < 8; ++p) {
-    if (!b_->parent_holds[p]) continue;
+    if (((b_->parents >> p) & 1) == 0) continue;
     const std::size_t u = 2 * (p & 1), v = 2 * ((p >> 1) & 1), w = 2 * (p >> 2);
     for (std::size_t dw = 0; dw < 3; ++dw) {
       for (std::size_t dv = 0; dv < 3; ++dv) needed[w + dw][v + dv] = static_cast<std::uint8_t>(needed[w + dw][v + dv] | (7U << u));
@@ -130,23 +170,38 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
 }
 
 // Point sampling for all 64 plotting nodes at once: each corner's bits are
-// found once, and a node's are its eight corners' or'ed.
+// found once, and a node's are its eight corners' or'ed, an axis at a time,
+// four nodes of a row in the bytes of a word.
 void BlockPlotter::sample_corners() {
-  b_->sampled.fill(0xff);
+  std::array<std::uint32_t, 16> rows;  // row v + 4 w: its nodes' bits, byte u
+  rows.fill(~std::uint32_t{0});
   std::array<std::uint8_t, 125> bits{};
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
     for (std::size_t n = 0; n < 125; ++n) bits[n] = rules::sample_bits(b_->lattice[k][n]);
-    for (std::size_t w = 0; w < 4; ++w) {
-      for (std::size_t v = 0; v < 4; ++v) {
-        for (std::size_t u = 0; u < 4; ++u) {
-          const std::size_t c = u + 5 * v + 25 * w;
-          const auto node = static_cast<std::uint8_t>(bits[c] | bits[c + 1] | bits[c + 5] | bits[c + 6] | bits[c + 25] |
-                                                      bits[c + 26] | bits[c + 30] | bits[c + 31]);
-          b_->sampled[u + 4 * v + 16 * w] &= node;
-        }
-      }
+    std::array<std::uint32_t, 25> along_u{};  // lattice row v + 5 w: corners u and u + 1
+    for (std::size_t r = 0; r < 25; ++r) {
+      std::uint32_t first = 0, second = 0;
+      std::memcpy(&first, &bits[5 * r], 4);
+      std::memcpy(&second, &bits[5 * r + 1], 4);
+      along_u[r] = first | second;
     }
+    std::array<std::uint32_t, 20> along_v{};  // v + 4 w: lattice rows v and v + 1
+    for (std::size_t w = 0; w < 5; ++w) {
+      for (std::size_t v = 0; v < 4; ++v) along_v[v + 4 * w] = along_u[v + 5 * w] | along_u[v + 1 + 5 * w];
+    }
+    for (std::size_t r = 0; r < 16; ++r) rows[r] &= along_v[r] | along_v[r + 4];
   }
+  std::memcpy(b_->sampled.data(), rows.data(), sizeof rows);
+}
+
+std::uint64_t BlockPlotter::sampled_with(std::uint8_t bits) const {
+  std::uint64_t nodes = 0;
+  for (std::size_t word = 0; word < 8; ++word) {
+    std::uint64_t eight = 0;
+    std::memcpy(&eight, &b_->sampled[8 * word], 8);
+    nodes |= static_cast<std::uint64_t>(bytes_with(eight, bits)) << (8 * word);
+  }
+  return nodes;
 }
 
 rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) const {
@@ -164,26 +219,32 @@ rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) 
 // decides the rest, gathered into cells_ for one batch over the call's
 // blocks. The shell around the block stays unknown.
 void BlockPlotter::settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats) {
-  b_->presence.fill(Presence::Unknown);
+  std::uint64_t held = 0;  // the children of the parents that may hold the set
+  for (int p = 0; p < 8; ++p) held |= ((b_->parents >> p) & 1) != 0 ? children_of(p) : 0;
+  b_->present = may_have_poles_ ? 0 : held & sampled_with(rules::AtMostZero | rules::AtLeastZero);
+  b_->presence_made = false;
+  const std::uint64_t open = held & ~b_->present;
   for (int p = 0; p < 8; ++p) {
-    std::optional<unsigned> by_parent;  // found when a child needs it
-    for (int c = 0; c < 8; ++c) {
-      const auto [u, v, w] = plotting_node(p, c);
-      Presence& here = b_->presence[at(u, v, w)];
-      if (!b_->parent_holds[static_cast<std::size_t>(p)]) {
-        here = Presence::Absent;
-      } else if (rules::changes_sign(b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)]) && !may_have_poles_) {
-        here = Presence::Present;
-      } else {
-        if (!by_parent) by_parent = excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p);
-        if (((*by_parent >> c) & 1U) != 0) {
-          here = Presence::Absent;
-          ++stats.depths[static_cast<std::size_t>(depth_)].excluded_by_parent;
-        } else {
-          cells_.push_back(cell_of(current(), at(u, v, w)));
-        }
-      }
+    const unsigned children = children_in(open, p);
+    if (children == 0) continue;
+    const unsigned excluded = children & excluded_by_parent(parent_forms[static_cast<std::size_t>(p)], p);
+    stats.depths[static_cast<std::size_t>(depth_)].excluded_by_parent += static_cast<std::uint64_t>(std::popcount(excluded));
+    for (unsigned rest = children & ~excluded; rest != 0; rest &= rest - 1) {
+      const auto [u, v, w] = plotting_node(p, std::countr_zero(rest));
+      cells_.push_back(cell_of(current(), at(u, v, w)));
     }
+  }
+}
+
+// Pruning's view of the current block: its settled nodes, and its shell
+// unknown until a test says.
+void BlockPlotter::presence_view() {
+  if (b_->presence_made) return;
+  b_->presence_made = true;
+  b_->presence.fill(Presence::Unknown);
+  for (int n = 0; n < 64; ++n) {
+    const bool present = ((b_->present >> n) & 1) != 0;
+    b_->presence[at(n & 3, (n >> 2) & 3, n >> 4)] = present ? Presence::Present : Presence::Absent;
   }
 }
 
@@ -197,13 +258,6 @@ unsigned BlockPlotter::excluded_by_parent(const BoxForm& parent, int p) const {
   return SetExclusion::children_excluded(parent, set_.functions.size(), halves);
 }
 
-// Whether a plotting node of the block that may hold the set is a
-// quandary: no sign change of every function, though some corner is finite.
-bool BlockPlotter::quandary(int u, int v, int w) const {
-  const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)];
-  return !rules::changes_sign(sampled) && (sampled & rules::Finite) != 0;
-}
-
 // A surface's quandaries, searched for a point of the other sign, all of the
 // block's in one call; not where f may have poles (there a change of sign
 // may be a jump through infinity), nor without pruning, which keeps every
@@ -211,10 +265,12 @@ bool BlockPlotter::quandary(int u, int v, int w) const {
 void BlockPlotter::search_quandaries(EngineStats& stats) {
   search_slot_.fill(not_searched);
   if (set_.functions.size() != 1 || may_have_poles_ || !options_.prune) return;
+  // Quandaries: no sign change of every function, though some corner is finite.
+  const std::uint64_t quandaries = b_->present & ~sampled_with(rules::AtMostZero | rules::AtLeastZero) & sampled_with(rules::Finite);
   std::size_t n = 0;
-  for (int node = 0; node < 64; ++node) {
+  for (std::uint64_t rest = quandaries; rest != 0; rest &= rest - 1) {
+    const int node = std::countr_zero(rest);
     const int u = node & 3, v = (node >> 2) & 3, w = node >> 4;
-    if (b_->presence[at(u, v, w)] != Presence::Present || !quandary(u, v, w)) continue;
     if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
     const rules::Corners corner = corners(0, u, v, w);
     QuandarySearch::Node& q = quandaries_[n];
@@ -336,6 +392,7 @@ bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, Engin
 // neighbours are closer to the set than it is and may hold the set.
 bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
   measure_closeness(stats);
+  presence_view();
   const std::size_t here = at(u, v, w);
   const double own = closeness_[here];
   int present = 0;
@@ -349,7 +406,10 @@ bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
   }
   if (!rules::false_positive(present) && rules::false_positive(present + static_cast<int>(cells_.size()))) {
     test_cells(cells_, stats);
-    for (std::size_t other : cells_) present += b_->presence[other % cells] == Presence::Present;
+    for (std::size_t i = 0; i < cells_.size(); ++i) {
+      b_->presence[cells_[i] % cells] = verdicts_[i] ? Presence::Present : Presence::Absent;
+      present += verdicts_[i];
+    }
   }
   return rules::false_positive(present);
 }
@@ -426,6 +486,7 @@ void BlockPlotter::measure_closeness(EngineStats& stats) {
 // there may be a jump through infinity, not a zero, and the node is dropped.
 void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, EngineStats& stats) {
   stats.depths[static_cast<std::size_t>(depth_)].interval_evaluations += cells_to_test.size();
+  verdicts_.resize(cells_to_test.size());
   for (std::size_t first = 0; first < cells_to_test.size(); first += SetExclusion::batch) {
     const std::size_t count = std::min(SetExclusion::batch, cells_to_test.size() - first);
     for (std::size_t i = 0; i < count; ++i) {
@@ -434,11 +495,7 @@ void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, Eng
               static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1);
     }
     exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), pole_.data());
-    for (std::size_t i = 0; i < count; ++i) {
-      const bool holds = holds_[i] && !(may_have_poles_ && pole_[i]);
-      const std::size_t c = cells_to_test[first + i];
-      blocks_[c / cells].presence[c % cells] = holds ? Presence::Present : Presence::Absent;
-    }
+    for (std::size_t i = 0; i < count; ++i) verdicts_[first + i] = holds_[i] && !(may_have_poles_ && pole_[i]);
   }
 }
 

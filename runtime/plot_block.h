@@ -59,18 +59,23 @@ class BlockPlotter {
   static constexpr int side = 6;  // the block's 4 cells a side and a shell of one
   static constexpr std::size_t cells = side * side * side;
 
-  // What the plotter knows of one block of a call.
+  // What the plotter knows of one block of a call. Sets of plotting nodes
+  // are masks, bit u + 4 v + 16 w for node (u, v, w), so that the loops over
+  // them visit only their members, without a branch per node.
   struct Block {
     Cell cell;
     // axis[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
     std::array<std::array<double, side + 1>, 3> axis;
-    std::array<bool, 8> parent_holds;
-    bool some_parent_holds;
+    std::uint8_t parents;  // bit p: whether child p of the block (Morton order) may hold the set
     std::array<std::array<double, 125>, max_set_functions> lattice;  // f_i at the 5x5x5 corners
     // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
     // and'ed over the functions, so that changes_sign says every function does.
     std::array<std::uint8_t, 64> sampled;
+    std::uint64_t present;  // the plotting nodes that hold the set, once settled
+    // Pruning's view of the block and its shell, made when a node first
+    // needs it (presence_view).
     std::array<Presence, cells> presence;
+    bool presence_made;
   };
 
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
@@ -80,12 +85,14 @@ class BlockPlotter {
   void start_block(const Cell& cell, const bool* parents_hold);
   void evaluate_lattice(EngineStats& stats);
   void sample_corners();
+  // The block's plotting nodes whose sampled bits include all of `bits`.
+  std::uint64_t sampled_with(std::uint8_t bits) const;
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
   void settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats);
   void plot_settled(PendingPoints& out, EngineStats& stats);
   unsigned excluded_by_parent(const BoxForm& parent, int p) const;
   void search_quandaries(EngineStats& stats);
-  bool quandary(int u, int v, int w) const;
+  void presence_view();
   bool held_across_upper_face(int u, int v, int w) const;
   void emit(int u, int v, int w, PendingPoints& out, EngineStats& stats);
   bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats);
@@ -96,6 +103,7 @@ class BlockPlotter {
   bool pruned(int u, int v, int w, EngineStats& stats);
   bool excluded_below(int u, int v, int w, EngineStats& stats);
   void measure_closeness(EngineStats& stats);
+  // The exclusion test's verdicts on the given cells (cell_of) into verdicts_.
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
   void set_box(std::size_t slot, const Block& block, int u, int v, int w);
   // The corners of local node (u, v, w) nearest to and farthest from the origin.
@@ -119,6 +127,7 @@ class BlockPlotter {
   std::array<double, cells> closeness_{};  // of the block being plotted
   bool closeness_measured_ = false;
   std::vector<std::size_t> cells_;  // scratch: cells to test (cell_of)
+  std::vector<bool> verdicts_;      // test_cells': whether each may hold the set
   std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
   std::array<bool, SetExclusion::batch> holds_{}, pole_{};
   // Whether some function may have a pole: then every plotting node is
