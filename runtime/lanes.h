@@ -4,6 +4,7 @@
 // target, which a program including the public headers need not share.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -47,6 +48,13 @@ V magnitude(V v) {
 template <class V>
 MaskOf<V> finite(V v) {
   return magnitude(v) <= std::numeric_limits<double>::max();
+}
+
+// The square root lane by lane, correctly rounded as std::sqrt is.
+template <class V>
+V sqrt(V v) {
+  for (std::size_t lane = 0; lane < sizeof v / sizeof(double); ++lane) v[lane] = std::sqrt(v[lane]);
+  return v;
 }
 
 }  // namespace isocloud::runtime::lanes

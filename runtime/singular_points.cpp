@@ -52,11 +52,6 @@ using lanes::Native;
 using Lanes3 = std::array<Native, 3>;
 using Lanes33 = std::array<Lanes3, 3>;
 
-Native root(Native v) {
-  for (std::size_t lane = 0; lane < lanes::native; ++lane) v[lane] = std::sqrt(v[lane]);
-  return v;
-}
-
 Native determinant(const Lanes33& a) {
   return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
          a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
@@ -72,7 +67,7 @@ Native determinant(const Lanes33& a) {
 Lanes3 critical_step(const Lanes33& unscaled, const Lanes3& gradient) {
   Native frobenius{};
   for (const Lanes3& row : unscaled) frobenius += row[0] * row[0] + row[1] * row[1] + row[2] * row[2];
-  const Native scale = root(frobenius);
+  const Native scale = lanes::sqrt(frobenius);
   Lanes33 h{};
   Lanes3 g{};
   for (std::size_t i = 0; i < 3; ++i) {
@@ -232,7 +227,7 @@ void SingularPoints::step(std::size_t first, double eps) {
   for (std::size_t a = 0; a < 3; ++a) {
     for (std::size_t b = 0; b < a; ++b) h[a][b] = h[b][a] = 0.5 * (h[a][b] + h[b][a]);
   }
-  const Native hessian = root(h[0][0] * h[0][0] + h[1][1] * h[1][1] + h[2][2] * h[2][2] +
+  const Native hessian = lanes::sqrt(h[0][0] * h[0][0] + h[1][1] * h[1][1] + h[2][2] * h[2][2] +
                               2 * (h[0][1] * h[0][1] + h[0][2] * h[0][2] + h[1][2] * h[1][2]));
   const Lanes3 d = critical_step(h, g);
   for (std::size_t lane = 0; lane < count; ++lane) {
