@@ -204,12 +204,11 @@ std::uint64_t BlockPlotter::sampled_with(std::uint8_t bits) const {
   return nodes;
 }
 
+// Written out: a loop over the corners' offsets was vectorised into lanes
+// that were then moved out one by one.
 rules::Corners BlockPlotter::corners(std::size_t function, int u, int v, int w) const {
-  rules::Corners corner{};
-  for (int k = 0; k < 8; ++k)
-    corner[static_cast<std::size_t>(k)] =
-        b_->lattice[function][static_cast<std::size_t>((u + (k & 1)) + 5 * (v + ((k >> 1) & 1)) + 25 * (w + (k >> 2)))];
-  return corner;
+  const double* c = &b_->lattice[function][static_cast<std::size_t>(u + 5 * v + 25 * w)];
+  return {c[0], c[1], c[5], c[6], c[25], c[26], c[30], c[31]};
 }
 
 // Whether each plotting node holds the set: a sign change of every function
