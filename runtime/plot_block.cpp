@@ -175,9 +175,9 @@ void BlockPlotter::evaluate_lattice(EngineStats& stats) {
 void BlockPlotter::sample_corners() {
   std::array<std::uint32_t, 16> rows;  // row v + 4 w: its nodes' bits, byte u
   rows.fill(~std::uint32_t{0});
-  std::array<std::uint8_t, 125> bits{};
+  std::array<std::uint8_t, 128> bits{};
   for (std::size_t k = 0; k < set_.functions.size(); ++k) {
-    for (std::size_t n = 0; n < 125; ++n) bits[n] = rules::sample_bits(b_->lattice[k][n]);
+    for (std::size_t n = 0; n < bits.size(); ++n) bits[n] = rules::sample_bits(b_->lattice[k][n]);
     std::array<std::uint32_t, 25> along_u{};  // lattice row v + 5 w: corners u and u + 1
     for (std::size_t r = 0; r < 25; ++r) {
       std::uint32_t first = 0, second = 0;

@@ -67,7 +67,9 @@ class BlockPlotter {
     // axis[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
     std::array<std::array<double, side + 1>, 3> axis;
     std::uint8_t parents;  // bit p: whether child p of the block (Morton order) may hold the set
-    std::array<std::array<double, 125>, max_set_functions> lattice;  // f_i at the 5x5x5 corners
+    // f_i at the 5x5x5 corners, padded to a multiple of 64 (values never
+    // read) so that sample_corners' loop is vectorised without a scalar tail.
+    std::array<std::array<double, 128>, max_set_functions> lattice;
     // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
     // and'ed over the functions, so that changes_sign says every function does.
     std::array<std::uint8_t, 64> sampled;
