@@ -321,15 +321,17 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
       return false;
     }
     const rules::Corners first = corners(0, u, v, w);
+    // Read once: the point's fields are doubles too, which may alias the axes.
+    const std::array<double, 3> l = lo(u, v, w), h = hi(u, v, w);
     // A curve's singular rule reads its functions' corner spreads.
     if (!surface) point.corner_spread = {rules::corner_spread(first), rules::corner_spread(corners(1, u, v, w))};
     // A curve's render point starts at the centre, to be projected onto
     // it; a surface's moves to the centroid in place_at_centroids.
-    point.position = rules::node_centre(lo(u, v, w), hi(u, v, w));
-    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(index, u, v, w, first);
+    point.position = rules::node_centre(l, h);
+    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(index, l, h, first);
     point.flags = SignChange;
     point.corners_known = surface;
-    point.node = surface ? NodeCorners{lo(u, v, w), hi(u, v, w), first} : NodeCorners{};
+    point.node = surface ? NodeCorners{l, h, first} : NodeCorners{};
     return true;
   }
   if ((sampled & rules::Finite) == 0) {
@@ -341,10 +343,10 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
   return keep_quandary(u, v, w, point, stats);
 }
 
-void BlockPlotter::to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner) {
+void BlockPlotter::to_centroid(std::size_t point, const std::array<double, 3>& l, const std::array<double, 3>& h,
+                               const rules::Corners& corner) {
   const std::size_t i = centroid_count_++;
   centroid_of_[i] = point;
-  const std::array<double, 3> l = lo(u, v, w), h = hi(u, v, w);
   for (std::size_t a = 0; a < 3; ++a) {
     centroids_.lo[a][i] = l[a];
     centroids_.hi[a][i] = h[a];

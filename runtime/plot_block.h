@@ -98,8 +98,8 @@ class BlockPlotter {
   bool held_across_upper_face(int u, int v, int w) const;
   void emit(int u, int v, int w, PendingPoints& out, EngineStats& stats);
   bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats);
-  // Queues out[point] for the centroid of node (u, v, w)'s edge roots.
-  void to_centroid(std::size_t point, int u, int v, int w, const rules::Corners& corner);
+  // Queues out[point] for the centroid of the edge roots of the node from l to h.
+  void to_centroid(std::size_t point, const std::array<double, 3>& l, const std::array<double, 3>& h, const rules::Corners& corner);
   void place_at_centroids(PendingPoints& out);
   bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
