@@ -36,7 +36,7 @@ double length(const Vec& g) { return std::hypot(g[0], g[1], g[2]); }
 
 QuandarySearch::Walk QuandarySearch::walk_from(const Vec& x, double value, const Vec& gradient) {
   const double slope = length(gradient);
-  return {x, value, gradient, std::isfinite(value) && std::isfinite(slope) && slope > 0};
+  return {x, value, gradient, slope, std::isfinite(value) && std::isfinite(slope) && slope > 0};
 }
 
 bool distant(double centre_value, double centre_slope, double half_diagonal) {
@@ -88,8 +88,8 @@ std::uint64_t QuandarySearch::start(const SurfaceFunctions& f, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec centre{at_[0][i], at_[1][i], at_[2][i]}, g{value_[1][i], value_[2][i], value_[3][i]};
     const double s = nodes_[i].sign, value = s * value_[0][i];
-    results_[i] = {false, centre, value_[0][i], length(g)};
     walk_[i] = walk_from(centre, value, g);
+    results_[i] = {false, centre, value_[0][i], walk_[i].slope};
     if (value <= 0) found(i, nodes_[i].nearest, s * nodes_[i].nearest_value, centre, value);
   }
   return n;
@@ -102,7 +102,7 @@ std::size_t QuandarySearch::newton_points(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     Walk& w = walk_[i];
     if (!w.active) continue;
-    const double s = nodes_[i].sign, slope = length(w.gradient);
+    const double s = nodes_[i].sign, slope = w.slope;
     direction_[i] = {-s * w.gradient[0] / slope, -s * w.gradient[1] / slope, -s * w.gradient[2] / slope};
     exit_[i] = exit_distance(w.x, direction_[i], nodes_[i]);
     newton_[i] = std::min(w.value / slope, exit_[i]);
@@ -130,7 +130,7 @@ std::size_t QuandarySearch::parabola_points(std::size_t m) {
       found(i, w.x, w.value, y, next_[i].value);
       continue;
     }
-    const double t = newton_[i], slope = length(w.gradient);
+    const double t = newton_[i], slope = w.slope;
     const double curvature = (next_[i].value - w.value + slope * t) / (t * t);
     const double minimum = curvature > 0 ? std::min(slope / (2 * curvature), exit_[i]) : exit_[i];
     if (!(minimum > t) || !std::isfinite(minimum)) continue;

@@ -46,6 +46,7 @@ class QuandarySearch {
     Vec x;
     double value;  // s f(x)
     Vec gradient;
+    double slope;  // |gradient|, found once
     bool active;   // both finite and the gradient not zero
   };
   static Walk walk_from(const Vec& x, double value, const Vec& gradient);
