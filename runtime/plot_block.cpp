@@ -397,15 +397,21 @@ bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
   const std::size_t here = at(u, v, w);
   const double own = closeness_[here];
   int present = 0;
-  cells_.clear();
+  // Without branches (they mispredicted): every neighbour is written to
+  // unknown, and only the closer unknown ones are counted.
+  std::array<std::size_t, 26> unknown{};
+  std::size_t unknowns = 0;
   static constexpr std::array<std::ptrdiff_t, 26> offsets = neighbour_offsets(side);
   for (std::ptrdiff_t offset : offsets) {
     const std::size_t other = here + static_cast<std::size_t>(offset);
     const bool closer = closeness_[other] < own;  // NaN is not closer
-    present += closer && b_->presence[other] == Presence::Present;
-    if (closer && b_->presence[other] == Presence::Unknown) cells_.push_back(cell_of(current(), other));
+    present += closer & (b_->presence[other] == Presence::Present);
+    unknown[unknowns] = other;
+    unknowns += closer & (b_->presence[other] == Presence::Unknown);
   }
-  if (!rules::false_positive(present) && rules::false_positive(present + static_cast<int>(cells_.size()))) {
+  if (!rules::false_positive(present) && rules::false_positive(present + static_cast<int>(unknowns))) {
+    cells_.clear();
+    for (std::size_t i = 0; i < unknowns; ++i) cells_.push_back(cell_of(current(), unknown[i]));
     test_cells(cells_, stats);
     for (std::size_t i = 0; i < cells_.size(); ++i) {
       b_->presence[cells_[i] % cells] = verdicts_[i] ? Presence::Present : Presence::Absent;
