@@ -113,7 +113,7 @@ void BlockPlotter::start_block(const Cell& cell, const bool* parents_hold) {
 
 // The points of the current block, whose plotting nodes are settled.
 void BlockPlotter::plot_settled(PendingPoints& out, EngineStats& stats) {
-  closeness_measured_ = false;
+  closeness_measured_.fill(false);
   search_quandaries(stats);
   centroid_count_ = 0;
   for (int p = 0; p < 8; ++p) {
@@ -392,9 +392,9 @@ bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, Engin
 // Section II-A: a node is a false positive when three or more of its 26
 // neighbours are closer to the set than it is and may hold the set.
 bool BlockPlotter::pruned(int u, int v, int w, EngineStats& stats) {
-  measure_closeness(stats);
-  presence_view();
   const std::size_t here = at(u, v, w);
+  measure_closeness(here, stats);
+  presence_view();
   const double own = closeness_[here];
   int present = 0;
   // Without branches (they mispredicted): every neighbour is written to
@@ -448,42 +448,44 @@ bool BlockPlotter::excluded_below(int u, int v, int w, EngineStats& stats) {
   return std::none_of(holds_.begin(), holds_.begin() + static_cast<std::ptrdiff_t>(n), [](bool h) { return h; });
 }
 
-// How close the centre of each node of the block and its shell is to the
-// set (rules::set_closeness). One batch per function, the first time a node
-// of the block needs pruning.
-void BlockPlotter::measure_closeness(EngineStats& stats) {
-  if (closeness_measured_) return;
-  closeness_measured_ = true;
-  // The centres' coordinates, rules::node_centre's, an axis at a time.
-  std::array<std::array<double, side>, 3> centre{};
-  for (std::size_t a = 0; a < 3; ++a) {
-    for (std::size_t i = 0; i < side; ++i) centre[a][i] = 0.5 * (b_->axis[a][i] + b_->axis[a][i + 1]);
+// How close the centres of cell `here` of the current block and of its 26
+// neighbours are to the set (rules::set_closeness), for those not measured
+// yet in the block: one batch per function. Each pruned node needs only
+// those, a tenth of the block and its shell.
+void BlockPlotter::measure_closeness(std::size_t here, EngineStats& stats) {
+  static constexpr std::array<std::ptrdiff_t, 26> offsets = neighbour_offsets(side);
+  std::array<std::size_t, 27> wanted{};
+  std::size_t count = 0;
+  const auto want = [&](std::size_t cell) {
+    wanted[count] = cell;
+    count += !closeness_measured_[cell];
+    closeness_measured_[cell] = true;
+  };
+  want(here);
+  for (std::ptrdiff_t offset : offsets) want(here + static_cast<std::size_t>(offset));
+  if (count == 0) return;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t n = wanted[i];
+    const std::size_t local[3] = {n % side, (n / side) % side, n / (side * side)};
+    // rules::node_centre's coordinates.
+    for (std::size_t a = 0; a < 3; ++a) points_[a][i] = 0.5 * (b_->axis[a][local[a]] + b_->axis[a][local[a] + 1]);
   }
-  std::size_t filled = 0;
-  for (std::size_t w = 0; w < side; ++w) {
-    for (std::size_t v = 0; v < side; ++v) {
-      for (std::size_t u = 0; u < side; ++u, ++filled) {
-        points_[0][filled] = centre[0][u];
-        points_[1][filled] = centre[1][v];
-        points_[2][filled] = centre[2][w];
-      }
-    }
-  }
-  const std::size_t count = set_.functions.size();
-  stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += cells * count;
-  for (std::size_t k = 0; k < count; ++k) {
+  const std::size_t functions = set_.functions.size();
+  stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += count * functions;
+  for (std::size_t k = 0; k < functions; ++k) {
     const SurfaceFunctions& f = set_.functions[k];
     if (options_.closeness == Closeness::Value) {
-      f.batch(cells, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data());
+      f.batch(count, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data());
     } else {
-      f.gradient_batch(cells, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data(), values_[1].data(),
+      f.gradient_batch(count, points_[0].data(), points_[1].data(), points_[2].data(), values_[0].data(), values_[1].data(),
                        values_[2].data(), values_[3].data());
     }
     // The set's closeness folded in function by function (rules::set_closeness).
-    for (std::size_t n = 0; n < cells; ++n) {
-      const double length = options_.closeness == Closeness::Value ? 0 : std::hypot(values_[1][n], values_[2][n], values_[3][n]);
-      const double c = rules::closeness(options_.closeness, values_[0][n], length);
-      closeness_[n] = k == 0 ? c : rules::set_closeness(std::array<double, 2>{closeness_[n], c});
+    for (std::size_t i = 0; i < count; ++i) {
+      const double length = options_.closeness == Closeness::Value ? 0 : std::hypot(values_[1][i], values_[2][i], values_[3][i]);
+      const double c = rules::closeness(options_.closeness, values_[0][i], length);
+      double& closeness = closeness_[wanted[i]];
+      closeness = k == 0 ? c : rules::set_closeness(std::array<double, 2>{closeness, c});
     }
   }
 }

@@ -104,7 +104,7 @@ class BlockPlotter {
   bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
   bool excluded_below(int u, int v, int w, EngineStats& stats);
-  void measure_closeness(EngineStats& stats);
+  void measure_closeness(std::size_t here, EngineStats& stats);
   // The exclusion test's verdicts on the given cells (cell_of) into verdicts_.
   void test_cells(const std::vector<std::size_t>& cells, EngineStats& stats);
   void set_box(std::size_t slot, const Block& block, int u, int v, int w);
@@ -126,8 +126,8 @@ class BlockPlotter {
   std::array<Block, blocks_at_a_time> blocks_{};
   Block* b_ = nullptr;  // the block being worked on, set by plot()
   std::array<std::size_t, 125> lattice_index_{};  // scratch: the corners evaluated
-  std::array<double, cells> closeness_{};  // of the block being plotted
-  bool closeness_measured_ = false;
+  std::array<double, cells> closeness_{};  // of the block being plotted, where measured
+  std::array<bool, cells> closeness_measured_{};
   std::vector<std::size_t> cells_;  // scratch: cells to test (cell_of)
   std::vector<bool> verdicts_;      // test_cells': whether each may hold the set
   std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
