@@ -116,7 +116,7 @@ bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value,
     const Native squared = x * x + y * y + z * z;
     const Native departure = lanes::load<Native>(&node.value[k]) - value - (gradient[0] * x + gradient[1] * y + gradient[2] * z);
     const Native ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Native{});
-    for (std::size_t lane = 0; lane < lanes::native; ++lane) curvature = std::max(curvature, ratio[lane]);
+    curvature = std::max(curvature, lanes::largest(ratio));
   }
   return !(norm(gradient) > corner_screen * reach_ * curvature);
 }
