@@ -95,7 +95,7 @@ void OctreeWorker::subdivide_by_levels(std::vector<TestedNode> level, int depth,
       blocks[i] = level[first + i].cell;
       for (std::size_t c = 0; c < 8; ++c) parents[8 * i + c] = child_holds_[8 * (first + i) + c];
     }
-    plotter_.plot(blocks.data(), count, parents.data(), child_forms_.data() + 8 * first, pending_, out.stats);
+    plotter_.plot(blocks.data(), count, parents.data(), child_forms_.data() + 8 * first, pending_, nodes_, out.stats);
     if (curve || pending_.size() + BlockPlotter::max_points_per_block * at_a_time > normal_batch) emit_pending(out);
   }
 }
@@ -195,10 +195,9 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     auto& v = values_[0];
     set_.functions[0].get().gradient_batch(n, points_[0].data(), points_[1].data(), points_[2].data(), v[0].data(),
                                            v[1].data(), v[2].data(), v[3].data());
-    for (std::size_t i = 0; i < n; ++i) {
-      const PendingPoint& p = pending_[i];
-      screen_[i] = !p.corners_known || singular_points_.corners_allow(p.position, v[0][i], {v[1][i], v[2][i], v[3][i]}, p.node);
-    }
+    singular_points_.corners_allow(n, {points_[0].data(), points_[1].data(), points_[2].data()},
+                                   {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, nodes_, allowed_.data());
+    for (std::size_t i = 0; i < n; ++i) screen_[i] = !pending_[i].corners_known || allowed_[i];
     out.stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
         singular_points_.test(set_.functions[0], n, {points_[0].data(), points_[1].data(), points_[2].data()},
                               {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, screen_.data(), singular_.data());
@@ -207,7 +206,7 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     pending_.clear();
     return;
   }
-  static_assert(normal_batch % lanes::native == 0);
+  static_assert(normal_batch % lanes::native == 0 && normal_batch == NodeColumns::capacity);
   if (!curve) normalise(n, values_[0][1].data(), values_[0][2].data(), values_[0][3].data());
   CloudPoint* to = arena_.room(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -103,8 +103,9 @@ class OctreeWorker {
   // (less a plotter call's worth) have gathered, across blocks, so that the
   // gradient batch runs long; a curve's are projected block by block.
   static constexpr std::size_t normal_batch = 1024;
-  using Column = std::array<double, normal_batch>;
+  using Column = std::array<double, normal_batch + 8>;  // a cache line over: see NodeColumns
   PendingPoints pending_;
+  NodeColumns nodes_{};  // beside pending_: their nodes, for the singular test's first screen
   PointArena arena_;
   // The last levels above the plotting blocks are subdivided a level at a
   // time, from a node this many levels above them (so at most 512 blocks),
@@ -126,7 +127,7 @@ class OctreeWorker {
   std::array<std::array<Column, 4>, 2> values_{};
   std::array<bool, CurveProjector::capacity> on_curve_{};
   SingularPoints singular_points_;
-  std::array<bool, normal_batch> screen_{}, singular_{};
+  std::array<bool, normal_batch> screen_{}, singular_{}, allowed_{};
 };
 
 }  // namespace isocloud::runtime

@@ -75,7 +75,7 @@ BlockPlotter::BlockPlotter(const ImplicitSet& set, SetExclusion& exclusion, cons
                                   [](const SurfaceFunctions& f) { return f.may_have_poles; })) {}
 
 void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
-                        PendingPoints& out, EngineStats& stats) {
+                        PendingPoints& out, NodeColumns& nodes, EngineStats& stats) {
   if (count > blocks_at_a_time) throw std::logic_error("BlockPlotter::plot: more blocks than it holds");
   if (stats.depths.size() <= static_cast<std::size_t>(depth_)) stats.depths.resize(static_cast<std::size_t>(depth_) + 1);
   cells_.clear();
@@ -96,7 +96,7 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
   }
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
-    if (b_->parents != 0) plot_settled(out, stats);
+    if (b_->parents != 0) plot_settled(out, nodes, stats);
   }
 }
 
@@ -112,7 +112,7 @@ void BlockPlotter::start_block(const Cell& cell, const bool* parents_hold) {
 }
 
 // The points of the current block, whose plotting nodes are settled.
-void BlockPlotter::plot_settled(PendingPoints& out, EngineStats& stats) {
+void BlockPlotter::plot_settled(PendingPoints& out, NodeColumns& nodes, EngineStats& stats) {
   closeness_measured_.fill(false);
   search_quandaries(stats);
   centroid_count_ = 0;
@@ -120,7 +120,7 @@ void BlockPlotter::plot_settled(PendingPoints& out, EngineStats& stats) {
     for (unsigned present = children_in(b_->present, p); present != 0; present &= present - 1) {
       const auto [u, v, w] = plotting_node(p, std::countr_zero(present));
       if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
-      emit(u, v, w, out, stats);
+      emit(u, v, w, out, nodes, stats);
     }
   }
   place_at_centroids(out);
@@ -303,15 +303,15 @@ bool BlockPlotter::held_across_upper_face(int u, int v, int w) const {
 // The point is written in place: one built on the stack and copied in was
 // read back by wide loads from the narrow stores that wrote it (a
 // store-forwarding stall, half of this function's time).
-void BlockPlotter::emit(int u, int v, int w, PendingPoints& out, EngineStats& stats) {
+void BlockPlotter::emit(int u, int v, int w, PendingPoints& out, NodeColumns& nodes, EngineStats& stats) {
   ++stats.plotting_nodes;
   PendingPoint& point = out.emplace_back();
-  if (!make_point(u, v, w, out.size() - 1, point, stats)) out.pop_back();
+  if (!make_point(u, v, w, out.size() - 1, point, nodes, stats)) out.pop_back();
 }
 
 // Sets every field of the point of plotting node (u, v, w), out[index], or
 // says that the node holds none.
-bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats) {
+bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoint& point, NodeColumns& nodes, EngineStats& stats) {
   const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   point.corner_spread = {};
   const bool surface = set_.functions.size() == 1;
@@ -331,7 +331,14 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
     if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(index, l, h, first);
     point.flags = SignChange;
     point.corners_known = surface;
-    point.node = surface ? NodeCorners{l, h, first} : NodeCorners{};
+    if (surface) {
+      if (index >= NodeColumns::capacity) throw std::logic_error("BlockPlotter: more points than the node columns hold");
+      for (std::size_t a = 0; a < 3; ++a) {
+        nodes.lo[a][index] = l[a];
+        nodes.hi[a][index] = h[a];
+      }
+      for (std::size_t k = 0; k < 8; ++k) nodes.value[k][index] = first[k];
+    }
     return true;
   }
   if ((sampled & rules::Finite) == 0) {
@@ -362,7 +369,6 @@ void BlockPlotter::to_centroid(std::size_t point, const std::array<double, 3>& l
 bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats) {
   point.flags = Quandary;
   point.corners_known = false;
-  point.node = {};
   const std::uint8_t slot = search_slot_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   const QuandarySearch::Result* searched = slot != not_searched ? &searched_[slot] : nullptr;
   if (searched != nullptr && searched->found) {

@@ -23,9 +23,9 @@ struct PendingPoint {
   std::array<double, 3> position;
   std::uint8_t flags;
   std::array<double, max_set_functions> corner_spread;  // a curve's: max |f_i| over the plotting node's corners
-  // A surface's sign-change node, for the singular test's first screen.
+  // Whether the point's node is in the NodeColumns beside the points (a
+  // surface's sign-change node), for the singular test's first screen.
   bool corners_known;
-  NodeCorners node;
 };
 
 // Default-initialised (LargeAllocator), so that a point is written once, in
@@ -48,9 +48,10 @@ class BlockPlotter {
   // block by block and each in
   // Morton order, given whether each block's children may hold the set and
   // what their tests left (SetExclusion::test; eight of each per block, in
-  // the blocks' order).
+  // the blocks' order); and the nodes of those whose corners_known into
+  // `nodes`, at the points' indices (which must stay below its capacity).
   void plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
-            PendingPoints& out, EngineStats& stats);
+            PendingPoints& out, NodeColumns& nodes, EngineStats& stats);
 
  private:
   // What is known of a plotting node (or of one in the shell of the block's
@@ -91,13 +92,13 @@ class BlockPlotter {
   std::uint64_t sampled_with(std::uint8_t bits) const;
   rules::Corners corners(std::size_t function, int u, int v, int w) const;
   void settle_plotting_nodes(const BoxForm* parent_forms, EngineStats& stats);
-  void plot_settled(PendingPoints& out, EngineStats& stats);
+  void plot_settled(PendingPoints& out, NodeColumns& nodes, EngineStats& stats);
   unsigned excluded_by_parent(const BoxForm& parent, int p) const;
   void search_quandaries(EngineStats& stats);
   void presence_view();
   bool held_across_upper_face(int u, int v, int w) const;
-  void emit(int u, int v, int w, PendingPoints& out, EngineStats& stats);
-  bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, EngineStats& stats);
+  void emit(int u, int v, int w, PendingPoints& out, NodeColumns& nodes, EngineStats& stats);
+  bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, NodeColumns& nodes, EngineStats& stats);
   // Queues out[point] for the centroid of the edge roots of the node from l to h.
   void to_centroid(std::size_t point, const std::array<double, 3>& l, const std::array<double, 3>& h, const rules::Corners& corner);
   void place_at_centroids(PendingPoints& out);

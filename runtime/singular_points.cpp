@@ -101,24 +101,37 @@ void SingularPoints::evaluate(const SurfaceFunctions& f, std::size_t n) {
   evaluations_ += n;
 }
 
-// The corners' offsets from p as before, the rest in vector lanes: the same
-// operations in the same order in each lane, and the largest of the
-// non-negative ratios is the same in any order.
-bool SingularPoints::corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
-                                   const NodeCorners& node) const {
-  std::array<std::array<double, 8>, 3> d{};
-  for (std::size_t k = 0; k < 8; ++k) {
-    for (std::size_t a = 0; a < 3; ++a) d[a][k] = (((k >> a) & 1) != 0 ? node.hi[a] : node.lo[a]) - p[a];
+// A point in each lane, its corners one after another: the largest of the
+// ratios (none NaN) is the same in any order.
+void SingularPoints::corners_allow(std::size_t n, const std::array<const double*, 3>& at, const std::array<const double*, 4>& value,
+                                   const NodeColumns& nodes, bool* allow) const {
+  for (std::size_t i = 0; i < n; i += lanes::native) {
+    Lanes3 p{}, g{}, lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      p[a] = lanes::load<Native>(at[a] + i);
+      g[a] = lanes::load<Native>(value[a + 1] + i);
+      lo[a] = lanes::load<Native>(&nodes.lo[a][i]);
+      hi[a] = lanes::load<Native>(&nodes.hi[a][i]);
+    }
+    const Native f = lanes::load<Native>(value[0] + i);
+    Native curvature{};
+#pragma GCC unroll 8
+    for (std::size_t k = 0; k < 8; ++k) {
+      const Native x = (((k >> 0) & 1) != 0 ? hi[0] : lo[0]) - p[0], y = (((k >> 1) & 1) != 0 ? hi[1] : lo[1]) - p[1],
+                   z = (((k >> 2) & 1) != 0 ? hi[2] : lo[2]) - p[2];
+      const Native squared = x * x + y * y + z * z;
+      const Native departure = lanes::load<Native>(&nodes.value[k][i]) - f - (g[0] * x + g[1] * y + g[2] * z);
+      const Native ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Native{});
+      curvature = lanes::choose(curvature < ratio, ratio, curvature);
+    }
+    const Native squares = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    Native slope = lanes::sqrt(squares);
+    for (std::size_t lane = 0; lane < lanes::native; ++lane) {
+      if (!std::isfinite(squares[lane])) slope[lane] = norm({g[0][lane], g[1][lane], g[2][lane]});  // norm's overflow case
+    }
+    const auto allowed = !(slope > corner_screen * reach_ * curvature);
+    for (std::size_t lane = 0; lane < lanes::native; ++lane) allow[i + lane] = allowed[lane] != 0;
   }
-  double curvature = 0;
-  for (std::size_t k = 0; k < 8; k += lanes::native) {
-    const Native x = lanes::load<Native>(&d[0][k]), y = lanes::load<Native>(&d[1][k]), z = lanes::load<Native>(&d[2][k]);
-    const Native squared = x * x + y * y + z * z;
-    const Native departure = lanes::load<Native>(&node.value[k]) - value - (gradient[0] * x + gradient[1] * y + gradient[2] * z);
-    const Native ratio = lanes::choose((squared > 0) & lanes::finite(departure), 2 * lanes::magnitude(departure) / squared, Native{});
-    curvature = std::max(curvature, lanes::largest(ratio));
-  }
-  return !(norm(gradient) > corner_screen * reach_ * curvature);
 }
 
 std::uint64_t SingularPoints::test(const SurfaceFunctions& f, std::size_t n, const std::array<const double*, 3>& at,

@@ -15,11 +15,16 @@
 
 namespace isocloud::runtime {
 
-// A plotting node's box and f at its corners (corner k at offset
+// The plotting nodes of a batch of points, in columns, node i of point i:
+// each node's box and f at its corners (corner k at offset
 // (k & 1, (k >> 1) & 1, k >> 2)).
-struct NodeCorners {
-  std::array<double, 3> lo, hi;
-  std::array<double, 8> value;
+struct NodeColumns {
+  static constexpr std::size_t capacity = 1024;
+  // A cache line longer than the capacity: columns 8 KiB apart put point i
+  // of all fourteen in one set of the first-level cache.
+  using Column = std::array<double, capacity + 8>;
+  std::array<Column, 3> lo, hi;
+  std::array<Column, 8> value;
 };
 
 class SingularPoints {
@@ -27,14 +32,16 @@ class SingularPoints {
   // node: the sides of a plotting node.
   explicit SingularPoints(const std::array<double, 3>& node);
 
-  // The first screen, free of evaluations: whether the corners of the
-  // point's node leave room for a singular point within a node diagonal of
-  // the point p, where f and its gradient are `value` and `gradient`. The
-  // corners' departures from the tangent plane at p give the second-order
-  // change of f along eight directions; |grad f| beyond what that change can
-  // cancel within the reach rules a critical point out.
-  bool corners_allow(const std::array<double, 3>& p, double value, const std::array<double, 3>& gradient,
-                     const NodeCorners& node) const;
+  // The first screen, free of evaluations: allow[i], whether the corners
+  // of node i leave room for a singular point within a node diagonal of
+  // point i, at (x, y, z)[i], where f and its gradient are value[0..3][i];
+  // for the first n points (and the columns' padding, to a whole number of
+  // vectors, in which allow has room). The corners' departures from the
+  // tangent plane at the point give the second-order change of f along
+  // eight directions; |grad f| beyond what that change can cancel within
+  // the reach rules a critical point out.
+  void corners_allow(std::size_t n, const std::array<const double*, 3>& at, const std::array<const double*, 4>& value,
+                     const NodeColumns& nodes, bool* allow) const;
 
   // singular[i] for the n points at (x, y, z)[i], where f and its gradient
   // are value[0..3][i]; only those with screen[i] are tested further (the
