@@ -2,6 +2,8 @@
 // levels above the plot depth (a "block" of 4x4x4 plotting nodes), so that
 // every call of a batch evaluator gets many elements: the paper's plotting
 // nodes, point sampling and neighbour pruning (Section II; docs/algorithm.md).
+// plot_block.cpp settles the nodes and makes their points; plot_quandaries.cpp
+// searches and prunes the quandaries.
 #pragma once
 
 #include <array>
