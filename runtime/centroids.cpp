@@ -17,32 +17,26 @@ constexpr std::array<std::array<int, 2>, 12> node_edges = {
     {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
 
 using NodeLanes = lanes::Native;
-static_assert(CentroidColumns::capacity % lanes::native == 0);
+static_assert(centroid_lanes % lanes::native == 0);
 
 }  // namespace
 
 // Without branches on the corner signs, which a plotting node's corners make
 // unpredictable: every edge's root is computed, and an edge without one adds
 // +0.0, which leaves the sum (never -0.0, since it starts at +0.0) as it was.
-void edge_root_centroids(std::size_t n, CentroidColumns& c) {
-  for (std::size_t pad = n; n > 0 && pad % lanes::native != 0; ++pad) {
-    for (auto* column : {&c.lo, &c.hi}) {
-      for (auto& axis : *column) axis[pad] = axis[n - 1];
-    }
-    for (auto& corner : c.corner) corner[pad] = corner[n - 1];
-  }
+void edge_root_centroids(std::size_t n, const CentroidColumns& c) {
   for (std::size_t i = 0; i < n; i += lanes::native) {
     std::array<NodeLanes, 3> sum{}, lo{}, hi{};
     for (std::size_t k = 0; k < 3; ++k) {
-      lo[k] = lanes::load<NodeLanes>(&c.lo[k][i]);
-      hi[k] = lanes::load<NodeLanes>(&c.hi[k][i]);
+      lo[k] = lanes::load<NodeLanes>(c.lo[k] + i);
+      hi[k] = lanes::load<NodeLanes>(c.hi[k] + i);
     }
     NodeLanes roots{};
     // Unrolled, so that each edge's corners and axis are constants.
 #pragma GCC unroll 12
     for (const auto& [a, axis] : node_edges) {
-      const NodeLanes fa = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a)][i]);
-      const NodeLanes fb = lanes::load<NodeLanes>(&c.corner[static_cast<std::size_t>(a | (1 << axis))][i]);
+      const NodeLanes fa = lanes::load<NodeLanes>(c.corner[static_cast<std::size_t>(a)] + i);
+      const NodeLanes fb = lanes::load<NodeLanes>(c.corner[static_cast<std::size_t>(a | (1 << axis))] + i);
       const NodeLanes t = (0.5 * fa) / (0.5 * fa - 0.5 * fb);  // halved, so that fa - fb cannot overflow
       // A root where the values are finite, of opposite signs (or one zero)
       // and differ, and t is finite (not both halves underflowed to 0).
@@ -59,7 +53,7 @@ void edge_root_centroids(std::size_t n, CentroidColumns& c) {
     for (std::size_t k = 0; k < 3; ++k) {
       const NodeLanes centre = 0.5 * (lo[k] + hi[k]), mean = sum[k] / roots;
       const NodeLanes chosen = lanes::choose(none, centre, mean);
-      std::memcpy(&c.centroid[k][i], &chosen, sizeof chosen);
+      std::memcpy(c.centroid[k] + i, &chosen, sizeof chosen);
     }
   }
 }

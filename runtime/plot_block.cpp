@@ -103,7 +103,7 @@ void BlockPlotter::start_block(const Cell& cell, const bool* parents_hold) {
 void BlockPlotter::plot_settled(PendingPoints& out, NodeColumns& nodes, EngineStats& stats) {
   closeness_measured_.fill(false);
   search_quandaries(stats);
-  centroid_count_ = 0;
+  const std::size_t first = out.size();
   for (int p = 0; p < 8; ++p) {
     for (unsigned present = children_in(b_->present, p); present != 0; present &= present - 1) {
       const auto [u, v, w] = plotting_node(p, std::countr_zero(present));
@@ -111,16 +111,28 @@ void BlockPlotter::plot_settled(PendingPoints& out, NodeColumns& nodes, EngineSt
       emit(u, v, w, out, nodes, stats);
     }
   }
-  place_at_centroids(out);
+  place_at_centroids(out, nodes, first);
 }
 
-// The render points that emit left at their nodes' centres for the
-// centroid, all of the block's in one batch.
-void BlockPlotter::place_at_centroids(PendingPoints& out) {
-  if (centroid_count_ == 0) return;
-  rules::edge_root_centroids(centroid_count_, centroids_);
-  for (std::size_t i = 0; i < centroid_count_; ++i) {
-    for (std::size_t a = 0; a < 3; ++a) out[centroid_of_[i]].position[a] = centroids_.centroid[a][i];
+// A surface's sign-change points of the block (out[first] on), moved from
+// their nodes' centres to the centroids of their edge roots: one batch over
+// the block's points, their nodes read from the node columns (there the
+// other points' hold older nodes, whose centroids are not used).
+void BlockPlotter::place_at_centroids(PendingPoints& out, const NodeColumns& nodes, std::size_t first) {
+  static_assert(std::tuple_size_v<NodeColumns::Column> >= NodeColumns::capacity + rules::centroid_lanes - 1);
+  const std::size_t n = out.size() - first;
+  if (n == 0 || set_.functions.size() != 1 || options_.render_point != RenderPoint::Centroid) return;
+  rules::CentroidColumns c{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    c.lo[a] = &nodes.lo[a][first];
+    c.hi[a] = &nodes.hi[a][first];
+    c.centroid[a] = centroids_[a].data();
+  }
+  for (std::size_t k = 0; k < 8; ++k) c.corner[k] = &nodes.value[k][first];
+  rules::edge_root_centroids(n, c);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out[first + i].corners_known) continue;
+    for (std::size_t a = 0; a < 3; ++a) out[first + i].position[a] = centroids_[a][i];
   }
 }
 
@@ -274,7 +286,6 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
     // A curve's render point starts at the centre, to be projected onto
     // it; a surface's moves to the centroid in place_at_centroids.
     point.position = rules::node_centre(l, h);
-    if (surface && options_.render_point == RenderPoint::Centroid) to_centroid(index, l, h, first);
     point.flags = SignChange;
     point.corners_known = surface;
     if (surface) {
@@ -294,17 +305,6 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
     return false;
   }
   return keep_quandary(u, v, w, point, stats);
-}
-
-void BlockPlotter::to_centroid(std::size_t point, const std::array<double, 3>& l, const std::array<double, 3>& h,
-                               const rules::Corners& corner) {
-  const std::size_t i = centroid_count_++;
-  centroid_of_[i] = point;
-  for (std::size_t a = 0; a < 3; ++a) {
-    centroids_.lo[a][i] = l[a];
-    centroids_.hi[a][i] = h[a];
-  }
-  for (std::size_t k = 0; k < 8; ++k) centroids_.corner[k][i] = corner[k];
 }
 
 // The exclusion test on the given cells (cell_of), batched. Where f may

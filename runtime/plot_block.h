@@ -101,9 +101,7 @@ class BlockPlotter {
   bool held_across_upper_face(int u, int v, int w) const;
   void emit(int u, int v, int w, PendingPoints& out, NodeColumns& nodes, EngineStats& stats);
   bool make_point(int u, int v, int w, std::size_t index, PendingPoint& point, NodeColumns& nodes, EngineStats& stats);
-  // Queues out[point] for the centroid of the edge roots of the node from l to h.
-  void to_centroid(std::size_t point, const std::array<double, 3>& l, const std::array<double, 3>& h, const rules::Corners& corner);
-  void place_at_centroids(PendingPoints& out);
+  void place_at_centroids(PendingPoints& out, const NodeColumns& nodes, std::size_t first);
   bool keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats);
   bool pruned(int u, int v, int w, EngineStats& stats);
   bool excluded_below(int u, int v, int w, EngineStats& stats);
@@ -145,10 +143,8 @@ class BlockPlotter {
   std::array<QuandarySearch::Result, 64> searched_{};
   std::array<std::uint8_t, 64> search_slot_{};
   static constexpr std::uint8_t not_searched = 0xff;
-  // The block's render points waiting for their centroids (one a plotting node at most).
-  rules::CentroidColumns centroids_;
-  std::array<std::size_t, rules::CentroidColumns::capacity> centroid_of_{};  // their indices in the output
-  std::size_t centroid_count_ = 0;
+  // The centroids of the block's points (one a plotting node at most).
+  std::array<std::array<double, max_points_per_block + rules::centroid_lanes>, 3> centroids_{};
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
 };

@@ -74,18 +74,20 @@ inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const 
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner);
 
-// The edge-root centroids of up to `capacity` nodes at once, node i's from
-// lo[a][i], hi[a][i] and corner[k][i] into centroid[a][i]: each the bits of
+// The edge-root centroids of n nodes at once, node i's from lo[a][i],
+// hi[a][i] and corner[k][i] into centroid[a][i]: each the bits of
 // edge_root_centroid, as many nodes at a time as the target's vectors hold
-// (a render point's twelve divisions were most of its cost). Nodes from n
-// to the next multiple of that number are set to copies of node n - 1.
+// (a render point's twelve divisions were most of its cost). The columns
+// are wherever the caller keeps its nodes; each is read, and the centroids
+// written, up to n rounded up to a multiple of centroid_lanes, whatever the
+// columns hold there.
+inline constexpr std::size_t centroid_lanes = 8;  // the doubles of the widest vectors
 struct CentroidColumns {
-  static constexpr std::size_t capacity = 64;
-  using Column = std::array<double, capacity>;
-  std::array<Column, 3> lo, hi, centroid;
-  std::array<Column, 8> corner;
+  std::array<const double*, 3> lo, hi;
+  std::array<const double*, 8> corner;
+  std::array<double*, 3> centroid;
 };
-void edge_root_centroids(std::size_t n, CentroidColumns& c);
+void edge_root_centroids(std::size_t n, const CentroidColumns& c);
 
 // Whether a point's gradient of length `gradient_length` predicts much less
 // change across a node of size h than its corners show (`spread`), or is not
@@ -167,14 +169,23 @@ inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const 
 
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner) {
-  CentroidColumns c;
+  using Column = std::array<double, centroid_lanes>;
+  std::array<Column, 3> l{}, h{}, centroid{};
+  std::array<Column, 8> values{};
+  CentroidColumns c{};
   for (std::size_t a = 0; a < 3; ++a) {
-    c.lo[a][0] = lo[a];
-    c.hi[a][0] = hi[a];
+    l[a][0] = lo[a];
+    h[a][0] = hi[a];
+    c.lo[a] = l[a].data();
+    c.hi[a] = h[a].data();
+    c.centroid[a] = centroid[a].data();
   }
-  for (std::size_t k = 0; k < 8; ++k) c.corner[k][0] = corner[k];
+  for (std::size_t k = 0; k < 8; ++k) {
+    values[k][0] = corner[k];
+    c.corner[k] = values[k].data();
+  }
   edge_root_centroids(1, c);
-  return {c.centroid[0][0], c.centroid[1][0], c.centroid[2][0]};
+  return {centroid[0][0], centroid[1][0], centroid[2][0]};
 }
 
 // One smooth sheet through the node keeps every corner within sqrt(3)/2 node

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -80,21 +81,35 @@ TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
   std::mt19937 rng(19);
   std::uniform_real_distribution<double> value(-1, 1), corner_at(-2, 2), side(1e-3, 0.5);
   const double spicy[] = {std::numeric_limits<double>::quiet_NaN(), INFINITY, 0.0, -0.0};
-  for (std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{37}, rules::CentroidColumns::capacity}) {
-    rules::CentroidColumns batch;
+  for (std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{37}, std::size_t{64}}) {
+    // Room to the next multiple of rules::centroid_lanes, which holds NaN: what is there must not matter.
+    const std::size_t room = n + rules::centroid_lanes;
+    std::array<std::vector<double>, 3> lo_column, hi_column, centroid;
+    std::array<std::vector<double>, 8> corner_column;
+    rules::CentroidColumns batch{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      for (auto* column : {&lo_column[a], &hi_column[a], &centroid[a]}) column->assign(room, std::numeric_limits<double>::quiet_NaN());
+      batch.lo[a] = lo_column[a].data();
+      batch.hi[a] = hi_column[a].data();
+      batch.centroid[a] = centroid[a].data();
+    }
+    for (std::size_t k = 0; k < 8; ++k) {
+      corner_column[k].assign(room, std::numeric_limits<double>::quiet_NaN());
+      batch.corner[k] = corner_column[k].data();
+    }
     std::vector<Vec> alone;
     for (std::size_t i = 0; i < n; ++i) {
       Vec lo{}, hi{};
       for (std::size_t a = 0; a < 3; ++a) {
         lo[a] = corner_at(rng);
         hi[a] = lo[a] + side(rng);
-        batch.lo[a][i] = lo[a];
-        batch.hi[a][i] = hi[a];
+        lo_column[a][i] = lo[a];
+        hi_column[a][i] = hi[a];
       }
       rules::Corners corner{};
       for (std::size_t k = 0; k < 8; ++k) {
         corner[k] = rng() % 5 == 0 ? spicy[rng() % 4] : value(rng);
-        batch.corner[k][i] = corner[k];
+        corner_column[k][i] = corner[k];
       }
       alone.push_back(rules::edge_root_centroid(lo, hi, corner));
     }
@@ -102,7 +117,7 @@ TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
     int wrong = 0;
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t a = 0; a < 3; ++a)
-        wrong += std::bit_cast<std::uint64_t>(batch.centroid[a][i]) != std::bit_cast<std::uint64_t>(alone[i][a]);
+        wrong += std::bit_cast<std::uint64_t>(centroid[a][i]) != std::bit_cast<std::uint64_t>(alone[i][a]);
     }
     CHECK_MESSAGE(wrong == 0, n);
   }
