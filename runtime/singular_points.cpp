@@ -38,10 +38,13 @@ constexpr double damping = 1e-4;
 constexpr double critical_slope = 0.1;
 constexpr double critical_value = 1e-4;
 
-// |v|: the plain square root, std::hypot (slow) only where the squares overflow.
-double norm(const Vec& v) {
+// |v|: the plain square root, std::hypot (slow) only where the squares
+// overflow; inline, since it runs for every point and every Newton step.
+inline double norm(const Vec& v) {
   const double squares = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  return std::isfinite(squares) ? std::sqrt(squares) : std::hypot(v[0], v[1], v[2]);
+  if (std::isfinite(squares)) [[likely]]
+    return std::sqrt(squares);
+  return std::hypot(v[0], v[1], v[2]);
 }
 
 // The Newton step's figures for lanes::native walks at once, each lane's
