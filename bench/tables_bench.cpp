@@ -123,7 +123,6 @@ Measured measure(const parser::SurfaceLibrary& library, const std::string& name)
   const scene::Scene surface = scene::scene_of({{"surface", name}, {}});
   const scene::LoadedSurface& loaded = session.load(surface.surfaces.front());
   Measured m{name, {}, {}, {}, {}, {}, compile_seconds(surface), 0};
-  if (getenv("MVF_ONLY")) { m.mvf = run(session, surface, ExclusionTest::MeanValue, true, RenderPoint::Centroid, atoi(getenv("MVF_ONLY"))); m.brute = 1; return m; }
   m.nc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Center, 3);
   m.pc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Centroid, 3);
   m.intervals = run(session, surface, ExclusionTest::Interval, false, RenderPoint::Centroid, 3);
