@@ -17,7 +17,7 @@ constexpr std::array<std::array<int, 2>, 12> node_edges = {
     {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 0}, {2, 2}, {3, 2}, {4, 0}, {4, 1}, {5, 1}, {6, 0}}};
 
 using NodeLanes = lanes::Native;
-static_assert(centroid_lanes % lanes::native == 0);
+static_assert(column_lanes % lanes::native == 0);
 
 }  // namespace
 

@@ -50,17 +50,6 @@ MaskOf<V> finite(V v) {
   return magnitude(v) <= std::numeric_limits<double>::max();
 }
 
-// The largest lane of lanes none of which is NaN, which is the same in any
-// order: halves compared in a tree, so that the comparisons do not wait on
-// each other one lane at a time.
-template <class V>
-double largest(V v) {
-  for (std::size_t width = sizeof v / sizeof(double) / 2; width > 0; width /= 2) {
-    for (std::size_t lane = 0; lane < width; ++lane) v[lane] = v[lane] < v[lane + width] ? v[lane + width] : v[lane];
-  }
-  return v[0];
-}
-
 // The square root lane by lane, correctly rounded as std::sqrt is.
 template <class V>
 V sqrt(V v) {

@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
-
-#include "lanes.h"
 
 namespace isocloud::runtime {
 
@@ -25,27 +22,6 @@ namespace {
 
 Cell child_of(const Cell& parent, int c) {
   return {2 * parent[0] + (c & 1), 2 * parent[1] + ((c >> 1) & 1), 2 * parent[2] + ((c >> 2) & 1)};
-}
-
-// The first n gradients (x[i], y[i], z[i]) made unit vectors in place, and
-// 0 where one's length is 0 or not finite; the columns are padded to a
-// whole number of vectors. Each length is the largest magnitude times the
-// root of the squares scaled by it, which neither overflows nor underflows.
-void normalise(std::size_t n, double* x, double* y, double* z) {
-  using lanes::Native;
-  for (std::size_t i = 0; i < n; i += lanes::native) {
-    const Native gx = lanes::load<Native>(x + i), gy = lanes::load<Native>(y + i), gz = lanes::load<Native>(z + i);
-    const Native ax = lanes::magnitude(gx), ay = lanes::magnitude(gy), az = lanes::magnitude(gz);
-    const Native largest = lanes::choose(ax < ay, lanes::choose(ay < az, az, ay), lanes::choose(ax < az, az, ax));
-    const Native sx = ax / largest, sy = ay / largest, sz = az / largest;
-    const Native length = lanes::choose(largest != 0, largest * lanes::sqrt(sx * sx + sy * sy + sz * sz), Native{});
-    const auto usable = (length > 0) & lanes::finite(length);
-    const Native unit[3] = {lanes::choose(usable, gx / length, Native{}), lanes::choose(usable, gy / length, Native{}),
-                            lanes::choose(usable, gz / length, Native{})};
-    std::memcpy(x + i, &unit[0], sizeof(Native));
-    std::memcpy(y + i, &unit[1], sizeof(Native));
-    std::memcpy(z + i, &unit[2], sizeof(Native));
-  }
 }
 
 }  // namespace
@@ -197,7 +173,7 @@ void OctreeWorker::emit_pending(TaskResult& out) {
                                            v[1].data(), v[2].data(), v[3].data());
     singular_points_.corners_allow(n, {points_[0].data(), points_[1].data(), points_[2].data()},
                                    {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, nodes_, allowed_.data());
-    for (std::size_t i = 0; i < n; ++i) screen_[i] = !pending_[i].corners_known || allowed_[i];
+    for (std::size_t i = 0; i < n; ++i) screen_[i] = !pending_[i].node_in_columns || allowed_[i];
     out.stats.depths[static_cast<std::size_t>(options_.depth)].point_evaluations +=
         singular_points_.test(set_.functions[0], n, {points_[0].data(), points_[1].data(), points_[2].data()},
                               {v[0].data(), v[1].data(), v[2].data(), v[3].data()}, screen_.data(), singular_.data());
@@ -206,8 +182,8 @@ void OctreeWorker::emit_pending(TaskResult& out) {
     pending_.clear();
     return;
   }
-  static_assert(normal_batch % lanes::native == 0 && normal_batch == NodeColumns::capacity);
-  if (!curve) normalise(n, values_[0][1].data(), values_[0][2].data(), values_[0][3].data());
+  static_assert(normal_batch % rules::column_lanes == 0 && normal_batch == NodeColumns::capacity);
+  if (!curve) rules::unit_normals(n, values_[0][1].data(), values_[0][2].data(), values_[0][3].data());
   CloudPoint* to = arena_.room(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (curve) {
@@ -249,7 +225,7 @@ std::size_t OctreeWorker::reserve_points(std::size_t n) {
   return before >= options_.max_points ? 0 : options_.max_points - before;
 }
 
-// values_[0][1..3] hold the unit normals by now (normalise).
+// values_[0][1..3] hold the unit normals by now (rules::unit_normals).
 void OctreeWorker::surface_point(std::size_t i, CloudPoint& point) const {
   const auto& v = values_[0];
   point.flags = static_cast<std::uint8_t>(pending_[i].flags | (singular_[i] ? Singular : 0));

@@ -78,9 +78,8 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
   }
   test_cells(cells_, stats);
   for (std::size_t i = 0; i < cells_.size(); ++i) {
-    const std::size_t n = cells_[i] % cells;
-    const int u = static_cast<int>(n % side) - 1, v = static_cast<int>((n / side) % side) - 1, w = static_cast<int>(n / (side * side)) - 1;
-    blocks_[cells_[i] / cells].present |= static_cast<std::uint64_t>(verdicts_[i]) << (u + 4 * v + 16 * w);
+    const auto [u, v, w] = local_of(cells_[i]);
+    blocks_[block_of(cells_[i])].present |= static_cast<std::uint64_t>(verdicts_[i]) << (u + 4 * v + 16 * w);
   }
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
@@ -119,7 +118,7 @@ void BlockPlotter::plot_settled(PendingPoints& out, NodeColumns& nodes, EngineSt
 // the block's points, their nodes read from the node columns (there the
 // other points' hold older nodes, whose centroids are not used).
 void BlockPlotter::place_at_centroids(PendingPoints& out, const NodeColumns& nodes, std::size_t first) {
-  static_assert(std::tuple_size_v<NodeColumns::Column> >= NodeColumns::capacity + rules::centroid_lanes - 1);
+  static_assert(std::tuple_size_v<NodeColumns::Column> >= NodeColumns::capacity + rules::column_lanes - 1);
   const std::size_t n = out.size() - first;
   if (n == 0 || set_.functions.size() != 1 || options_.render_point != RenderPoint::Centroid) return;
   rules::CentroidColumns c{};
@@ -131,7 +130,7 @@ void BlockPlotter::place_at_centroids(PendingPoints& out, const NodeColumns& nod
   for (std::size_t k = 0; k < 8; ++k) c.corner[k] = &nodes.value[k][first];
   rules::edge_root_centroids(n, c);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!out[first + i].corners_known) continue;
+    if (!out[first + i].node_in_columns) continue;
     for (std::size_t a = 0; a < 3; ++a) out[first + i].position[a] = centroids_[a][i];
   }
 }
@@ -287,7 +286,7 @@ bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoi
     // it; a surface's moves to the centroid in place_at_centroids.
     point.position = rules::node_centre(l, h);
     point.flags = SignChange;
-    point.corners_known = surface;
+    point.node_in_columns = surface;
     if (surface) {
       if (index >= NodeColumns::capacity) throw std::logic_error("BlockPlotter: more points than the node columns hold");
       for (std::size_t a = 0; a < 3; ++a) {
@@ -316,9 +315,8 @@ void BlockPlotter::test_cells(const std::vector<std::size_t>& cells_to_test, Eng
   for (std::size_t first = 0; first < cells_to_test.size(); first += SetExclusion::batch) {
     const std::size_t count = std::min(SetExclusion::batch, cells_to_test.size() - first);
     for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t n = cells_to_test[first + i] % cells;
-      set_box(i, blocks_[cells_to_test[first + i] / cells], static_cast<int>(n % side) - 1,
-              static_cast<int>((n / side) % side) - 1, static_cast<int>(n / (side * side)) - 1);
+      const auto [u, v, w] = local_of(cells_to_test[first + i]);
+      set_box(i, blocks_[block_of(cells_to_test[first + i])], u, v, w);
     }
     exclusion_.test(count, boxes_[0].data(), boxes_[1].data(), boxes_[2].data(), holds_.data(), pole_.data());
     for (std::size_t i = 0; i < count; ++i) verdicts_[first + i] = holds_[i] && !(may_have_poles_ && pole_[i]);

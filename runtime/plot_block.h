@@ -26,8 +26,9 @@ struct PendingPoint {
   std::uint8_t flags;
   std::array<double, max_set_functions> corner_spread;  // a curve's: max |f_i| over the plotting node's corners
   // Whether the point's node is in the NodeColumns beside the points (a
-  // surface's sign-change node), for the singular test's first screen.
-  bool corners_known;
+  // surface's sign-change node), for its centroid and the singular test's
+  // first screen.
+  bool node_in_columns;
 };
 
 // Default-initialised (LargeAllocator), so that a point is written once, in
@@ -47,11 +48,11 @@ class BlockPlotter {
 
   // Appends the render points of the plotting nodes that meet the region of
   // `count` (at most blocks_at_a_time) blocks at depth options.depth - 2,
-  // block by block and each in
-  // Morton order, given whether each block's children may hold the set and
-  // what their tests left (SetExclusion::test; eight of each per block, in
-  // the blocks' order); and the nodes of those whose corners_known into
-  // `nodes`, at the points' indices (which must stay below its capacity).
+  // block by block and each in Morton order, given whether each block's
+  // children may hold the set and what their tests left (SetExclusion::test;
+  // eight of each per block, in the blocks' order); and the nodes of those
+  // with node_in_columns into `nodes`, at the points' indices (which must
+  // stay below its capacity).
   void plot(const Cell* blocks, std::size_t count, const bool* parents_hold, const BoxForm* parent_forms,
             PendingPoints& out, NodeColumns& nodes, EngineStats& stats);
 
@@ -70,8 +71,9 @@ class BlockPlotter {
     // axis[a][i + 1]: the lattice coordinate i (from -1 to 5) of the block on axis a.
     std::array<std::array<double, side + 1>, 3> axis;
     std::uint8_t parents;  // bit p: whether child p of the block (Morton order) may hold the set
-    // f_i at the 5x5x5 corners, padded to a multiple of 64 (values never
-    // read) so that sample_corners' loop is vectorised without a scalar tail.
+    // f_i at the 5x5x5 corners, padded to a multiple of 64 so that
+    // sample_corners' loop is vectorised without a scalar tail (the padding
+    // is never written, zero from blocks_{}, and its bits are never used).
     std::array<std::array<double, 128>, max_set_functions> lattice;
     // Of each plotting node (u + 4 v + 16 w): its corners' rules::sample_bits,
     // and'ed over the functions, so that changes_sign says every function does.
@@ -84,8 +86,14 @@ class BlockPlotter {
   };
 
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
-  // A cell of block j of the call, for test_cells.
+  // A cell of block j of the call, for test_cells, and back.
   static std::size_t cell_of(std::size_t j, std::size_t cell) { return j * cells + cell; }
+  static std::size_t block_of(std::size_t cell) { return cell / cells; }
+  // The local (u, v, w) of a cell_of, each from -1 to 4.
+  static std::array<int, 3> local_of(std::size_t cell) {
+    const auto n = static_cast<int>(cell % cells);
+    return {n % side - 1, (n / side) % side - 1, n / (side * side) - 1};
+  }
   std::size_t current() const { return static_cast<std::size_t>(b_ - blocks_.data()); }
   void start_block(const Cell& cell, const bool* parents_hold);
   void evaluate_lattice(EngineStats& stats);
@@ -130,7 +138,7 @@ class BlockPlotter {
   std::array<double, cells> closeness_{};  // of the block being plotted, where measured
   std::array<bool, cells> closeness_measured_{};
   std::vector<std::size_t> cells_;  // scratch: cells to test (cell_of)
-  std::vector<bool> verdicts_;      // test_cells': whether each may hold the set
+  std::vector<std::uint8_t> verdicts_;  // test_cells': whether each may hold the set
   std::array<std::array<isocloud_interval, SetExclusion::batch>, 3> boxes_{};
   std::array<bool, SetExclusion::batch> holds_{}, pole_{};
   // Whether some function may have a pole: then every plotting node is
@@ -144,7 +152,9 @@ class BlockPlotter {
   std::array<std::uint8_t, 64> search_slot_{};
   static constexpr std::uint8_t not_searched = 0xff;
   // The centroids of the block's points (one a plotting node at most).
-  std::array<std::array<double, max_points_per_block + rules::centroid_lanes>, 3> centroids_{};
+  // (edge_root_centroids writes to a multiple of column_lanes, which 64 is.)
+  static_assert(max_points_per_block % rules::column_lanes == 0);
+  std::array<std::array<double, max_points_per_block>, 3> centroids_{};
   std::array<std::array<double, cells>, 3> points_{};
   std::array<std::array<double, cells>, 4> values_{};  // f and its gradient
 };

@@ -62,7 +62,7 @@ void BlockPlotter::search_quandaries(EngineStats& stats) {
 // sub-nodes. A kept one's point is its centre.
 bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats) {
   point.flags = Quandary;
-  point.corners_known = false;
+  point.node_in_columns = false;
   const std::uint8_t slot = search_slot_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
   const QuandarySearch::Result* searched = slot != not_searched ? &searched_[slot] : nullptr;
   if (searched != nullptr && searched->found) {

@@ -79,15 +79,23 @@ inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo,
 // edge_root_centroid, as many nodes at a time as the target's vectors hold
 // (a render point's twelve divisions were most of its cost). The columns
 // are wherever the caller keeps its nodes; each is read, and the centroids
-// written, up to n rounded up to a multiple of centroid_lanes, whatever the
+// written, up to n rounded up to a multiple of column_lanes, whatever the
 // columns hold there.
-inline constexpr std::size_t centroid_lanes = 8;  // the doubles of the widest vectors
+inline constexpr std::size_t column_lanes = 8;  // the doubles of the widest vectors
 struct CentroidColumns {
   std::array<const double*, 3> lo, hi;
   std::array<const double*, 8> corner;
   std::array<double*, 3> centroid;
 };
 void edge_root_centroids(std::size_t n, const CentroidColumns& c);
+
+// The first n gradients (x[i], y[i], z[i]) made a surface's unit normals in
+// place, a vector's width at a time: each divided by its length as
+// std::hypot(x, y, z) finds it in libstdc++ (the largest magnitude times the
+// root of the squares scaled by it, which cannot overflow), so bit for bit
+// the scalar normal; 0 where that length is 0 or not finite. The columns are
+// read and written up to n rounded up to a multiple of column_lanes.
+void unit_normals(std::size_t n, double* x, double* y, double* z);
 
 // Whether a point's gradient of length `gradient_length` predicts much less
 // change across a node of size h than its corners show (`spread`), or is not
@@ -169,7 +177,7 @@ inline std::array<double, 3> node_centre(const std::array<double, 3>& lo, const 
 
 inline std::array<double, 3> edge_root_centroid(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                          const Corners& corner) {
-  using Column = std::array<double, centroid_lanes>;
+  using Column = std::array<double, column_lanes>;
   std::array<Column, 3> l{}, h{}, centroid{};
   std::array<Column, 8> values{};
   CentroidColumns c{};

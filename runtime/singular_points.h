@@ -20,9 +20,9 @@ namespace isocloud::runtime {
 // (k & 1, (k >> 1) & 1, k >> 2)).
 struct NodeColumns {
   static constexpr std::size_t capacity = 1024;
-  // A cache line longer than the capacity: columns 8 KiB apart put point i
-  // of all fourteen in one set of the first-level cache. (Also room for
-  // rules::edge_root_centroids' reads past the last point.)
+  // A cache line longer than the capacity: columns 8 KiB apart would put
+  // point i of all fourteen in one set of the first-level cache. (Also room
+  // for rules::edge_root_centroids' reads past the last point.)
   using Column = std::array<double, capacity + 8>;
   std::array<Column, 3> lo, hi;
   std::array<Column, 8> value;

@@ -82,8 +82,8 @@ TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
   std::uniform_real_distribution<double> value(-1, 1), corner_at(-2, 2), side(1e-3, 0.5);
   const double spicy[] = {std::numeric_limits<double>::quiet_NaN(), INFINITY, 0.0, -0.0};
   for (std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{37}, std::size_t{64}}) {
-    // Room to the next multiple of rules::centroid_lanes, which holds NaN: what is there must not matter.
-    const std::size_t room = n + rules::centroid_lanes;
+    // Room to the next multiple of rules::column_lanes, which holds NaN: what is there must not matter.
+    const std::size_t room = n + rules::column_lanes;
     std::array<std::vector<double>, 3> lo_column, hi_column, centroid;
     std::array<std::vector<double>, 8> corner_column;
     rules::CentroidColumns batch{};
@@ -118,6 +118,38 @@ TEST_CASE("property: centroids in a batch are each node's alone, bit for bit") {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t a = 0; a < 3; ++a)
         wrong += std::bit_cast<std::uint64_t>(centroid[a][i]) != std::bit_cast<std::uint64_t>(alone[i][a]);
+    }
+    CHECK_MESSAGE(wrong == 0, n);
+  }
+}
+
+TEST_CASE("property: a batch of unit normals is each gradient over its std::hypot, bit for bit, 0 where that fails") {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> exponent(-1074, 1023);
+  const double spicy[] = {0.0, -0.0, std::numeric_limits<double>::denorm_min(), -1e-310, 1e300, -1e308,
+                          INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN()};
+  const auto component = [&] {
+    const int pick = static_cast<int>(rng() % 4);
+    if (pick == 0) return spicy[rng() % std::size(spicy)];
+    if (pick == 1) return std::ldexp(unit(rng), exponent(rng));  // any magnitude, subnormals included
+    return unit(rng);
+  };
+  for (std::size_t n : {std::size_t{1}, std::size_t{5}, std::size_t{64}, std::size_t{203}}) {
+    std::array<std::vector<double>, 3> g;
+    for (auto& column : g) column.assign(n + rules::column_lanes, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < n; ++i) {
+      for (auto& column : g) column[i] = component();
+    }
+    const std::array<std::vector<double>, 3> given = g;
+    rules::unit_normals(n, g[0].data(), g[1].data(), g[2].data());
+    int wrong = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double length = std::hypot(given[0][i], given[1][i], given[2][i]);
+      for (std::size_t a = 0; a < 3; ++a) {
+        const double expected = length > 0 && std::isfinite(length) ? given[a][i] / length : 0.0;
+        wrong += std::bit_cast<std::uint64_t>(g[a][i]) != std::bit_cast<std::uint64_t>(expected);
+      }
     }
     CHECK_MESSAGE(wrong == 0, n);
   }
