@@ -79,7 +79,7 @@ void BlockPlotter::plot(const Cell* blocks, std::size_t count, const bool* paren
   test_cells(cells_, stats);
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     const auto [u, v, w] = local_of(cells_[i]);
-    blocks_[block_of(cells_[i])].present |= static_cast<std::uint64_t>(verdicts_[i]) << (u + 4 * v + 16 * w);
+    blocks_[block_of(cells_[i])].present |= static_cast<std::uint64_t>(verdicts_[i]) << node_index(u, v, w);
   }
   for (std::size_t j = 0; j < count; ++j) {
     b_ = &blocks_[j];
@@ -269,7 +269,7 @@ void BlockPlotter::emit(int u, int v, int w, PendingPoints& out, NodeColumns& no
 // Sets every field of the point of plotting node (u, v, w), out[index], or
 // says that the node holds none.
 bool BlockPlotter::make_point(int u, int v, int w, std::size_t index, PendingPoint& point, NodeColumns& nodes, EngineStats& stats) {
-  const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  const std::uint8_t sampled = b_->sampled[static_cast<std::size_t>(node_index(u, v, w))];
   point.corner_spread = {};
   const bool surface = set_.functions.size() == 1;
   if (rules::changes_sign(sampled)) {

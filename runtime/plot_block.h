@@ -86,10 +86,13 @@ class BlockPlotter {
   };
 
   static std::size_t at(int u, int v, int w) { return static_cast<std::size_t>((u + 1) + side * (v + 1) + side * side * (w + 1)); }
+  // A plotting node's index in the block, u + 4 v + 16 w (its bit in a mask), and back.
+  static int node_index(int u, int v, int w) { return u + 4 * v + 16 * w; }
+  static std::array<int, 3> node_local(int node) { return {node & 3, (node >> 2) & 3, node >> 4}; }
   // A cell of block j of the call, for test_cells, and back.
   static std::size_t cell_of(std::size_t j, std::size_t cell) { return j * cells + cell; }
   static std::size_t block_of(std::size_t cell) { return cell / cells; }
-  // The local (u, v, w) of a cell_of, each from -1 to 4.
+  // The local (u, v, w) of a cell_of (or of a cell of one block), each from -1 to 4.
   static std::array<int, 3> local_of(std::size_t cell) {
     const auto n = static_cast<int>(cell % cells);
     return {n % side - 1, (n / side) % side - 1, n / (side * side) - 1};

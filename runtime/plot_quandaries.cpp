@@ -37,7 +37,7 @@ void BlockPlotter::search_quandaries(EngineStats& stats) {
   std::size_t n = 0;
   for (std::uint64_t rest = quandaries; rest != 0; rest &= rest - 1) {
     const int node = std::countr_zero(rest);
-    const int u = node & 3, v = (node >> 2) & 3, w = node >> 4;
+    const auto [u, v, w] = node_local(node);
     if ((options_.region || !options_.half_spaces.empty()) && !meets_region(options_, lo(u, v, w), hi(u, v, w))) continue;
     const rules::Corners corner = corners(0, u, v, w);
     QuandarySearch::Node& q = quandaries_[n];
@@ -63,7 +63,7 @@ void BlockPlotter::search_quandaries(EngineStats& stats) {
 bool BlockPlotter::keep_quandary(int u, int v, int w, PendingPoint& point, EngineStats& stats) {
   point.flags = Quandary;
   point.node_in_columns = false;
-  const std::uint8_t slot = search_slot_[static_cast<std::size_t>(u + 4 * v + 16 * w)];
+  const std::uint8_t slot = search_slot_[static_cast<std::size_t>(node_index(u, v, w))];
   const QuandarySearch::Result* searched = slot != not_searched ? &searched_[slot] : nullptr;
   if (searched != nullptr && searched->found) {
     ++stats.proven;
@@ -128,8 +128,8 @@ void BlockPlotter::presence_view() {
   b_->presence_made = true;
   b_->presence.fill(Presence::Unknown);
   for (int n = 0; n < 64; ++n) {
-    const bool present = ((b_->present >> n) & 1) != 0;
-    b_->presence[at(n & 3, (n >> 2) & 3, n >> 4)] = present ? Presence::Present : Presence::Absent;
+    const auto [u, v, w] = node_local(n);
+    b_->presence[at(u, v, w)] = ((b_->present >> n) & 1) != 0 ? Presence::Present : Presence::Absent;
   }
 }
 
@@ -150,10 +150,9 @@ void BlockPlotter::measure_closeness(std::size_t here, EngineStats& stats) {
   for (std::ptrdiff_t offset : offsets) want(here + static_cast<std::size_t>(offset));
   if (count == 0) return;
   for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t n = wanted[i];
-    const std::size_t local[3] = {n % side, (n / side) % side, n / (side * side)};
-    // rules::node_centre's coordinates.
-    for (std::size_t a = 0; a < 3; ++a) points_[a][i] = 0.5 * (b_->axis[a][local[a]] + b_->axis[a][local[a] + 1]);
+    const auto [u, v, w] = local_of(wanted[i]);
+    const std::array<double, 3> centre = rules::node_centre(lo(u, v, w), hi(u, v, w));
+    for (std::size_t a = 0; a < 3; ++a) points_[a][i] = centre[a];
   }
   const std::size_t functions = set_.functions.size();
   stats.depths[static_cast<std::size_t>(depth_)].point_evaluations += count * functions;
