@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -76,6 +77,50 @@ double compile_seconds(const scene::Scene& surface) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The cost of one reading of the steady clock, which each timed call below
+// pays once within the time it measures.
+double clock_reading_seconds() {
+  constexpr int readings = 1 << 20;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < readings; ++i) static_cast<void>(std::chrono::steady_clock::now());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / readings;
+}
+
+// The seconds that an mvf run's exclusion tests take (median of three runs):
+// the engine is run with each thread's test timed call by call, and their
+// time summed over its two threads is halved. The run holds these tests, so
+// on two cores it takes at least this long.
+double exclusion_test_seconds(scene::Session& session, const scene::LoadedSurface& loaded) {
+  const runtime::SurfaceFunctions& f = session.functions(loaded.plotted, runtime::ExclusionTest::MeanValue, codegen::Backend::Jit);
+  std::atomic<std::int64_t> nanoseconds{0}, calls{0};
+  runtime::SurfaceFunctions timed = f;
+  timed.make_enclosure = [&] {
+    return runtime::BoxEnclosure([test = f.make_enclosure(), &nanoseconds, &calls](
+                                     std::size_t n, const isocloud_interval* x, const isocloud_interval* y,
+                                     const isocloud_interval* z, isocloud_interval* out, runtime::FormStart* starts) mutable {
+      const auto start = std::chrono::steady_clock::now();
+      const bool wrote = test(n, x, y, z, out, starts);
+      nanoseconds.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count(),
+                            std::memory_order_relaxed);
+      calls.fetch_add(1, std::memory_order_relaxed);
+      return wrote;
+    });
+  };
+  runtime::EngineOptions options;
+  options.box = {loaded.surface.box.lo, loaded.surface.box.hi};
+  options.depth = depth;
+  options.threads = 2;
+  const double reading = clock_reading_seconds();
+  std::vector<double> seconds;
+  for (int run = 0; run < 3; ++run) {
+    nanoseconds = 0;
+    calls = 0;
+    runtime::generate(timed, options);
+    seconds.push_back((static_cast<double>(nanoseconds) * 1e-9 - static_cast<double>(calls) * reading) / 2);
+  }
+  return median(seconds);
+}
+
 // A thread's x, y, z and f of one plane of the grid.
 struct GridPlane {
   explicit GridPlane(std::size_t size) : x(size), y(size), z(size), out(size) {}
@@ -114,6 +159,7 @@ struct Measured {
   std::string name;
   Run nc, pc, intervals, affine, mvf;
   double compile, brute;
+  double tests;  // exclusion_test_seconds of the mvf run
 };
 
 Measured measure(const parser::SurfaceLibrary& library, const std::string& name) {
@@ -122,12 +168,13 @@ Measured measure(const parser::SurfaceLibrary& library, const std::string& name)
   scene::Session session(library, 2);
   const scene::Scene surface = scene::scene_of({{"surface", name}, {}});
   const scene::LoadedSurface& loaded = session.load(surface.surfaces.front());
-  Measured m{name, {}, {}, {}, {}, {}, compile_seconds(surface), 0};
+  Measured m{name, {}, {}, {}, {}, {}, compile_seconds(surface), 0, 0};
   m.nc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Center, 3);
   m.pc = run(session, surface, ExclusionTest::Interval, true, RenderPoint::Centroid, 3);
   m.intervals = run(session, surface, ExclusionTest::Interval, false, RenderPoint::Centroid, 3);
   m.affine = run(session, surface, ExclusionTest::Affine, false, RenderPoint::Centroid, 1);
   m.mvf = run(session, surface, ExclusionTest::MeanValue, true, RenderPoint::Centroid, 5);
+  m.tests = exclusion_test_seconds(session, loaded);
   m.brute = brute_force(session.graph(), loaded.root, loaded.surface.box);
   return m;
 }
@@ -167,15 +214,18 @@ void print_table_three(const std::vector<Measured>& rows) {
   std::printf("\nTable III: mvf test with pruning, 2 threads, median of 5 runs, against f at every corner of the\n"
               "513^3 grid (batch kernel, 2 threads, median of 3), measured in this run; targets: below the grid,\n"
               "and at most a tenth of the paper's CUDA time\n");
-  std::printf("%-14s %8s %6s %9s %8s %10s %8s %9s %5s\n", "surface", "ours s", "Mpt", "compile s", "grid s", "ours/grid",
-              "CUDA s", "CUDA/10", "met");
+  std::printf("%-14s %8s %6s %9s %8s %10s %8s %9s %5s %8s %10s\n", "surface", "ours s", "Mpt", "compile s", "grid s",
+              "ours/grid", "CUDA s", "CUDA/10", "met", "tests s", "tests/grid");
   for (const Measured& m : rows) {
     const double target = paper.at(m.name).cuda_s / 10;
     const bool met = m.mvf.seconds < m.brute && m.mvf.seconds <= target;
-    std::printf("%-14s %8.3f %6.3f %9.3f %8.3f %10.2f %8.2f %9.3f %5s\n", m.name.c_str(), m.mvf.seconds,
+    std::printf("%-14s %8.3f %6.3f %9.3f %8.3f %10.2f %8.2f %9.3f %5s %8.3f %10.2f\n", m.name.c_str(), m.mvf.seconds,
                 m.mvf.million_points, m.compile, m.brute, m.mvf.seconds / m.brute, paper.at(m.name).cuda_s, target,
-                met ? "yes" : "no");
+                met ? "yes" : "no", m.tests, m.tests / m.brute);
   }
+  std::printf("tests s: what the mvf run's exclusion tests take, their time on both threads halved (median of 3 runs):\n"
+              "a floor under the engine's time with these kernels on the boxes it tests. Where tests/grid is 1 or more,\n"
+              "the engine can come below the grid only with fewer or cheaper tests.\n");
 }
 
 // The peak resident memory of a process that plots Chmutov's 14th at depth
