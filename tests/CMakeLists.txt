@@ -44,7 +44,7 @@ isocloud_test(conformance_tests codegen_conformance_test.cpp)
 target_link_libraries(conformance_tests PRIVATE isocloud::codegen)
 isocloud_test(polynomial_tests codegen_polynomial_test.cpp)
 target_link_libraries(polynomial_tests PRIVATE isocloud::codegen)
-isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp
+isocloud_test(runtime_tests runtime_engine_test.cpp runtime_curve_test.cpp runtime_rules_test.cpp runtime_digest_test.cpp
   runtime_undefined_values_test.cpp)
 target_link_libraries(runtime_tests PRIVATE isocloud::runtime)
 isocloud_test(mesh_tests runtime_mesh_test.cpp runtime_mesh_files_test.cpp render_mesh_image_test.cpp)
