@@ -26,11 +26,11 @@ isocloud_embed(${ops} isocloud_evaluator_ops_text)
 
 isocloud_layer(codegen
   SOURCES scalar_program.cpp kernels.cpp c_source.cpp compiled.cpp emit.cpp affine.cpp system.cpp
-    temporaries.cpp output_file.cpp module_loader.cpp jit_module.cpp kernel_cache.cpp cached_kernels.cpp
+    temporaries.cpp output_file.cpp module_loader.cpp jit_module.cpp kernel_cache.cpp cached_kernels.cpp cache_writer.cpp
     evaluator.cpp native_evaluator.cpp interpreter_backend.cpp interval_interpreter.cpp emitted_c_backend.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/isocloud_evaluator_ops_text.cpp
   DEPENDS isocloud::ir
-  INTERNAL_HEADERS backends.h cached_kernels.h c_source.h interval_interpreter.h jit_module.h system.h temporaries.h)
+  INTERNAL_HEADERS backends.h cache_writer.h cached_kernels.h c_source.h interval_interpreter.h jit_module.h system.h temporaries.h)
 target_link_libraries(isocloud_codegen PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(isocloud_codegen PRIVATE
   ISOCLOUD_MODULE_BUILD_DIR="${ISOCLOUD_MODULE_DIR}"

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "cache_writer.h"
 #include "isocloud/codegen/kernel_cache.h"
 #include "system.h"
 #include "temporaries.h"
@@ -106,29 +107,29 @@ std::optional<CachedKernels> compile_cached(const std::string& tag, const Kernel
   std::error_code error;
   fs::create_directories(settings.folder.parent_path(), error);
   mkdir(settings.folder.c_str(), 0700);  // private, as the XDG base directory rules ask
-  const fs::path file = entry_file(settings.folder, tag);
   // Linked beside its final name and renamed there: another process sees
   // the whole library or none. Made first: an unwritable folder costs no
   // compile that the caller would repeat.
-  std::unique_ptr<TemporaryFile> staging;
+  std::shared_ptr<TemporaryFile> staging;
   try {
-    staging = std::make_unique<TemporaryFile>(settings.folder, ".staging", ".so");
+    staging = std::make_shared<TemporaryFile>(settings.folder, ".staging", ".so");
     staging->close();
   } catch (const std::runtime_error&) {
     return std::nullopt;
   }
-  const std::vector<std::string> objects =
-      jit_module().object_files(sources, set, symbol_prefix, held_text(tag, !sources.use_mean_value));
-  try {
-    link_objects(objects, staging->path());
-  } catch (const std::runtime_error&) {
-    return std::nullopt;
-  }
-  if (std::rename(staging->path().c_str(), file.c_str()) != 0) return std::nullopt;
-  staging->release();
-  auto loaded = open_entry(file, tag, set);  // before evicting, which may take this entry too
-  evict(settings.folder, settings.max_bytes);
-  return loaded;
+  auto objects = std::make_shared<const std::vector<std::string>>(
+      jit_module().object_files(sources, set, symbol_prefix, held_text(tag, !sources.use_mean_value)));
+  CachedKernels compiled{jit_module().load_objects(*objects, set, symbol_prefix), !sources.use_mean_value};
+  // The entry is linked while this process goes on with the code above: the
+  // linker took a tenth of Boy's cold compile. Where it cannot link (no
+  // linker), the entry is not made, as before.
+  write_entry_later([staging, objects, file = entry_file(settings.folder, tag), settings] {
+    link_objects(*objects, staging->path());
+    if (std::rename(staging->path().c_str(), file.c_str()) != 0) return;
+    staging->release();
+    evict(settings.folder, settings.max_bytes);
+  });
+  return compiled;
 }
 
 }  // namespace isocloud::codegen

@@ -26,10 +26,11 @@ struct CachedKernels {
 // another tag, or cannot be loaded).
 std::optional<CachedKernels> load_cached(const std::string& tag, const KernelSet& set);
 
-// Compiles the kernels of `set` through the JIT module into an entry for
-// `tag` and loads it; nothing when the entry cannot be written or linked
-// (no linker, an unwritable folder), so that the caller compiles in
-// memory instead. Errors of compilation itself are thrown.
+// Compiles the kernels of `set` through the JIT module and loads them into
+// this process's JIT, and links them into the entry for `tag` on the
+// cache's writing thread (cache_writer.h; without a linker, no entry is
+// made); nothing when the cache folder cannot be written, so that the
+// caller compiles in memory instead. Errors of compilation itself are thrown.
 std::optional<CachedKernels> compile_cached(const std::string& tag, const KernelSources& sources, const KernelSet& set);
 
 // Count a compile, and its seconds, for compile_stats().

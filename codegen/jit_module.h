@@ -20,6 +20,10 @@ struct JitCode {
 struct JitModule {
   // Compiles the kernels of `set` into the process's JIT. Thread-safe.
   JitCode (*load)(const KernelSources& sources, const KernelSet& set);
+  // Links object files that object_files made for `set` with `name` into the
+  // process's JIT, each call's apart (so that the same names may load more
+  // than once). Thread-safe.
+  JitCode (*load_objects)(const std::vector<std::string>& objects, const KernelSet& set, std::string_view name);
   // The kernels of `set` as position-independent object files, one per
   // group of kernels that call only each other, compiled at once on the
   // machine's cores (what load links); the first defines the tag as

@@ -26,6 +26,12 @@ KernelCacheSettings kernel_cache_settings();
 // Turns the cache off (or on again) for this process: `--no-cache`.
 void set_kernel_cache_enabled(bool enabled);
 
+// Waits until the entries of the kernels this process compiled are in the
+// cache. A compile returns before its entry is linked, which is done on a
+// thread of its own and finished at exit; a process that leaves by _exit
+// calls this first, or its entries are lost.
+void finish_kernel_cache_writes();
+
 // What compiling has cost this process so far, over all back ends: the
 // seconds spent in make_evaluator (evaluator.h) and how many JIT kernel
 // sets came from the cache or were compiled.

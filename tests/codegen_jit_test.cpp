@@ -5,14 +5,18 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <thread>
 #include <tuple>
 
 #include "isocloud/codegen/compiled.h"
 #include "isocloud/codegen/evaluator.h"
+#include "isocloud/codegen/kernel_cache.h"
 #include "isocloud/ir/printer.h"
 #include "support/library.h"
+#include "support/program.h"
 #include "support/random_expressions.h"
 
 using namespace isocloud;
@@ -102,6 +106,31 @@ TEST_CASE("compiling the same expression twice reuses the code") {
   const auto second = codegen::compile(other, other.add(other.pow_int(other.x(), 3), other.y()));
   CHECK(first.get() == second.get());
   CHECK((*first)(2, 1, 0) == 9);
+}
+
+// The cache's entries all name their kernels alike; in the process that
+// compiles them they run from the JIT, each set apart (jit_engine.h).
+TEST_CASE("kernel sets compiled into the cache run side by side at once, and their entries are written") {
+  const testing::TempFolder home("jit-cache");
+  setenv("XDG_CACHE_HOME", home.path.c_str(), 1);
+  setenv("ISOCLOUD_NO_CACHE", "0", 1);
+  ir::Graph g;
+  const ir::NodeId sphere = g.add(g.add(g.pow_int(g.x(), 2), g.pow_int(g.y(), 2)), g.add(g.pow_int(g.z(), 2), g.constant(-1)));
+  const ir::NodeId wave = g.sub(g.mul(g.apply(ir::Op::Sin, g.x()), g.y()), g.z());
+  const auto first = codegen::compile(g, sphere);
+  const auto second = codegen::compile(g, wave);
+  const codegen::KernelSet values{.gradient = false, .interval = false, .mean_value = false};
+  const auto sphere_reference = codegen::make_evaluator(g, sphere, values, codegen::Backend::Interpreter);
+  const auto wave_reference = codegen::make_evaluator(g, wave, values, codegen::Backend::Interpreter);
+  CHECK((*first)(0.5, 0.25, 2) == sphere_reference->point(0.5, 0.25, 2));
+  CHECK((*second)(0.5, 0.25, 2) == wave_reference->point(0.5, 0.25, 2));
+  CHECK((*second)(0.5, 0.25, 2) != (*first)(0.5, 0.25, 2));
+  codegen::finish_kernel_cache_writes();
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(home.path / "isocloud")) entries += e.path().extension() == ".so";
+  CHECK(entries == 2);
+  unsetenv("ISOCLOUD_NO_CACHE");
+  unsetenv("XDG_CACHE_HOME");
 }
 
 TEST_CASE("compiled kernels may be called from several threads at once") {

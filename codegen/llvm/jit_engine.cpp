@@ -19,17 +19,17 @@ struct JitEngine::State {
 
 class LoadedCode {
  public:
-  LoadedCode(JitEngine::State& state, llvm::orc::ResourceTrackerSP tracker) : state_(state), tracker_(std::move(tracker)) {}
+  LoadedCode(JitEngine::State& state, llvm::orc::JITDylib& dylib) : state_(state), dylib_(dylib) {}
   ~LoadedCode() {
     std::lock_guard lock(state_.mutex);
-    llvm::consumeError(tracker_->remove());
+    llvm::consumeError(state_.jit->getExecutionSession().removeJITDylib(dylib_));
   }
   LoadedCode(const LoadedCode&) = delete;
   LoadedCode& operator=(const LoadedCode&) = delete;
 
  private:
   JitEngine::State& state_;
-  llvm::orc::ResourceTrackerSP tracker_;
+  llvm::orc::JITDylib& dylib_;
 };
 
 namespace {
@@ -65,23 +65,27 @@ std::string JitEngine::unique_prefix() {
   return "isocloud_jit" + std::to_string(state_->modules++);
 }
 
+// Each load links into a JITDylib of its own, so that objects that define
+// the same names (kernel cache entries: kernel_cache.h) load side by side.
 std::shared_ptr<LoadedCode> JitEngine::load(const std::vector<std::string>& objects,
                                             const std::vector<std::string>& symbols, std::vector<void*>& addresses) {
   std::lock_guard lock(state_->mutex);
-  auto tracker = state_->jit->getMainJITDylib().createResourceTracker();
+  auto created = state_->jit->createJITDylib("isocloud" + std::to_string(state_->modules++));
+  if (!created) throw std::runtime_error("cannot add code to the JIT: " + llvm::toString(created.takeError()));
+  llvm::orc::JITDylib& dylib = *created;
   addresses.clear();
   try {
     for (const std::string& object : objects) {
-      if (auto error = state_->jit->addObjectFile(tracker, llvm::MemoryBuffer::getMemBufferCopy(object)))
+      if (auto error = state_->jit->addObjectFile(dylib, llvm::MemoryBuffer::getMemBufferCopy(object)))
         throw std::runtime_error("cannot add code to the JIT: " + llvm::toString(std::move(error)));
     }
     for (const std::string& symbol : symbols)
-      addresses.push_back(checked(state_->jit->lookup(symbol), "cannot compile").toPtr<void*>());
+      addresses.push_back(checked(state_->jit->lookup(dylib, symbol), "cannot compile").toPtr<void*>());
   } catch (...) {
-    llvm::consumeError(tracker->remove());
+    llvm::consumeError(state_->jit->getExecutionSession().removeJITDylib(dylib));
     throw;
   }
-  return std::make_shared<LoadedCode>(*state_, tracker);
+  return std::make_shared<LoadedCode>(*state_, dylib);
 }
 
 }  // namespace isocloud::codegen::llvm_backend

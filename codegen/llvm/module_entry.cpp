@@ -11,17 +11,20 @@ namespace isocloud::codegen {
 
 namespace {
 
-JitCode load(const KernelSources& sources, const KernelSet& set) {
-  auto& engine = llvm_backend::JitEngine::instance();
-  const std::string prefix = engine.unique_prefix();
+JitCode load_objects(const std::vector<std::string>& objects, const KernelSet& set, std::string_view name) {
   std::vector<std::string> symbols;
-  for (Kernel k : set.kernels()) symbols.push_back(kernel_symbol(prefix, k));
+  for (Kernel k : set.kernels()) symbols.push_back(kernel_symbol(name, k));
   JitCode loaded;
-  loaded.code = engine.load(llvm_backend::object_files(sources, set, prefix, ""), symbols, loaded.addresses);
+  loaded.code = llvm_backend::JitEngine::instance().load(objects, symbols, loaded.addresses);
   return loaded;
 }
 
-const JitModule table{&load, &llvm_backend::object_files, &llvm_backend::module_bytes};
+JitCode load(const KernelSources& sources, const KernelSet& set) {
+  const std::string prefix = llvm_backend::JitEngine::instance().unique_prefix();
+  return load_objects(llvm_backend::object_files(sources, set, prefix, ""), set, prefix);
+}
+
+const JitModule table{&load, &load_objects, &llvm_backend::object_files, &llvm_backend::module_bytes};
 
 }  // namespace
 
