@@ -18,7 +18,6 @@
 
 #include "commands.h"
 #include "isocloud/codegen/compiled.h"
-#include "isocloud/codegen/kernel_cache.h"
 #include "isocloud/parser/surface_file.h"
 #include "isocloud/runtime/engine.h"
 #include "isocloud/scene/session.h"
@@ -239,7 +238,6 @@ std::optional<double> chmutov14_depth10_peak_mb(const parser::SurfaceLibrary& li
     scene::Run r;
     r.depth = 10;
     const std::size_t points = session.fresh_cloud(scene::scene_of({{"surface", "chmutov14"}, {}}), r).points.size();
-    codegen::finish_kernel_cache_writes();  // _exit runs no destructor, which would finish them
     _exit(points > 0 ? 0 : 1);
   }
   int status = 0;

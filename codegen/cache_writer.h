@@ -8,9 +8,9 @@
 namespace isocloud::codegen {
 
 // Runs `write` on the cache's writing thread, after those queued before it,
-// one at a time (so that the linker is the one child that the signal
-// handler of temporaries.h kills); what it throws is dropped, with the
-// entry. The writes left at exit are finished first.
+// one at a time (here where no thread can be started); what it throws is
+// dropped, with the entry. The writes left at exit are finished first; a
+// forked child has none of its parent's.
 void write_entry_later(std::function<void()> write);
 
 }  // namespace isocloud::codegen

@@ -109,7 +109,9 @@ std::optional<CachedKernels> compile_cached(const std::string& tag, const Kernel
   mkdir(settings.folder.c_str(), 0700);  // private, as the XDG base directory rules ask
   // Linked beside its final name and renamed there: another process sees
   // the whole library or none. Made first: an unwritable folder costs no
-  // compile that the caller would repeat.
+  // compile that the caller would repeat. Until the entry is written, a
+  // fatal signal removes it and the linker's objects (temporaries.h).
+  auto guard = std::make_shared<SignalGuard>();
   std::shared_ptr<TemporaryFile> staging;
   try {
     staging = std::make_shared<TemporaryFile>(settings.folder, ".staging", ".so");
@@ -123,7 +125,7 @@ std::optional<CachedKernels> compile_cached(const std::string& tag, const Kernel
   // The entry is linked while this process goes on with the code above: the
   // linker took a tenth of Boy's cold compile. Where it cannot link (no
   // linker), the entry is not made, as before.
-  write_entry_later([staging, objects, file = entry_file(settings.folder, tag), settings] {
+  write_entry_later([guard, staging, objects, file = entry_file(settings.folder, tag), settings] {
     link_objects(*objects, staging->path());
     if (std::rename(staging->path().c_str(), file.c_str()) != 0) return;
     staging->release();

@@ -30,7 +30,10 @@ struct Slot {
 };
 constexpr int slot_count = 64;
 constinit Slot slots[slot_count];  // zero: in .bss, no start-up cost
-std::atomic<pid_t> running_child{0};
+// The children being run, which the handler kills: a compile's and the cache
+// writer's linker may run at once (cache_writer.h).
+constexpr int child_count = 8;
+constinit std::atomic<pid_t> running_children[child_count];
 
 int take_slot(const std::string& path) {
   if (path.size() >= PATH_MAX) throw std::runtime_error("the path is too long");
@@ -48,9 +51,11 @@ const char interrupted_note[] = "isocloud: interrupted; nothing written\n";
 
 extern "C" void remove_temporaries_and_die(int signal) {
   const int saved = errno;
-  if (const pid_t child = running_child.load(); child > 0) {
-    kill(child, SIGKILL);
-    waitpid(child, nullptr, 0);
+  for (std::atomic<pid_t>& running : running_children) {
+    if (const pid_t child = running.load(); child > 0) {
+      kill(child, SIGKILL);
+      waitpid(child, nullptr, 0);
+    }
   }
   bool removed = false;
   for (Slot& slot : slots)
@@ -147,9 +152,19 @@ SignalGuard::~SignalGuard() {
   if (--guard_depth == 0) remove_guard();
 }
 
-void set_running_child(pid_t child) { running_child.store(child); }
+void set_running_child(pid_t child) {
+  for (std::atomic<pid_t>& running : running_children) {
+    pid_t none = 0;
+    if (running.compare_exchange_strong(none, child)) return;
+  }
+}
 
-void clear_running_child(pid_t child) { running_child.compare_exchange_strong(child, 0); }
+void clear_running_child(pid_t child) {
+  for (std::atomic<pid_t>& running : running_children) {
+    pid_t mine = child;
+    if (running.compare_exchange_strong(mine, 0)) return;
+  }
+}
 
 int write_all(int fd, std::string_view bytes) {
   while (!bytes.empty()) {

@@ -47,9 +47,9 @@ class SignalGuard {
   SignalGuard& operator=(const SignalGuard&) = delete;
 };
 
-// The child that the handler kills (SIGKILL) and waits for before removing
-// the temporaries, so that it cannot write one after (one at a time: the
-// latest started). Cleared once it has ended, unless another took its place.
+// A child that the handler kills (SIGKILL) and waits for before removing
+// the temporaries, so that it cannot write one after (up to eight at once,
+// from any threads). Cleared once it has ended.
 void set_running_child(pid_t child);
 void clear_running_child(pid_t child);
 

@@ -4,8 +4,10 @@
 // formula as written is tests/codegen_polynomial_test.cpp's matter.
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -22,6 +24,13 @@
 using namespace isocloud;
 
 namespace {
+
+// The kernel cache's entries in `folder`.
+std::size_t cache_entries(const std::filesystem::path& folder) {
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) entries += e.path().extension() == ".so";
+  return entries;
+}
 
 bool agree(double jit, double reference) {
   return std::isnan(reference) ? std::isnan(jit) : jit == reference;
@@ -112,8 +121,7 @@ TEST_CASE("compiling the same expression twice reuses the code") {
 // compiles them they run from the JIT, each set apart (jit_engine.h).
 TEST_CASE("kernel sets compiled into the cache run side by side at once, and their entries are written") {
   const testing::TempFolder home("jit-cache");
-  setenv("XDG_CACHE_HOME", home.path.c_str(), 1);
-  setenv("ISOCLOUD_NO_CACHE", "0", 1);
+  const testing::ScopedEnvironment cache_on({{"XDG_CACHE_HOME", home.path.string()}, {"ISOCLOUD_NO_CACHE", "0"}});
   ir::Graph g;
   const ir::NodeId sphere = g.add(g.add(g.pow_int(g.x(), 2), g.pow_int(g.y(), 2)), g.add(g.pow_int(g.z(), 2), g.constant(-1)));
   const ir::NodeId wave = g.sub(g.mul(g.apply(ir::Op::Sin, g.x()), g.y()), g.z());
@@ -126,11 +134,30 @@ TEST_CASE("kernel sets compiled into the cache run side by side at once, and the
   CHECK((*second)(0.5, 0.25, 2) == wave_reference->point(0.5, 0.25, 2));
   CHECK((*second)(0.5, 0.25, 2) != (*first)(0.5, 0.25, 2));
   codegen::finish_kernel_cache_writes();
-  std::size_t entries = 0;
-  for (const auto& e : std::filesystem::directory_iterator(home.path / "isocloud")) entries += e.path().extension() == ".so";
-  CHECK(entries == 2);
-  unsetenv("ISOCLOUD_NO_CACHE");
-  unsetenv("XDG_CACHE_HOME");
+  CHECK(cache_entries(home.path / "isocloud") == 2);
+}
+
+// The writing thread is the parent's alone: a child forked while it works
+// leaves the parent's entry to it and writes its own (cache_writer.h).
+TEST_CASE("a process forked while a cache entry is written writes its own, and the parent's is written too") {
+  const testing::TempFolder home("jit-cache-fork");
+  const testing::ScopedEnvironment cache_on({{"XDG_CACHE_HOME", home.path.string()}, {"ISOCLOUD_NO_CACHE", "0"}});
+  ir::Graph g;
+  const auto parents = codegen::compile(g, g.add(g.pow_int(g.x(), 4), g.y()));
+  const pid_t child = fork();
+  if (child == 0) {
+    alarm(60);  // a child that hangs fails the test instead of the suite
+    const auto childs = codegen::compile(g, g.add(g.pow_int(g.x(), 5), g.z()));
+    codegen::finish_kernel_cache_writes();
+    _exit((*childs)(2, 0, 1) == 33 ? 0 : 1);
+  }
+  int status = -1;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  codegen::finish_kernel_cache_writes();
+  CHECK((*parents)(2, 1, 0) == 17);
+  CHECK(cache_entries(home.path / "isocloud") == 2);
 }
 
 TEST_CASE("compiled kernels may be called from several threads at once") {

@@ -95,13 +95,14 @@ TEST_CASE("clouds with quandaries, singular curves and domain edges at depth 7 k
       {"x*y*z", 49148, 0xe8610cd416125f3d},
       {"(x^2+y^2+z^2)^2-x*y*z", 896, 0xd8c1921037a5bead},
       {"sqrt(x^2+y^2)-0.5+0.2*z^4", 34058, 0xb1b2f40df8f74245},
-      {"log(x^2+y^2+0.01)+z^2-1", 17576, 0x3084b88663515395},
+      {"sqrt(1-x^2-y^2)-z", 38288, 0x616e497de4d0c60d},
   };
   check_digests(cases, std::size(cases), options_at(7));
 }
 
 TEST_CASE("without pruning, at node centres and by distance, the clouds keep their recorded digests") {
-  runtime::EngineOptions no_pruning = options_at(7), centres = no_pruning, distance = no_pruning;
+  const runtime::EngineOptions defaults = options_at(7);
+  runtime::EngineOptions no_pruning = defaults, centres = defaults, distance = defaults;
   no_pruning.prune = false;
   centres.render_point = runtime::RenderPoint::Center;
   distance.closeness = runtime::Closeness::Distance;

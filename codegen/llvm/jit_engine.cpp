@@ -3,7 +3,6 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <llvm/ExecutionEngine/Orc/ExecutionUtils.h>
 #include <llvm/ExecutionEngine/Orc/LLJIT.h>
 #include <llvm/Support/MemoryBuffer.h>
 
@@ -51,18 +50,11 @@ JitEngine::JitEngine() : state_(std::make_unique<State>()) {
   host_target_machine(false);  // initialises LLVM's native target
   auto builder = checked(llvm::orc::JITTargetMachineBuilder::detectHost(), "LLVM cannot describe the host");
   builder.setCodeGenOptLevel(llvm::CodeGenOptLevel::Aggressive);
+  // Library functions (exp, sin, ...) resolve to this process's C library:
+  // every JITDylib that createJITDylib makes links LLJIT's one of the
+  // process's symbols (LLJITBuilder's LinkProcessSymbolsByDefault).
   state_->jit = checked(llvm::orc::LLJITBuilder().setJITTargetMachineBuilder(std::move(builder)).create(),
                         "cannot start the LLVM JIT");
-  // Library functions (exp, sin, ...) resolve to this process's C library.
-  auto& dylib = state_->jit->getMainJITDylib();
-  dylib.addGenerator(checked(llvm::orc::DynamicLibrarySearchGenerator::GetForCurrentProcess(
-                                 state_->jit->getDataLayout().getGlobalPrefix()),
-                             "cannot search the process for symbols"));
-}
-
-std::string JitEngine::unique_prefix() {
-  std::lock_guard lock(state_->mutex);
-  return "isocloud_jit" + std::to_string(state_->modules++);
 }
 
 // Each load links into a JITDylib of its own, so that objects that define

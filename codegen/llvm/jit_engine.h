@@ -22,9 +22,6 @@ class JitEngine {
   std::shared_ptr<LoadedCode> load(const std::vector<std::string>& objects, const std::vector<std::string>& symbols,
                                    std::vector<void*>& addresses);
 
-  // A name no other module of this process uses.
-  std::string unique_prefix();
-
   struct State;
 
  private:

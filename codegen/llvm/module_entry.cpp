@@ -19,8 +19,9 @@ JitCode load_objects(const std::vector<std::string>& objects, const KernelSet& s
   return loaded;
 }
 
+// Each load has a JITDylib of its own (JitEngine::load), so one prefix serves all.
 JitCode load(const KernelSources& sources, const KernelSet& set) {
-  const std::string prefix = llvm_backend::JitEngine::instance().unique_prefix();
+  constexpr std::string_view prefix = "isocloud_jit";
   return load_objects(llvm_backend::object_files(sources, set, prefix, ""), set, prefix);
 }
 
